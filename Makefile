@@ -1,0 +1,108 @@
+# skelfit - make [all|run|test|bench|eval|fuzz|shared|clean] [config=release|debug|sanitize]
+config ?= release
+werror ?= 1
+
+ifeq ($(config),release)
+BUILD := build
+OPT := -O2 -g
+else
+BUILD := build/$(config)
+endif
+ifeq ($(config),debug)
+OPT := -O0 -g
+endif
+ifeq ($(config),sanitize)
+OPT := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
+LDSAN := -fsanitize=address,undefined
+endif
+ifndef OPT
+$(error config must be release, debug or sanitize)
+endif
+
+CXX ?= g++
+CC ?= gcc
+WARN := -Wall -Wextra -Wpedantic $(if $(filter 1,$(werror)),-Werror,)
+CXXFLAGS += -std=c++17 $(OPT) $(WARN) -fPIC
+LIBFLAGS := -fno-exceptions -fno-rtti
+LDFLAGS += $(LDSAN)
+
+LIB_OBJ := $(BUILD)/skelfit_impl.o
+SYNTH_OBJ := $(BUILD)/synth.o
+TEST_SRC := tests/test_main.cpp tests/test_api.cpp tests/test_obj.cpp tests/test_synth.cpp \
+            tests/test_prealign.cpp tests/test_corpus.cpp tests/test_cli.cpp
+TEST_OBJ := $(patsubst tests/%.cpp,$(BUILD)/tests/%.o,$(TEST_SRC))
+INTERNAL_INC := $(wildcard tests/internal_*.inl)
+EXAMPLE_HDR := examples/obj_io.hpp
+
+.PHONY: all run test bench eval fuzz shared clean format
+all: $(BUILD)/libskelfit.a $(BUILD)/libskelfit.so $(BUILD)/skelfit
+
+shared: $(BUILD)/libskelfit.so
+
+$(BUILD)/skelfit_impl.o: skelfit_impl.cpp skelfit.hpp
+	@mkdir -p $(BUILD)
+	$(CXX) $(CXXFLAGS) $(LIBFLAGS) -DSKELFIT_SHARED_BUILD -fvisibility=hidden -c $< -o $@
+
+$(BUILD)/libskelfit.a: $(LIB_OBJ)
+	ar rcs $@ $^
+
+$(BUILD)/libskelfit.so: $(LIB_OBJ)
+	$(CXX) -shared $(LDFLAGS) $^ -o $@
+
+$(BUILD)/skelfit: examples/skelfit_cli.cpp $(EXAMPLE_HDR) skelfit.hpp $(BUILD)/libskelfit.a
+	$(CXX) $(CXXFLAGS) -I. $< $(BUILD)/libskelfit.a $(LDFLAGS) -o $@
+
+$(BUILD)/synth.o: tests/synth.cpp tests/synth.hpp
+	@mkdir -p $(BUILD)
+	$(CXX) $(CXXFLAGS) -I. -c $< -o $@
+
+$(BUILD)/skelfit_synth: tests/synth_main.cpp $(SYNTH_OBJ) $(EXAMPLE_HDR)
+	$(CXX) $(CXXFLAGS) -I. $< $(SYNTH_OBJ) $(LDFLAGS) -o $@
+
+$(BUILD)/skelfit_eval: examples/eval.cpp $(EXAMPLE_HDR) skelfit.hpp $(BUILD)/libskelfit.a
+	$(CXX) $(CXXFLAGS) -I. $< $(BUILD)/libskelfit.a $(LDFLAGS) -o $@
+
+$(BUILD)/skelfit_bench: examples/bench.cpp $(EXAMPLE_HDR) skelfit.hpp $(SYNTH_OBJ) $(BUILD)/libskelfit.a
+	$(CXX) $(CXXFLAGS) -I. $< $(SYNTH_OBJ) $(BUILD)/libskelfit.a $(LDFLAGS) -o $@
+
+$(BUILD)/tests/%.o: tests/%.cpp tests/synth.hpp tests/test_util.hpp $(EXAMPLE_HDR) skelfit.hpp
+	@mkdir -p $(BUILD)/tests
+	$(CXX) $(CXXFLAGS) -I. -DSKELFIT_TOOL='"$(abspath $(BUILD)/skelfit)"' -c $< -o $@
+
+$(BUILD)/skelfit_tests: $(TEST_OBJ) $(SYNTH_OBJ) $(BUILD)/libskelfit.a
+	$(CXX) $^ $(LDFLAGS) -o $@
+
+# Unit tests of the library's internals: one translation unit that includes skelfit_impl.cpp.
+$(BUILD)/skelfit_internal_tests: tests/internal_tests.cpp skelfit_impl.cpp skelfit.hpp $(INTERNAL_INC) tests/synth.hpp $(SYNTH_OBJ)
+	@mkdir -p $(BUILD)
+	$(CXX) $(CXXFLAGS) -I. $< $(SYNTH_OBJ) $(LDFLAGS) -o $@
+
+$(BUILD)/c99_check.o: tests/c99_check.c skelfit.hpp
+	@mkdir -p $(BUILD)
+	$(CC) -std=c99 -pedantic -Wall -Wextra -Werror -I. -c $< -o $@
+
+$(BUILD)/demo_human.obj: $(BUILD)/skelfit_synth
+	$(BUILD)/skelfit_synth -o $@
+
+run: $(BUILD)/skelfit $(BUILD)/demo_human.obj
+	$(BUILD)/skelfit $(BUILD)/demo_human.obj
+
+test: $(BUILD)/skelfit_tests $(BUILD)/skelfit_internal_tests $(BUILD)/c99_check.o $(BUILD)/skelfit $(BUILD)/libskelfit.so
+	@sh tests/run_tests.sh $(BUILD)
+
+eval: $(BUILD)/skelfit_eval
+	$(BUILD)/skelfit_eval
+
+bench: $(BUILD)/skelfit_bench
+	$(BUILD)/skelfit_bench
+
+fuzz:
+	@mkdir -p build/fuzz
+	clang++ -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined -I. tests/fuzz_fit.cpp skelfit_impl.cpp -o build/fuzz/fuzz_fit
+	build/fuzz/fuzz_fit -max_total_time=60 -max_len=4096
+
+format:
+	clang-format -i skelfit.hpp skelfit_impl.cpp examples/*.cpp examples/*.hpp tests/*.cpp tests/*.hpp tests/*.c
+
+clean:
+	rm -rf build

@@ -1,0 +1,320 @@
+// skelfit: the command-line tool. Fits the anatomical skeleton to an OBJ mesh and writes it as `.joints` text.
+// Contract (DESIGN.md §5): output only on success; on failure one line "skelfit: message" on stderr and an
+// exit status of 2 (usage), 3 (input/output) or 4 (the fit failed).
+//
+// Copyright (c) 2026 the skelfit authors. MIT License, see README.md.
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "examples/obj_io.hpp"
+#include "skelfit.hpp"
+
+namespace {
+
+// Exit statuses besides 0.
+const int exit_usage = 2, exit_io = 3, exit_fit = 4;
+
+const char* const usage_text =
+    "usage: skelfit MESH.obj [-s ROUGH.joints] [-o OUT.joints] [--up A] [--front A] [--report]\n"
+    "       skelfit -h | --help | --version\n"
+    "\n"
+    "Fits an anatomical H-Anim skeleton (46 joints) to the triangle mesh of a standing human and writes\n"
+    "it as .joints text (\"name x y z parent\" per line) on stdout, or to the file given with -o.\n"
+    "\n"
+    "  -s FILE.joints  rough skeleton near the mesh (\"name x y z [parent]\"; H-Anim names give roles)\n"
+    "  -o FILE.joints  write the result to FILE instead of stdout\n"
+    "  --up A          body up axis hint (towards the head)\n"
+    "  --front A       direction the body faces\n"
+    "  --report        print what each stage found to stderr\n"
+    "  --version       print the version\n"
+    "An axis A is +x, -x, +y, -y, +z, -z (the sign is optional) or three numbers \"0.1,0.9,0\".\n"
+    "Exit status: 0 success, 2 usage error, 3 input/output error, 4 the fit failed.\n";
+
+// The one failure line; returns the exit code for `return fail(...)`.
+int fail(int code, const std::string& message) {
+	fprintf(stderr, "skelfit: %s\n", message.c_str());
+	return code;
+}
+
+bool ends_with(const std::string& s, const char* suffix) {
+	size_t n = strlen(suffix);
+	if (s.size() < n) return false;
+	for (size_t i = 0; i < n; i++)
+		if ((s[s.size() - n + i] | 0x20) != suffix[i]) return false;
+	return true;
+}
+
+struct Arguments {
+	std::string mesh, rough, output;
+	float up[3] = {0, 0, 0}, front[3] = {0, 0, 0};
+	bool report = false, help = false, version = false;
+};
+
+// Parses argv; on a usage error returns false with the message in `error`.
+bool parse_arguments(int argc, char** argv, Arguments& args, std::string& error) {
+	for (int i = 1; i < argc; i++) {
+		std::string arg = argv[i];
+		// "--name=value" is the same as "--name value".
+		std::string inline_value;
+		bool has_inline = false;
+		if (arg.size() > 2 && arg[0] == '-' && arg[1] == '-' && arg.find('=') != std::string::npos) {
+			inline_value = arg.substr(arg.find('=') + 1);
+			arg = arg.substr(0, arg.find('='));
+			has_inline = true;
+		}
+		auto value = [&](std::string& out) {
+			if (has_inline) {
+				out = inline_value;
+				return true;
+			}
+			if (i + 1 >= argc) {
+				error = "option " + arg + " needs a value (see --help)";
+				return false;
+			}
+			out = argv[++i];
+			return true;
+		};
+		auto axis = [&](float out[3]) {
+			std::string text;
+			if (!value(text)) return false;
+			if (!skelfit_io::parse_axis(text.c_str(), out)) {
+				error = "bad axis for " + arg + ": '" + text + "' (use +x, -y, z, ... or three numbers a,b,c)";
+				return false;
+			}
+			return true;
+		};
+		bool takes_no_value = arg == "-h" || arg == "--help" || arg == "--version" || arg == "--report";
+		if (has_inline && takes_no_value) {
+			error = "option " + arg + " takes no value";
+			return false;
+		}
+		if (arg == "-h" || arg == "--help") {
+			args.help = true;
+		} else if (arg == "--version") {
+			args.version = true;
+		} else if (arg == "--report") {
+			args.report = true;
+		} else if (arg == "-s" || arg == "--skeleton") {
+			if (!value(args.rough)) return false;
+		} else if (arg == "-o" || arg == "--output") {
+			if (!value(args.output)) return false;
+		} else if (arg == "--up") {
+			if (!axis(args.up)) return false;
+		} else if (arg == "--front") {
+			if (!axis(args.front)) return false;
+		} else if (arg == "--svg") {
+			error = "--svg is not supported yet";
+			return false;
+		} else if (arg.size() > 1 && arg[0] == '-') {
+			error = "unknown option '" + arg + "' (see --help)";
+			return false;
+		} else if (!args.mesh.empty()) {
+			error = "more than one mesh given ('" + args.mesh + "', '" + arg + "')";
+			return false;
+		} else {
+			args.mesh = arg;
+		}
+	}
+	if (args.help || args.version) return true;
+	// Formats that a later version will read and write.
+	if (ends_with(args.rough, ".bvh")) {
+		error = "-s: .bvh skeletons are not supported yet (use .joints)";
+		return false;
+	}
+	if (ends_with(args.output, ".bvh") || ends_with(args.output, ".json")) {
+		error = "-o: " + args.output.substr(args.output.rfind('.')) + " output is not supported yet (use .joints)";
+		return false;
+	}
+	if (args.mesh.empty()) {
+		error = "no mesh given (usage: skelfit MESH.obj [options], see --help)";
+		return false;
+	}
+	return true;
+}
+
+// The rough skeleton as skelfit_input_joint, ordered so that parents come before children.
+bool to_input_joints(const std::vector<skelfit_io::NamedJoint>& named, const std::string& path,
+                     std::vector<skelfit_input_joint>& out, std::string& error) {
+	size_t n = named.size();
+	std::map<std::string, long> index_of;
+	for (size_t i = 0; i < n; i++) index_of[named[i].name] = long(i);
+	std::vector<long> parent(n, -1);
+	for (size_t i = 0; i < n; i++)
+		if (!named[i].parent.empty() && index_of.count(named[i].parent)) parent[i] = index_of[named[i].parent];
+	// Depth-first placement of each joint after its chain of ancestors; a chain longer than n is a cycle.
+	std::vector<long> new_index(n, -1);
+	out.clear();
+	for (size_t start = 0; start < n; start++) {
+		std::vector<size_t> chain;
+		for (long j = long(start); j >= 0 && new_index[size_t(j)] < 0; j = parent[size_t(j)]) {
+			chain.push_back(size_t(j));
+			if (chain.size() > n) {
+				error = path + ": the parents of joint '" + named[start].name + "' form a cycle";
+				return false;
+			}
+		}
+		for (size_t k = chain.size(); k-- > 0;) {
+			size_t j = chain[k];
+			skelfit_input_joint joint;
+			joint.id = skelfit_joint_from_name(named[j].name.c_str());
+			joint.parent = parent[j] < 0 ? -1 : int32_t(new_index[size_t(parent[j])]);
+			for (int c = 0; c < 3; c++) joint.position[c] = float(named[j].position[c]);
+			new_index[j] = long(out.size());
+			out.push_back(joint);
+		}
+	}
+	return true;
+}
+
+// [SECTION] --report
+
+const char* stage_name(int32_t stage) {
+	static const char* const names[SKELFIT_STAGE_COUNT] = {"none",  "validate", "prepare", "prealign",
+	                                                       "frame", "head",     "torso",   "spine",
+	                                                       "hips",  "limbs",    "joints",  "map"};
+	return stage >= 0 && stage < SKELFIT_STAGE_COUNT ? names[stage] : "?";
+}
+
+const char* cue_name(uint32_t cue) {
+	static const char* const names[] = {"none", "hint", "rough skeleton", "loop structure",
+	                                    "face", "feet", "arms",           "principal axes"};
+	return cue < sizeof(names) / sizeof(names[0]) ? names[cue] : "?";
+}
+
+std::string warning_names(uint32_t warnings) {
+	static const char* const names[] = {"up guessed",        "front guessed",     "open sections", "parts dropped",
+	                                    "fallback used",     "rough incomplete",  "asymmetric",    "low resolution"};
+	std::string s;
+	for (uint32_t bit = 0; bit < 32; bit++) {
+		if (!(warnings & (1u << bit))) continue;
+		if (!s.empty()) s += ", ";
+		s += bit < 8 ? names[bit] : "bit " + std::to_string(bit);
+	}
+	return s.empty() ? "none" : s;
+}
+
+void print_vector(FILE* f, const char* label, const float* v) {
+	fprintf(f, "  %-22s %10.4f %10.4f %10.4f\n", label, double(v[0]), double(v[1]), double(v[2]));
+}
+
+// A human-readable summary of everything the report holds.
+void print_report(FILE* f, const skelfit_report& r, double milliseconds) {
+	fprintf(f, "skelfit report: %s, %.1f ms\n", r.status == SKELFIT_OK ? "ok" : skelfit_status_string(r.status),
+	        milliseconds);
+	if (r.status != SKELFIT_OK) fprintf(f, "  failed stage: %s\n", stage_name(r.failed_stage));
+	if (r.message[0]) fprintf(f, "  message: %.*s\n", int(sizeof(r.message)), r.message);
+	std::string done;
+	for (int32_t s = 1; s < SKELFIT_STAGE_COUNT; s++)
+		if (r.stages_done & (1u << s)) done += std::string(done.empty() ? "" : " ") + stage_name(s);
+	fprintf(f, "  stages done: %s\n", done.empty() ? "none" : done.c_str());
+	fprintf(f, "  warnings: %s\n", warning_names(r.warnings).c_str());
+	// Mesh counts from the prepare stage.
+	fprintf(f, "mesh: %u vertices (%u distinct), %u triangles (%u degenerate dropped)\n", r.input_vertices,
+	        r.welded_vertices, r.input_triangles, r.degenerate_triangles);
+	fprintf(f, "  components: %u, of them body: %u (%u triangles), open edges: %u\n", r.component_count,
+	        r.body_component_count, r.body_triangles, r.open_edges);
+	print_vector(f, "bbox min", r.bbox_min);
+	print_vector(f, "bbox max", r.bbox_max);
+	// Body frame and how each axis was decided.
+	fprintf(f, "frame: height %.4f\n", double(r.frame.height));
+	print_vector(f, "origin", r.frame.origin);
+	print_vector(f, "up", r.frame.up);
+	fprintf(f, "  %-22s %s\n", "up cue", cue_name(r.frame.up_cue));
+	print_vector(f, "front", r.frame.front);
+	fprintf(f, "  %-22s %s\n", "front cue", cue_name(r.frame.front_cue));
+	print_vector(f, "left", r.frame.left);
+	// Pre-alignment seeds.
+	fprintf(f, "prealign: %u sweep slices, seeds:\n", r.sweep_slices);
+	for (int32_t j = 0; j < SKELFIT_JOINT_COUNT; j++)
+		if (r.prealign_mask & (uint64_t(1) << j)) print_vector(f, skelfit_joint_name(j), r.prealign[j]);
+	// Head, torso, spine and limbs.
+	static const char* const head_stops[] = {"none", "diameter shrink", "axes turned", "sweep limit"};
+	fprintf(f, "head: %u slices, stopped by %s, max diameter %.4f\n", r.head_slice_count,
+	        r.head_stop_reason < 4 ? head_stops[r.head_stop_reason] : "?", double(r.head_max_diameter));
+	static const char* const point_names[] = {"head centroid", "head top", "occipital", "neck",   "back",    "lumbar",
+	                                          "sacroiliac",    "throat",   "crotch",    "l armpit", "r armpit"};
+	fprintf(f, "characteristic points:\n");
+	for (size_t i = 0; i < sizeof(point_names) / sizeof(point_names[0]); i++)
+		if (r.points[i].valid) print_vector(f, point_names[i], r.points[i].position);
+	fprintf(f, "spine control points: %u\n", r.spine_control_count);
+	static const char* const limb_names[4] = {"left leg", "right leg", "left arm", "right arm"};
+	for (int l = 0; l < 4; l++)
+		fprintf(f, "  %-10s %u slices, length %.4f, smallest angle %.1f deg\n", limb_names[l], r.limbs[l].slice_count,
+		        double(r.limbs[l].length), double(r.limbs[l].knee_or_elbow_angle_degrees));
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+	Arguments args;
+	std::string error;
+	if (!parse_arguments(argc, argv, args, error)) return fail(exit_usage, error);
+	if (args.help) {
+		fputs(usage_text, stdout);
+		return 0;
+	}
+	if (args.version) {
+		uint32_t v = skelfit_version();
+		printf("skelfit %d.%d.%d (library %u.%u.%u)\n", SKELFIT_VERSION_MAJOR, SKELFIT_VERSION_MINOR,
+		       SKELFIT_VERSION_PATCH, v >> 16, (v >> 8) & 255u, v & 255u);
+		return 0;
+	}
+
+	// Inputs: the mesh and the optional rough skeleton.
+	skelfit_io::ObjMesh mesh;
+	if (!skelfit_io::read_obj_file(args.mesh.c_str(), mesh, error)) return fail(exit_io, error);
+	if (mesh.indices.empty()) return fail(exit_io, args.mesh + ": no faces");
+	std::vector<skelfit_input_joint> rough;
+	if (!args.rough.empty()) {
+		std::vector<skelfit_io::NamedJoint> named;
+		if (!skelfit_io::read_joints_file(args.rough.c_str(), named, error)) return fail(exit_io, error);
+		if (named.empty()) return fail(exit_io, args.rough + ": no joints");
+		if (!to_input_joints(named, args.rough, rough, error)) return fail(exit_io, error);
+	}
+
+	// The fit.
+	skelfit_options options = {};
+	options.struct_size = sizeof(options);
+	memcpy(options.up, args.up, sizeof(options.up));
+	memcpy(options.front, args.front, sizeof(options.front));
+	skelfit_report report = {};
+	report.struct_size = sizeof(report);
+	std::vector<skelfit_joint> joints(SKELFIT_JOINT_COUNT);
+	uint32_t joint_count = 0;
+	auto start = std::chrono::steady_clock::now();
+	int32_t status = skelfit_fit(joints.data(), uint32_t(joints.size()), &joint_count, mesh.indices.data(),
+	                             mesh.indices.size(), mesh.positions.data(), mesh.positions.size() / 3,
+	                             3 * sizeof(float), rough.empty() ? nullptr : rough.data(), rough.size(), &options,
+	                             &report);
+	double milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+	if (args.report) print_report(stderr, report, milliseconds);
+	if (status != SKELFIT_OK) {
+		std::string message = args.mesh + ": " + skelfit_status_string(status);
+		if (report.failed_stage != SKELFIT_STAGE_NONE)
+			message += std::string(" (stage ") + stage_name(report.failed_stage) + ")";
+		std::string detail(report.message, strnlen(report.message, sizeof(report.message)));
+		if (!detail.empty()) message += ": " + detail;
+		return fail(exit_fit, message);
+	}
+
+	// Output, written only now that everything has succeeded.
+	char version[32];
+	snprintf(version, sizeof(version), "%d.%d.%d", SKELFIT_VERSION_MAJOR, SKELFIT_VERSION_MINOR, SKELFIT_VERSION_PATCH);
+	std::string text = std::string("# skelfit ") + version + ": H-Anim joints fitted to " + args.mesh +
+	                   "\n# name x y z parent (mesh units)\n" + skelfit_io::format_joints(joints.data(), joint_count);
+	if (args.output.empty()) {
+		if (fwrite(text.data(), 1, text.size(), stdout) != text.size() || fflush(stdout) != 0)
+			return fail(exit_io, std::string("cannot write to stdout: ") + strerror(errno));
+		return 0;
+	}
+	FILE* file = fopen(args.output.c_str(), "wb");
+	if (!file) return fail(exit_io, args.output + ": cannot open for writing: " + strerror(errno));
+	bool written = fwrite(text.data(), 1, text.size(), file) == text.size();
+	written = fclose(file) == 0 && written;
+	if (!written) return fail(exit_io, args.output + ": cannot write: " + strerror(errno));
+	return 0;
+}

@@ -1,0 +1,332 @@
+/* skelfit - anatomically correct kinematic skeletons fitted to human meshes.
+ *
+ * Implements C. Rau and G. Brunnett, "Anatomically correct adaption of kinematic skeletons to
+ * virtual humans" (GRAPP 2010). Plain C ABI: this header compiles as C99 and as C++17.
+ *
+ * Usage:
+ *     skelfit_joint joints[SKELFIT_JOINT_COUNT];
+ *     uint32_t joint_count = 0;
+ *     skelfit_report report;
+ *     int32_t status = skelfit_fit(joints, SKELFIT_JOINT_COUNT, &joint_count,
+ *                                  indices, index_count, positions, vertex_count, 3 * sizeof(float),
+ *                                  NULL, 0, NULL, &report);
+ *     if (status != SKELFIT_OK)
+ *         fprintf(stderr, "skelfit: %s\n", skelfit_status_string(status));
+ *
+ * Copyright (c) 2026 the skelfit authors. MIT License, see README.md.
+ */
+#ifndef SKELFIT_HPP
+#define SKELFIT_HPP
+
+#include <stddef.h>
+#include <stdint.h>
+
+#define SKELFIT_VERSION_MAJOR 0
+#define SKELFIT_VERSION_MINOR 1
+#define SKELFIT_VERSION_PATCH 0
+/* Packed as (major << 16) | (minor << 8) | patch; skelfit_version() returns the library's own. */
+#define SKELFIT_VERSION ((SKELFIT_VERSION_MAJOR << 16) | (SKELFIT_VERSION_MINOR << 8) | SKELFIT_VERSION_PATCH)
+
+#ifndef SKELFIT_API
+#if defined(_WIN32) && defined(SKELFIT_SHARED_BUILD)
+#define SKELFIT_API __declspec(dllexport)
+#elif defined(__GNUC__) && defined(SKELFIT_SHARED_BUILD)
+#define SKELFIT_API __attribute__((visibility("default")))
+#else
+#define SKELFIT_API
+#endif
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* [SECTION] Status codes. Values are stable; new codes are only appended. */
+enum skelfit_status_code {
+	SKELFIT_OK = 0,
+	SKELFIT_ERROR_NULL_ARGUMENT = 1,        /* a required pointer is NULL */
+	SKELFIT_ERROR_INVALID_STRIDE = 2,       /* vertex stride < 12 bytes or not a multiple of 4 */
+	SKELFIT_ERROR_INVALID_INDEX_COUNT = 3,  /* index_count is 0 or not a multiple of 3 */
+	SKELFIT_ERROR_INDEX_OUT_OF_RANGE = 4,   /* an index >= vertex_count */
+	SKELFIT_ERROR_NON_FINITE = 5,           /* a NaN or infinite coordinate (mesh, rough skeleton, hints) */
+	SKELFIT_ERROR_COORDINATE_RANGE = 6,     /* |coordinate| > SKELFIT_MAX_COORDINATE */
+	SKELFIT_ERROR_EMPTY_MESH = 7,           /* no non-degenerate triangle, or the body has no extent */
+	SKELFIT_ERROR_MESH_TOO_LARGE = 8,       /* more than SKELFIT_MAX_VERTICES vertices or SKELFIT_MAX_TRIANGLES */
+	SKELFIT_ERROR_CAPACITY = 9,             /* joint_capacity < SKELFIT_JOINT_COUNT */
+	SKELFIT_ERROR_OUT_OF_MEMORY = 10,       /* the allocator returned NULL */
+	SKELFIT_ERROR_STRUCT_SIZE = 11,         /* struct_size is neither 0 nor a size this library knows */
+	SKELFIT_ERROR_INVALID_OPTIONS = 12,     /* a hint is the zero vector, not unit-able, or up is parallel to front */
+	SKELFIT_ERROR_INVALID_SKELETON = 13,    /* rough skeleton: bad parent index, cycle, unknown or repeated id */
+	SKELFIT_ERROR_NOT_HUMAN = 14,           /* the mesh does not show the structure of a standing human */
+	SKELFIT_ERROR_FRAME = 15,               /* the body frame could not be determined (give up/front hints) */
+	SKELFIT_ERROR_STAGE_FAILED = 16,        /* a fitting stage failed; report.failed_stage says which */
+	SKELFIT_ERROR_INVALID_ARGUMENT = 17     /* another argument out of its documented range */
+};
+
+/* Limits checked at the boundary. Coordinates are in the mesh's own unit. */
+#define SKELFIT_MAX_COORDINATE 1.0e7f
+#define SKELFIT_MAX_VERTICES 50000000u
+#define SKELFIT_MAX_TRIANGLES 100000000u
+#define SKELFIT_MAX_ROUGH_JOINTS 4096u
+
+/* [SECTION] Joints. H-Anim (ISO/IEC 19774) names; l_ is the person's own left. vXn is the joint below
+ * vertebra Xn: vc7 = C7/T1, vt6 = T6/T7, vl3 = L3/L4, vl5 = L5/sacrum, vc1 = C1/C2. Values are stable. */
+enum skelfit_joint_id {
+	SKELFIT_JOINT_UNKNOWN = -1,
+	SKELFIT_JOINT_HUMANOID_ROOT = 0,
+	SKELFIT_JOINT_SACROILIAC = 1,
+	SKELFIT_JOINT_VL5 = 2,
+	SKELFIT_JOINT_VL4 = 3,
+	SKELFIT_JOINT_VL3 = 4,
+	SKELFIT_JOINT_VL2 = 5,
+	SKELFIT_JOINT_VL1 = 6,
+	SKELFIT_JOINT_VT12 = 7,
+	SKELFIT_JOINT_VT11 = 8,
+	SKELFIT_JOINT_VT10 = 9,
+	SKELFIT_JOINT_VT9 = 10,
+	SKELFIT_JOINT_VT8 = 11,
+	SKELFIT_JOINT_VT7 = 12,
+	SKELFIT_JOINT_VT6 = 13,
+	SKELFIT_JOINT_VT5 = 14,
+	SKELFIT_JOINT_VT4 = 15,
+	SKELFIT_JOINT_VT3 = 16,
+	SKELFIT_JOINT_VT2 = 17,
+	SKELFIT_JOINT_VT1 = 18,
+	SKELFIT_JOINT_VC7 = 19,
+	SKELFIT_JOINT_VC6 = 20,
+	SKELFIT_JOINT_VC5 = 21,
+	SKELFIT_JOINT_VC4 = 22,
+	SKELFIT_JOINT_VC3 = 23,
+	SKELFIT_JOINT_VC2 = 24,
+	SKELFIT_JOINT_VC1 = 25,
+	SKELFIT_JOINT_SKULLBASE = 26,
+	SKELFIT_JOINT_SKULL_TIP = 27,
+	SKELFIT_JOINT_L_HIP = 28,
+	SKELFIT_JOINT_L_KNEE = 29,
+	SKELFIT_JOINT_L_TALOCRURAL = 30,
+	SKELFIT_JOINT_L_METATARSOPHALANGEAL = 31,
+	SKELFIT_JOINT_R_HIP = 32,
+	SKELFIT_JOINT_R_KNEE = 33,
+	SKELFIT_JOINT_R_TALOCRURAL = 34,
+	SKELFIT_JOINT_R_METATARSOPHALANGEAL = 35,
+	SKELFIT_JOINT_L_STERNOCLAVICULAR = 36,
+	SKELFIT_JOINT_L_ACROMIOCLAVICULAR = 37,
+	SKELFIT_JOINT_L_SHOULDER = 38,
+	SKELFIT_JOINT_L_ELBOW = 39,
+	SKELFIT_JOINT_L_RADIOCARPAL = 40,
+	SKELFIT_JOINT_R_STERNOCLAVICULAR = 41,
+	SKELFIT_JOINT_R_ACROMIOCLAVICULAR = 42,
+	SKELFIT_JOINT_R_SHOULDER = 43,
+	SKELFIT_JOINT_R_ELBOW = 44,
+	SKELFIT_JOINT_R_RADIOCARPAL = 45,
+	SKELFIT_JOINT_COUNT = 46
+};
+
+/* Flags of an output joint. */
+#define SKELFIT_JOINT_FLAG_VALID 1u      /* the position is meaningful */
+#define SKELFIT_JOINT_FLAG_FEATURE 2u    /* placed by the anatomical feature its stage looks for */
+#define SKELFIT_JOINT_FLAG_FALLBACK 4u   /* the feature was not found; a documented fallback placed it */
+#define SKELFIT_JOINT_FLAG_PREALIGNED 8u /* position from the rough pre-alignment only (no refining stage yet) */
+#define SKELFIT_JOINT_FLAG_FROM_ROUGH 16u /* position taken from the caller's rough skeleton */
+#define SKELFIT_JOINT_FLAG_DERIVED 32u   /* interpolated from other joints (e.g. spine curve, root) */
+
+/* One joint of the fitted skeleton. joints[i].id == i for the skelfit_fit output. */
+typedef struct skelfit_joint {
+	int32_t id;         /* skelfit_joint_id */
+	int32_t parent;     /* skelfit_joint_id of the parent, SKELFIT_JOINT_UNKNOWN for the root */
+	float position[3];  /* in the mesh's units and frame */
+	float confidence;   /* 0 (guess) .. 1 (found by its feature, all checks passed) */
+	uint32_t flags;     /* SKELFIT_JOINT_FLAG_* */
+	uint32_t reserved;  /* zero */
+} skelfit_joint;
+
+/* One joint of an optional rough skeleton (e.g. a game rig or a BVH skeleton already near the mesh). */
+typedef struct skelfit_input_joint {
+	int32_t id;        /* skelfit_joint_id of the joint's role, or SKELFIT_JOINT_UNKNOWN (fingers, props) */
+	int32_t parent;    /* index into the same array, -1 for the root; parents come before children */
+	float position[3]; /* in the mesh's units and frame */
+} skelfit_input_joint;
+
+/* [SECTION] Options. A zeroed struct (or NULL) means defaults. */
+typedef struct skelfit_allocator {
+	/* allocate must return memory aligned to 16 bytes or NULL; deallocate accepts what allocate returned. */
+	void* (*allocate)(void* user_data, size_t size);
+	void (*deallocate)(void* user_data, void* pointer);
+	void* user_data;
+} skelfit_allocator;
+
+typedef struct skelfit_options {
+	uint32_t struct_size; /* sizeof(skelfit_options) or 0 */
+	uint32_t flags;       /* reserved, 0 */
+	float up[3];          /* body up axis hint (towards the head); (0,0,0) = detect */
+	float front[3];       /* direction the body faces; (0,0,0) = detect. Made orthogonal to up. */
+	skelfit_allocator allocator; /* both callbacks NULL = malloc/free */
+} skelfit_options;
+
+/* [SECTION] Report: what every stage found. */
+enum skelfit_stage {
+	SKELFIT_STAGE_NONE = 0,
+	SKELFIT_STAGE_VALIDATE = 1,
+	SKELFIT_STAGE_PREPARE = 2,
+	SKELFIT_STAGE_PREALIGN = 3,
+	SKELFIT_STAGE_FRAME = 4,
+	SKELFIT_STAGE_HEAD = 5,
+	SKELFIT_STAGE_TORSO = 6,
+	SKELFIT_STAGE_SPINE = 7,
+	SKELFIT_STAGE_HIPS = 8,
+	SKELFIT_STAGE_LIMBS = 9,
+	SKELFIT_STAGE_JOINTS = 10,
+	SKELFIT_STAGE_MAP = 11,
+	SKELFIT_STAGE_COUNT = 12
+};
+
+/* How an axis of the body frame was decided. */
+enum skelfit_cue {
+	SKELFIT_CUE_NONE = 0,
+	SKELFIT_CUE_HINT = 1,             /* the caller's up/front hint */
+	SKELFIT_CUE_ROUGH_SKELETON = 2,   /* ankle->hip vectors of the rough skeleton (paper §3.1) */
+	SKELFIT_CUE_LOOP_STRUCTURE = 3,   /* principal axes + section loop counts: two legs low, one head high */
+	SKELFIT_CUE_FACE = 4,             /* the face's forward protrusion (nose) on the head slices */
+	SKELFIT_CUE_FEET = 5,             /* the feet point forward from the ankles */
+	SKELFIT_CUE_ARMS = 6,             /* bent elbows/hands in front of the body */
+	SKELFIT_CUE_PCA = 7               /* principal axes alone (weakest) */
+};
+
+/* Warning bits: the fit succeeded but something was guessed. */
+#define SKELFIT_WARNING_UP_GUESSED 1u          /* no up hint and weak evidence for the detected one */
+#define SKELFIT_WARNING_FRONT_GUESSED 2u       /* no front hint and the front cues disagreed */
+#define SKELFIT_WARNING_OPEN_SECTIONS 4u       /* the mesh has holes: some section curves stayed open */
+#define SKELFIT_WARNING_PARTS_DROPPED 8u       /* small or enclosed parts (eyes, teeth, debris) were left out */
+#define SKELFIT_WARNING_FALLBACK_USED 16u      /* at least one joint has SKELFIT_JOINT_FLAG_FALLBACK */
+#define SKELFIT_WARNING_ROUGH_INCOMPLETE 32u   /* the rough skeleton lacked roles; the pre-alignment filled in */
+#define SKELFIT_WARNING_ASYMMETRIC 64u         /* left and right limbs differ more than expected */
+#define SKELFIT_WARNING_LOW_RESOLUTION 128u    /* fewer triangles than the sections need for full accuracy */
+
+/* Characteristic points of the torso silhouette and the limbs (paper §3.2, §3.3). */
+enum skelfit_point_id {
+	SKELFIT_POINT_HEAD_CENTROID = 0,
+	SKELFIT_POINT_HEAD_TOP = 1,
+	SKELFIT_POINT_OCCIPITAL_CENTER = 2, /* centre of the circle fitted to the back of the head */
+	SKELFIT_POINT_NECK = 3,
+	SKELFIT_POINT_BACK = 4,
+	SKELFIT_POINT_LUMBAR = 5,
+	SKELFIT_POINT_SACROILIAC = 6,
+	SKELFIT_POINT_THROAT = 7,
+	SKELFIT_POINT_CROTCH = 8,
+	SKELFIT_POINT_L_ARMPIT = 9,
+	SKELFIT_POINT_R_ARMPIT = 10,
+	SKELFIT_POINT_COUNT = 16
+};
+
+typedef struct skelfit_point {
+	float position[3];
+	uint32_t valid; /* 1 if found */
+} skelfit_point;
+
+typedef struct skelfit_frame {
+	float origin[3];   /* on the sagittal plane, at the lowest point of the body along up */
+	float up[3];       /* normal of the transverse plane, towards the head */
+	float front[3];    /* normal of the frontal plane, the direction the body faces */
+	float left[3];     /* normal of the sagittal plane, towards the person's left = up x front */
+	float height;      /* extent of the body along up, in mesh units */
+	uint32_t up_cue;   /* skelfit_cue */
+	uint32_t front_cue;
+	uint32_t reserved;
+} skelfit_frame;
+
+/* Per limb (0 = left leg, 1 = right leg, 2 = left arm, 3 = right arm). */
+typedef struct skelfit_limb_report {
+	uint32_t slice_count;     /* Plumber sphere slices taken */
+	float length;             /* arc length of the centroid curve */
+	float knee_or_elbow_angle_degrees; /* smallest angle found on the middle part; 180 = straight */
+	uint32_t flags;           /* reserved */
+} skelfit_limb_report;
+
+#define SKELFIT_MAX_SPINE_CONTROL_POINTS 8
+
+typedef struct skelfit_report {
+	uint32_t struct_size;   /* sizeof(skelfit_report) or 0; filled by the library */
+	int32_t status;         /* same as the return value */
+	int32_t failed_stage;   /* skelfit_stage that failed, SKELFIT_STAGE_NONE on success */
+	uint32_t warnings;      /* SKELFIT_WARNING_* */
+	uint32_t stages_done;   /* bit (1 << stage) for every stage that completed */
+	char message[124];      /* a one-line description of the failure or of the main warning */
+
+	/* prepare */
+	uint32_t input_vertices;
+	uint32_t input_triangles;
+	uint32_t welded_vertices;      /* distinct positions */
+	uint32_t degenerate_triangles; /* dropped: repeated or collinear corners */
+	uint32_t component_count;      /* connected components after welding */
+	uint32_t body_component_count; /* components that make up the body */
+	uint32_t body_triangles;       /* triangles of those components */
+	uint32_t open_edges;           /* boundary edges of the body */
+	float bbox_min[3];
+	float bbox_max[3];
+
+	skelfit_frame frame;
+
+	/* prealign: the seeds, in joint order; valid bits in prealign_mask (bit i = joint i) */
+	float prealign[SKELFIT_JOINT_COUNT][3];
+	uint64_t prealign_mask;
+	uint32_t sweep_slices;        /* transverse sections of the pre-alignment sweep */
+	uint32_t reserved0;
+
+	/* head (§3.1) */
+	uint32_t head_slice_count;
+	uint32_t head_stop_reason;    /* 0 none, 1 chin->throat diameter shrink, 2 axes turned, 3 sweep limit */
+	float head_max_diameter;
+
+	/* torso and spine (§3.2) */
+	skelfit_point points[SKELFIT_POINT_COUNT];
+	float spine_control[SKELFIT_MAX_SPINE_CONTROL_POINTS][3];
+	uint32_t spine_control_count;
+
+	/* limbs (§3.3) */
+	skelfit_limb_report limbs[4];
+
+	uint32_t reserved[64];
+} skelfit_report;
+
+/* [SECTION] Functions */
+
+/* Static English text for a status code; "unknown status" for values this version does not know. */
+SKELFIT_API const char* skelfit_status_string(int32_t status);
+
+/* SKELFIT_VERSION of the library that is linked. */
+SKELFIT_API uint32_t skelfit_version(void);
+
+/* H-Anim name of a joint ("l_hip"), or NULL if id is out of range. */
+SKELFIT_API const char* skelfit_joint_name(int32_t id);
+
+/* Parent of a joint in the output skeleton, SKELFIT_JOINT_UNKNOWN for humanoid_root and bad ids. */
+SKELFIT_API int32_t skelfit_joint_parent(int32_t id);
+
+/* Identifier of an H-Anim joint name (exact, lower case), SKELFIT_JOINT_UNKNOWN if not known.
+ * name can be NULL (gives SKELFIT_JOINT_UNKNOWN). */
+SKELFIT_API int32_t skelfit_joint_from_name(const char* name);
+
+/* Fits the anatomical skeleton to a mesh of a standing human.
+ *
+ * joints must hold joint_capacity >= SKELFIT_JOINT_COUNT entries; on success joints[i] is joint i
+ * (skelfit_joint_id order) and *joint_count is SKELFIT_JOINT_COUNT. On failure joints and *joint_count
+ * are zeroed.
+ * indices must hold index_count entries (a multiple of 3), each < vertex_count.
+ * vertex_positions holds vertex_count positions of 3 floats, vertex_positions_stride bytes apart
+ * (>= 12, a multiple of 4).
+ * rough_joints can be NULL (rough_joint_count 0): the library then pre-aligns automatically. Joints
+ * with known roles (hips, knees, ankles, shoulders, elbows, wrists, head) guide the fit.
+ * options can be NULL. report can be NULL; if given it is filled on success and on failure.
+ * Thread safety: no global state; concurrent calls are safe.
+ */
+SKELFIT_API int32_t skelfit_fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joint_count,
+                                const uint32_t* indices, size_t index_count, const float* vertex_positions,
+                                size_t vertex_count, size_t vertex_positions_stride,
+                                const skelfit_input_joint* rough_joints, size_t rough_joint_count,
+                                const skelfit_options* options, skelfit_report* report);
+
+#ifdef __cplusplus
+} /* extern "C" */
+#endif
+
+#endif /* SKELFIT_HPP */

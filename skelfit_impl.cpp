@@ -1,0 +1,2262 @@
+// skelfit - implementation. Copyright (c) 2026 the skelfit authors. MIT License.
+//
+// Rau & Brunnett, "Anatomically correct adaption of kinematic skeletons to virtual humans" (GRAPP 2010);
+// section numbers (§3.1 ...) refer to that paper. DESIGN.md (in the project docs) maps the stages.
+//
+// [SECTION] index, in dependency order (lower sections never call higher ones):
+//   [SECTION] config            constants, all lengths as fractions of body height H
+//   [SECTION] arena             caller's allocator, RAII arena, growable buffers
+//   [SECTION] linear algebra    vec2/vec3/mat3, symmetric 2x2/3x3 eigen-decomposition, PCA
+//   [SECTION] banded solver     LU with partial pivoting on band matrices, cyclic tridiagonal
+//   [SECTION] curves            interpolating cubic B-splines, Catmull-Rom, line and circle fits
+//   [SECTION] mesh              validation, welding, degenerate triangles, components, body parts
+//   [SECTION] sections          mesh∩plane and mesh∩sphere loops, loop measures, blobs, slicing index
+//   [SECTION] prealign          frame detection and the transverse sweep that seeds the joints
+//   [SECTION] body frame & head §3.1
+//   [SECTION] torso & spine     §3.2
+//   [SECTION] report            filling the public report
+//   [SECTION] public C API      validation and stage calls only
+
+#include "skelfit.hpp"
+
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <stdio.h>
+
+#include <algorithm>
+#include <new>
+
+// [SECTION] config
+namespace skelfit {
+
+static const double kPi = 3.14159265358979323846;
+
+// Transverse sweep of the pre-alignment: number of levels over the body height.
+static const int kSweepLevels = 160;
+// Limb tracing step of the pre-alignment, fraction of H.
+static const double kTraceStep = 0.015;
+
+// Anthropometric segment lengths as fractions of stature H, from Drillis & Contini (1966) as tabulated in
+// D. A. Winter, "Biomechanics and Motor Control of Human Movement", 4th ed., Fig. 4.1.
+static const double kUpperArmLength = 0.186; // shoulder -> elbow
+static const double kForearmLength = 0.146;  // elbow -> wrist
+static const double kHandLength = 0.108;     // wrist -> fingertip
+static const double kAnkleHeight = 0.039;    // sole -> ankle centre
+static const double kKneeHeight = 0.285;     // sole -> knee centre
+static const double kHipHeight = 0.530;      // sole -> hip (greater trochanter level)
+
+} // namespace skelfit
+
+// [SECTION] arena
+namespace skelfit {
+
+static void* default_allocate(void*, size_t size) { return malloc(size); }
+static void default_deallocate(void*, void* p) { free(p); }
+
+// Every allocation of one fit, freed together when the arena goes out of scope. A failed allocation sets
+// `failed`; stages check it and return SKELFIT_ERROR_OUT_OF_MEMORY.
+struct Arena {
+	struct Header {
+		Header* prev;
+		Header* next;
+		size_t size;
+		size_t pad;
+	};
+	skelfit_allocator alloc;
+	Header* head = nullptr;
+	bool failed = false;
+	size_t bytes = 0, peak = 0;
+
+	explicit Arena(const skelfit_allocator* a) {
+		if (a && a->allocate && a->deallocate) {
+			alloc = *a;
+		} else {
+			alloc.allocate = default_allocate;
+			alloc.deallocate = default_deallocate;
+			alloc.user_data = nullptr;
+		}
+	}
+	~Arena() {
+		while (head) {
+			Header* h = head;
+			head = h->next;
+			alloc.deallocate(alloc.user_data, h);
+		}
+	}
+	Arena(const Arena&) = delete;
+	Arena& operator=(const Arena&) = delete;
+
+	void* allocate(size_t size) {
+		if (failed || size > (SIZE_MAX >> 2)) {
+			failed = true;
+			return nullptr;
+		}
+		Header* h = static_cast<Header*>(alloc.allocate(alloc.user_data, size + sizeof(Header)));
+		if (!h) {
+			failed = true;
+			return nullptr;
+		}
+		h->prev = nullptr;
+		h->next = head;
+		h->size = size;
+		if (head) head->prev = h;
+		head = h;
+		bytes += size;
+		peak = std::max(peak, bytes);
+		return h + 1;
+	}
+	void release(void* p) {
+		if (!p) return;
+		Header* h = static_cast<Header*>(p) - 1;
+		if (h->prev) h->prev->next = h->next;
+		else head = h->next;
+		if (h->next) h->next->prev = h->prev;
+		bytes -= h->size;
+		alloc.deallocate(alloc.user_data, h);
+	}
+};
+
+// A growable array of trivially copyable T in an arena. On allocation failure it stops growing and the
+// arena remembers the failure; push_back then drops elements, size() stays consistent.
+template <typename T>
+struct Buf {
+	Arena* arena = nullptr;
+	T* data = nullptr;
+	size_t count = 0, capacity = 0;
+
+	Buf() = default;
+	explicit Buf(Arena& a) : arena(&a) {}
+	~Buf() {
+		if (arena) arena->release(data);
+	}
+	Buf(const Buf&) = delete;
+	Buf& operator=(const Buf&) = delete;
+	Buf(Buf&& o) noexcept : arena(o.arena), data(o.data), count(o.count), capacity(o.capacity) {
+		o.data = nullptr;
+		o.count = o.capacity = 0;
+	}
+	Buf& operator=(Buf&& o) noexcept {
+		if (this != &o) {
+			if (arena) arena->release(data);
+			arena = o.arena;
+			data = o.data;
+			count = o.count;
+			capacity = o.capacity;
+			o.data = nullptr;
+			o.count = o.capacity = 0;
+		}
+		return *this;
+	}
+	bool reserve(size_t n) {
+		if (n <= capacity) return true;
+		if (!arena) return false;
+		size_t cap = std::max(n, capacity * 2 + 8);
+		T* p = static_cast<T*>(arena->allocate(cap * sizeof(T)));
+		if (!p) return false;
+		if (count) memcpy(static_cast<void*>(p), static_cast<const void*>(data), count * sizeof(T));
+		arena->release(data);
+		data = p;
+		capacity = cap;
+		return true;
+	}
+	bool resize(size_t n) {
+		if (!reserve(n)) return false;
+		if (n > count) memset(static_cast<void*>(data + count), 0, (n - count) * sizeof(T));
+		count = n;
+		return true;
+	}
+	bool push_back(const T& v) {
+		if (count == capacity && !reserve(count + 1)) return false;
+		data[count++] = v;
+		return true;
+	}
+	void clear() { count = 0; }
+	size_t size() const { return count; }
+	bool empty() const { return count == 0; }
+	T& operator[](size_t i) { return data[i]; }
+	const T& operator[](size_t i) const { return data[i]; }
+	T* begin() { return data; }
+	T* end() { return data + count; }
+	const T* begin() const { return data; }
+	const T* end() const { return data + count; }
+	T& back() { return data[count - 1]; }
+};
+
+} // namespace skelfit
+
+// [SECTION] linear algebra
+namespace skelfit {
+
+struct Vec2 {
+	double x = 0, y = 0;
+	Vec2() = default;
+	Vec2(double x_, double y_) : x(x_), y(y_) {}
+};
+inline Vec2 operator+(Vec2 a, Vec2 b) { return Vec2(a.x + b.x, a.y + b.y); }
+inline Vec2 operator-(Vec2 a, Vec2 b) { return Vec2(a.x - b.x, a.y - b.y); }
+inline Vec2 operator*(Vec2 a, double s) { return Vec2(a.x * s, a.y * s); }
+inline double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
+inline double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
+inline double length(Vec2 a) { return sqrt(dot(a, a)); }
+
+struct Vec3 {
+	double x = 0, y = 0, z = 0;
+	Vec3() = default;
+	Vec3(double x_, double y_, double z_) : x(x_), y(y_), z(z_) {}
+	double operator[](int i) const { return i == 0 ? x : (i == 1 ? y : z); }
+	double& operator[](int i) { return i == 0 ? x : (i == 1 ? y : z); }
+};
+inline Vec3 operator+(Vec3 a, Vec3 b) { return Vec3(a.x + b.x, a.y + b.y, a.z + b.z); }
+inline Vec3 operator-(Vec3 a, Vec3 b) { return Vec3(a.x - b.x, a.y - b.y, a.z - b.z); }
+inline Vec3 operator-(Vec3 a) { return Vec3(-a.x, -a.y, -a.z); }
+inline Vec3 operator*(Vec3 a, double s) { return Vec3(a.x * s, a.y * s, a.z * s); }
+inline Vec3 operator*(double s, Vec3 a) { return Vec3(a.x * s, a.y * s, a.z * s); }
+inline Vec3& operator+=(Vec3& a, Vec3 b) {
+	a = a + b;
+	return a;
+}
+inline double dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline Vec3 cross(Vec3 a, Vec3 b) {
+	return Vec3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
+}
+inline double length(Vec3 a) { return sqrt(dot(a, a)); }
+inline double distance(Vec3 a, Vec3 b) { return length(a - b); }
+inline Vec3 normalize(Vec3 a) {
+	double l = length(a);
+	return l > 0 ? a * (1.0 / l) : Vec3(0, 0, 0);
+}
+inline Vec3 lerp(Vec3 a, Vec3 b, double t) { return a + (b - a) * t; }
+// Component of v orthogonal to the unit vector n.
+inline Vec3 reject(Vec3 v, Vec3 n) { return v - n * dot(v, n); }
+// Any unit vector orthogonal to the unit vector n (deterministic).
+inline Vec3 any_orthogonal(Vec3 n) {
+	Vec3 a = fabs(n.x) < 0.6 ? Vec3(1, 0, 0) : (fabs(n.y) < 0.6 ? Vec3(0, 1, 0) : Vec3(0, 0, 1));
+	return normalize(reject(a, n));
+}
+
+// Row-major 3x3 matrix.
+struct Mat3 {
+	double m[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+	static Mat3 identity() {
+		Mat3 r;
+		r.m[0][0] = r.m[1][1] = r.m[2][2] = 1;
+		return r;
+	}
+	Vec3 col(int j) const { return Vec3(m[0][j], m[1][j], m[2][j]); }
+};
+inline Vec3 operator*(const Mat3& a, Vec3 v) {
+	return Vec3(a.m[0][0] * v.x + a.m[0][1] * v.y + a.m[0][2] * v.z, a.m[1][0] * v.x + a.m[1][1] * v.y + a.m[1][2] * v.z,
+	            a.m[2][0] * v.x + a.m[2][1] * v.y + a.m[2][2] * v.z);
+}
+
+// Eigen-decomposition of the symmetric 2x2 matrix [[a, b], [b, c]]: values[0] >= values[1], unit vectors.
+// Closed form; for a repeated eigenvalue the vectors are the coordinate axes.
+struct Eigen2 {
+	double values[2];
+	Vec2 vectors[2];
+};
+inline Eigen2 eigen_symmetric2(double a, double b, double c) {
+	Eigen2 r;
+	double mean = 0.5 * (a + c), diff = 0.5 * (a - c);
+	double radius = sqrt(diff * diff + b * b);
+	r.values[0] = mean + radius;
+	r.values[1] = mean - radius;
+	if (radius <= 1e-300 || radius <= 1e-15 * (fabs(mean) + radius)) {
+		r.vectors[0] = Vec2(1, 0);
+		r.vectors[1] = Vec2(0, 1);
+		return r;
+	}
+	// Angle of the major axis: tan(2θ) = 2b / (a - c).
+	double theta = 0.5 * atan2(b, diff);
+	r.vectors[0] = Vec2(cos(theta), sin(theta));
+	r.vectors[1] = Vec2(-sin(theta), cos(theta));
+	return r;
+}
+
+// Eigen-decomposition of a symmetric 3x3 matrix by cyclic Jacobi rotations: values sorted descending,
+// vectors[i] the unit eigenvector of values[i], right-handed (v0 x v1 = v2).
+struct Eigen3 {
+	double values[3];
+	Vec3 vectors[3];
+};
+static Eigen3 eigen_symmetric3(const Mat3& input) {
+	double a[3][3], v[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+	for (int i = 0; i < 3; ++i)
+		for (int j = 0; j < 3; ++j) a[i][j] = 0.5 * (input.m[i][j] + input.m[j][i]);
+	for (int sweep = 0; sweep < 64; ++sweep) {
+		double off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
+		double diag = a[0][0] * a[0][0] + a[1][1] * a[1][1] + a[2][2] * a[2][2];
+		if (off <= 1e-30 * diag || off == 0) break;
+		for (int p = 0; p < 2; ++p)
+			for (int q = p + 1; q < 3; ++q) {
+				if (a[p][q] == 0) continue;
+				// Rotation that zeroes a[p][q] (Golub & Van Loan, Algorithm 8.4.1).
+				double tau = (a[q][q] - a[p][p]) / (2 * a[p][q]);
+				double t = (tau >= 0 ? 1 : -1) / (fabs(tau) + sqrt(1 + tau * tau));
+				double c = 1 / sqrt(1 + t * t), s = t * c;
+				for (int k = 0; k < 3; ++k) {
+					double akp = a[k][p], akq = a[k][q];
+					a[k][p] = c * akp - s * akq;
+					a[k][q] = s * akp + c * akq;
+				}
+				for (int k = 0; k < 3; ++k) {
+					double apk = a[p][k], aqk = a[q][k];
+					a[p][k] = c * apk - s * aqk;
+					a[q][k] = s * apk + c * aqk;
+				}
+				for (int k = 0; k < 3; ++k) {
+					double vkp = v[k][p], vkq = v[k][q];
+					v[k][p] = c * vkp - s * vkq;
+					v[k][q] = s * vkp + c * vkq;
+				}
+			}
+	}
+	int order[3] = {0, 1, 2};
+	for (int i = 0; i < 3; ++i)
+		for (int j = i + 1; j < 3; ++j)
+			if (a[order[j]][order[j]] > a[order[i]][order[i]]) std::swap(order[i], order[j]);
+	Eigen3 r;
+	for (int i = 0; i < 3; ++i) {
+		r.values[i] = a[order[i]][order[i]];
+		r.vectors[i] = normalize(Vec3(v[0][order[i]], v[1][order[i]], v[2][order[i]]));
+	}
+	if (dot(cross(r.vectors[0], r.vectors[1]), r.vectors[2]) < 0) r.vectors[2] = -r.vectors[2];
+	return r;
+}
+
+// Weighted principal component analysis of 3D points.
+struct Pca3 {
+	Vec3 mean;
+	Eigen3 eigen;
+	double weight = 0;
+};
+static Pca3 pca3(const Vec3* points, const double* weights, size_t n) {
+	Pca3 r;
+	double w = 0;
+	Vec3 m;
+	for (size_t i = 0; i < n; ++i) {
+		double wi = weights ? weights[i] : 1.0;
+		m += points[i] * wi;
+		w += wi;
+	}
+	if (w <= 0) {
+		r.eigen = eigen_symmetric3(Mat3());
+		return r;
+	}
+	m = m * (1.0 / w);
+	Mat3 c;
+	for (size_t i = 0; i < n; ++i) {
+		double wi = (weights ? weights[i] : 1.0) / w;
+		Vec3 d = points[i] - m;
+		for (int a = 0; a < 3; ++a)
+			for (int b = 0; b < 3; ++b) c.m[a][b] += wi * d[a] * d[b];
+	}
+	r.mean = m;
+	r.eigen = eigen_symmetric3(c);
+	r.weight = w;
+	return r;
+}
+
+} // namespace skelfit
+
+// [SECTION] banded solver
+namespace skelfit {
+
+// Solves A x = b in place (b becomes x) for an n x n band matrix with kl sub- and ku super-diagonals,
+// by Gaussian elimination with partial pivoting. `band` holds row i at band[i * W + (j - i + kl)] for
+// j - i in [-kl, ku], with W = 2 kl + ku + 1 (the extra kl columns take the pivoting fill-in; zero them).
+// Returns false for a (numerically) singular matrix.
+static bool solve_banded(double* band, int n, int kl, int ku, double* b) {
+	const int W = 2 * kl + ku + 1;
+	auto at = [&](int i, int j) -> double& { return band[size_t(i) * W + (j - i + kl)]; };
+	double scale = 0;
+	for (int i = 0; i < n * W; ++i) scale = std::max(scale, fabs(band[i]));
+	if (!(scale > 0)) return false;
+	for (int k = 0; k < n; ++k) {
+		int last_row = std::min(n - 1, k + kl), last_col = std::min(n - 1, k + ku + kl);
+		int p = k;
+		for (int r = k + 1; r <= last_row; ++r)
+			if (fabs(at(r, k)) > fabs(at(p, k))) p = r;
+		if (fabs(at(p, k)) <= 1e-14 * scale) return false;
+		if (p != k) {
+			for (int c = k; c <= last_col; ++c) {
+				// Entries of row p beyond p + ku + kl are structurally zero.
+				double tk = at(k, c);
+				double tp = (c - p <= ku + kl) ? at(p, c) : 0.0;
+				at(k, c) = tp;
+				if (c - p <= ku + kl) at(p, c) = tk;
+			}
+			std::swap(b[k], b[p]);
+		}
+		for (int r = k + 1; r <= last_row; ++r) {
+			double f = at(r, k) / at(k, k);
+			if (f == 0) continue;
+			for (int c = k; c <= last_col; ++c) at(r, c) -= f * at(k, c);
+			b[r] -= f * b[k];
+		}
+	}
+	for (int k = n - 1; k >= 0; --k) {
+		double s = b[k];
+		int last_col = std::min(n - 1, k + ku + kl);
+		for (int c = k + 1; c <= last_col; ++c) s -= at(k, c) * b[c];
+		b[k] = s / at(k, k);
+	}
+	return true;
+}
+
+// Builds band storage for solve_banded: W = 2 kl + ku + 1 doubles per row, zeroed.
+static bool band_alloc(Buf<double>& band, int n, int kl, int ku) {
+	return band.resize(size_t(n) * size_t(2 * kl + ku + 1)) && (memset(band.data, 0, band.size() * sizeof(double)), true);
+}
+inline double& band_at(Buf<double>& band, int kl, int ku, int i, int j) {
+	return band[size_t(i) * size_t(2 * kl + ku + 1) + size_t(j - i + kl)];
+}
+
+// Solves the cyclic tridiagonal system  sub[i] x[i-1] + diag[i] x[i] + sup[i] x[i+1] = rhs[i]  (indices mod n)
+// with the Sherman-Morrison formula on top of solve_banded. rhs becomes x. n >= 3.
+static bool solve_cyclic_tridiagonal(Arena& arena, const double* sub, const double* diag, const double* sup, double* rhs,
+                                     int n) {
+	Buf<double> band(arena), u(arena);
+	if (!band_alloc(band, n, 1, 1) || !u.resize(n)) return false;
+	// A = T + u v^T with u = (gamma, 0..0, sup[n-1]) and v = (1, 0..0, sub[0] / gamma).
+	double gamma = -diag[0];
+	for (int i = 0; i < n; ++i) {
+		double d = diag[i];
+		if (i == 0) d -= gamma;
+		if (i == n - 1) d -= sub[0] * sup[n - 1] / gamma;
+		band_at(band, 1, 1, i, i) = d;
+		if (i > 0) band_at(band, 1, 1, i, i - 1) = sub[i];
+		if (i < n - 1) band_at(band, 1, 1, i, i + 1) = sup[i];
+	}
+	u[0] = gamma;
+	u[n - 1] = sup[n - 1];
+	Buf<double> band2(arena);
+	if (!band2.resize(band.size())) return false;
+	memcpy(band2.data, band.data, band.size() * sizeof(double));
+	if (!solve_banded(band.data, n, 1, 1, rhs) || !solve_banded(band2.data, n, 1, 1, u.data)) return false;
+	double vy = rhs[0] + sub[0] / gamma * rhs[n - 1];
+	double vz = u[0] + sub[0] / gamma * u[n - 1];
+	if (fabs(1 + vz) < 1e-300) return false;
+	double f = vy / (1 + vz);
+	for (int i = 0; i < n; ++i) rhs[i] -= f * u[i];
+	return true;
+}
+
+} // namespace skelfit
+
+// [SECTION] curves
+namespace skelfit {
+
+// Uniform cubic B-spline interpolating its data points: data point i is reached at parameter u = i.
+// Open curves use the end conditions C(-1) = 2 C(0) - C(1) and C(n) = 2 C(n-1) - C(n-2), which make the
+// end control points equal the end data points; closed curves are periodic. Values are Vec3 so that a
+// scalar triple (perimeter, diameters) can share the machinery of positions.
+struct BSpline {
+	Buf<Vec3> control;
+	bool closed = false;
+
+	size_t size() const { return control.size(); }
+	double max_parameter() const { return closed ? double(control.size()) : double(control.size()) - 1; }
+
+	Vec3 ctrl(long i) const {
+		long n = long(control.size());
+		if (closed) return control[size_t(((i % n) + n) % n)];
+		if (i < 0) return control[0] * 2.0 - control[n > 1 ? 1 : 0];
+		if (i >= n) return control[size_t(n - 1)] * 2.0 - control[size_t(n > 1 ? n - 2 : 0)];
+		return control[size_t(i)];
+	}
+	// Position (order 0), first (1) or second (2) derivative with respect to u.
+	Vec3 evaluate(double u, int order = 0) const {
+		if (control.empty()) return Vec3();
+		if (control.size() == 1) return order == 0 ? control[0] : Vec3();
+		double umax = max_parameter();
+		if (closed) u = u - floor(u / umax) * umax;
+		else u = std::min(std::max(u, 0.0), umax);
+		long seg = long(floor(u));
+		if (!closed && seg >= long(control.size()) - 1) seg = long(control.size()) - 2;
+		if (closed && seg >= long(control.size())) seg = long(control.size()) - 1;
+		double t = u - double(seg);
+		Vec3 p0 = ctrl(seg - 1), p1 = ctrl(seg), p2 = ctrl(seg + 1), p3 = ctrl(seg + 2);
+		double b0, b1, b2, b3;
+		if (order == 0) {
+			double s = 1 - t;
+			b0 = s * s * s / 6;
+			b1 = (3 * t * t * t - 6 * t * t + 4) / 6;
+			b2 = (-3 * t * t * t + 3 * t * t + 3 * t + 1) / 6;
+			b3 = t * t * t / 6;
+		} else if (order == 1) {
+			b0 = -(1 - t) * (1 - t) / 2;
+			b1 = (3 * t * t - 4 * t) / 2;
+			b2 = (-3 * t * t + 2 * t + 1) / 2;
+			b3 = t * t / 2;
+		} else {
+			b0 = 1 - t;
+			b1 = 3 * t - 2;
+			b2 = -3 * t + 1;
+			b3 = t;
+		}
+		return p0 * b0 + p1 * b1 + p2 * b2 + p3 * b3;
+	}
+	// Curvature |r' x r''| / |r'|^3 at u.
+	double curvature(double u) const {
+		Vec3 d1 = evaluate(u, 1), d2 = evaluate(u, 2);
+		double l = length(d1);
+		return l > 0 ? length(cross(d1, d2)) / (l * l * l) : 0.0;
+	}
+};
+
+// Interpolating uniform cubic B-spline through n points: (C(i-1) + 4 C(i) + C(i+1)) / 6 = P(i).
+// The open system is tridiagonal (solved with solve_banded), the closed one cyclic tridiagonal.
+inline bool bspline_interpolate(Arena& arena, const Vec3* points, size_t n, bool closed, BSpline& out) {
+	out.control = Buf<Vec3>(arena);
+	out.closed = closed && n >= 3;
+	if (n == 0 || !out.control.resize(n)) return false;
+	if (n <= 2) {
+		for (size_t i = 0; i < n; ++i) out.control[i] = points[i];
+		return true;
+	}
+	int m = int(n);
+	Buf<double> rhs(arena);
+	if (!rhs.resize(n)) return false;
+	for (int axis = 0; axis < 3; ++axis) {
+		if (out.closed) {
+			Buf<double> sub(arena), diag(arena), sup(arena);
+			if (!sub.resize(n) || !diag.resize(n) || !sup.resize(n)) return false;
+			for (int i = 0; i < m; ++i) {
+				sub[size_t(i)] = sup[size_t(i)] = 1.0 / 6;
+				diag[size_t(i)] = 4.0 / 6;
+				rhs[size_t(i)] = points[i][axis];
+			}
+			if (!solve_cyclic_tridiagonal(arena, sub.data, diag.data, sup.data, rhs.data, m)) return false;
+		} else {
+			Buf<double> band(arena);
+			if (!band_alloc(band, m, 1, 1)) return false;
+			for (int i = 0; i < m; ++i) {
+				rhs[size_t(i)] = points[i][axis];
+				if (i == 0 || i == m - 1) {
+					band_at(band, 1, 1, i, i) = 1; // end conditions: C(0) = P(0), C(n-1) = P(n-1)
+					continue;
+				}
+				band_at(band, 1, 1, i, i - 1) = 1.0 / 6;
+				band_at(band, 1, 1, i, i) = 4.0 / 6;
+				band_at(band, 1, 1, i, i + 1) = 1.0 / 6;
+			}
+			if (!solve_banded(band.data, m, 1, 1, rhs.data)) return false;
+		}
+		for (size_t i = 0; i < n; ++i) out.control[i][axis] = rhs[i];
+	}
+	return true;
+}
+
+// Catmull-Rom spline through points with knot spacing |P(i+1) - P(i)|^alpha: alpha 0 uniform, 0.5 centripetal,
+// 1 chordal. Each segment is converted into its exact cubic Hermite form (tangents of the non-uniform
+// Catmull-Rom / Barry-Goldman construction), so derivatives are analytic. The ends use mirrored phantom points.
+struct CatmullRom {
+	Buf<Vec3> points;
+	Buf<double> knots; // knots[i] = parameter of points[i]
+
+	double t_begin() const { return knots.empty() ? 0 : knots[0]; }
+	double t_end() const { return knots.empty() ? 0 : knots[knots.size() - 1]; }
+
+	// Position, first or second derivative with respect to the knot parameter t.
+	Vec3 evaluate(double t, int order = 0) const {
+		size_t n = points.size();
+		if (n == 0) return Vec3();
+		if (n == 1) return order == 0 ? points[0] : Vec3();
+		t = std::min(std::max(t, t_begin()), t_end());
+		size_t i = 0;
+		while (i + 2 < n && t > knots[i + 1]) ++i;
+		Vec3 p1 = points[i], p2 = points[i + 1];
+		double t1 = knots[i], t2 = knots[i + 1];
+		double dt = t2 - t1;
+		if (!(dt > 0)) return order == 0 ? p1 : Vec3();
+		// Phantom neighbours mirror the end segments; their knot spacing mirrors too.
+		Vec3 p0 = i > 0 ? points[i - 1] : p1 * 2.0 - p2;
+		double t0 = i > 0 ? knots[i - 1] : t1 - dt;
+		Vec3 p3 = i + 2 < n ? points[i + 2] : p2 * 2.0 - p1;
+		double t3 = i + 2 < n ? knots[i + 2] : t2 + dt;
+		if (!(t1 - t0 > 0)) t0 = t1 - dt;
+		if (!(t3 - t2 > 0)) t3 = t2 + dt;
+		// Tangents (derivatives w.r.t. t) of the non-uniform Catmull-Rom spline at p1 and p2.
+		Vec3 m1 = (p1 - p0) * (1 / (t1 - t0)) - (p2 - p0) * (1 / (t2 - t0)) + (p2 - p1) * (1 / dt);
+		Vec3 m2 = (p2 - p1) * (1 / dt) - (p3 - p1) * (1 / (t3 - t1)) + (p3 - p2) * (1 / (t3 - t2));
+		m1 = m1 * dt;
+		m2 = m2 * dt;
+		double s = (t - t1) / dt;
+		double h00, h10, h01, h11;
+		if (order == 0) {
+			h00 = 2 * s * s * s - 3 * s * s + 1;
+			h10 = s * s * s - 2 * s * s + s;
+			h01 = -2 * s * s * s + 3 * s * s;
+			h11 = s * s * s - s * s;
+			return p1 * h00 + m1 * h10 + p2 * h01 + m2 * h11;
+		}
+		if (order == 1) {
+			h00 = 6 * s * s - 6 * s;
+			h10 = 3 * s * s - 4 * s + 1;
+			h01 = -6 * s * s + 6 * s;
+			h11 = 3 * s * s - 2 * s;
+			return (p1 * h00 + m1 * h10 + p2 * h01 + m2 * h11) * (1 / dt);
+		}
+		h00 = 12 * s - 6;
+		h10 = 6 * s - 4;
+		h01 = -12 * s + 6;
+		h11 = 6 * s - 2;
+		return (p1 * h00 + m1 * h10 + p2 * h01 + m2 * h11) * (1 / (dt * dt));
+	}
+	double curvature(double t) const {
+		Vec3 d1 = evaluate(t, 1), d2 = evaluate(t, 2);
+		double l = length(d1);
+		return l > 0 ? length(cross(d1, d2)) / (l * l * l) : 0.0;
+	}
+};
+
+inline bool catmull_rom_build(Arena& arena, const Vec3* pts, size_t n, double alpha, CatmullRom& out) {
+	out.points = Buf<Vec3>(arena);
+	out.knots = Buf<double>(arena);
+	if (!out.points.resize(n) || !out.knots.resize(n)) return false;
+	double t = 0;
+	for (size_t i = 0; i < n; ++i) {
+		if (i > 0) {
+			double d = distance(pts[i], pts[i - 1]);
+			t += alpha == 0 ? 1.0 : pow(d, alpha);
+		}
+		out.points[i] = pts[i];
+		out.knots[i] = t;
+	}
+	return true;
+}
+
+// Least-squares line through weighted points: a point on it (the weighted mean) and a unit direction.
+struct Line3 {
+	Vec3 point, direction;
+};
+inline Line3 fit_line(const Vec3* points, const double* weights, size_t n) {
+	Pca3 p = pca3(points, weights, n);
+	Line3 l;
+	l.point = p.mean;
+	l.direction = p.eigen.vectors[0];
+	return l;
+}
+
+// Least-squares circle through 2D points: algebraic (Kasa) fit, refined by Gauss-Newton on the geometric
+// distances. Returns false for fewer than 3 points or collinear input.
+struct Circle2 {
+	Vec2 center;
+	double radius = 0;
+};
+inline bool fit_circle(const Vec2* p, size_t n, Circle2& out) {
+	if (n < 3) return false;
+	Vec2 m;
+	for (size_t i = 0; i < n; ++i) m = m + p[i];
+	m = m * (1.0 / double(n));
+	// Kasa: minimise sum (x^2 + y^2 + D x + E y + F)^2 in coordinates centred on the mean.
+	double sxx = 0, sxy = 0, syy = 0, sxz = 0, syz = 0, sz = 0;
+	for (size_t i = 0; i < n; ++i) {
+		Vec2 d = p[i] - m;
+		double z = d.x * d.x + d.y * d.y;
+		sxx += d.x * d.x;
+		sxy += d.x * d.y;
+		syy += d.y * d.y;
+		sxz += d.x * z;
+		syz += d.y * z;
+		sz += z;
+	}
+	double det = sxx * syy - sxy * sxy;
+	double scale = sxx + syy;
+	if (!(scale > 0) || fabs(det) <= 1e-12 * scale * scale) return false;
+	// Normal equations for centre c: [sxx sxy; sxy syy] c = 0.5 [sxz; syz].
+	Vec2 c((0.5 * sxz * syy - 0.5 * syz * sxy) / det, (0.5 * syz * sxx - 0.5 * sxz * sxy) / det);
+	double r = sqrt(std::max(0.0, dot(c, c) + sz / double(n)));
+	// Gauss-Newton on residuals |p - c| - r.
+	for (int it = 0; it < 20; ++it) {
+		double a[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, g[3] = {0, 0, 0};
+		for (size_t i = 0; i < n; ++i) {
+			Vec2 d = (p[i] - m) - c;
+			double l = length(d);
+			if (l <= 0) continue;
+			double j[3] = {-d.x / l, -d.y / l, -1};
+			double res = l - r;
+			for (int u = 0; u < 3; ++u) {
+				g[u] += j[u] * res;
+				for (int v = 0; v < 3; ++v) a[u][v] += j[u] * j[v];
+			}
+		}
+		// Solve the 3x3 system a * delta = -g by Cramer's rule.
+		double d0 = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+		            a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+		if (fabs(d0) < 1e-300) break;
+		double delta[3];
+		for (int k = 0; k < 3; ++k) {
+			double b[3][3];
+			for (int u = 0; u < 3; ++u)
+				for (int v = 0; v < 3; ++v) b[u][v] = v == k ? -g[u] : a[u][v];
+			delta[k] = (b[0][0] * (b[1][1] * b[2][2] - b[1][2] * b[2][1]) - b[0][1] * (b[1][0] * b[2][2] - b[1][2] * b[2][0]) +
+			            b[0][2] * (b[1][0] * b[2][1] - b[1][1] * b[2][0])) /
+			           d0;
+		}
+		c = c + Vec2(delta[0], delta[1]);
+		r += delta[2];
+		if (fabs(delta[0]) + fabs(delta[1]) + fabs(delta[2]) < 1e-13 * (r + 1e-300)) break;
+	}
+	out.center = c + m;
+	out.radius = fabs(r);
+	return true;
+}
+
+} // namespace skelfit
+
+// [SECTION] mesh
+namespace skelfit {
+
+// The prepared mesh: welded vertex positions and the triangles of the body parts only.
+struct Mesh {
+	Buf<Vec3> vertices;
+	Buf<uint32_t> triangles; // 3 indices per triangle
+	Vec3 bbox_min, bbox_max;
+	double diagonal = 0;
+	size_t triangle_count() const { return triangles.size() / 3; }
+	Vec3 corner(size_t t, int k) const { return vertices[triangles[t * 3 + size_t(k)]]; }
+};
+
+struct PrepareStats {
+	uint32_t welded_vertices = 0, degenerate_triangles = 0, component_count = 0, body_component_count = 0;
+	uint32_t body_triangles = 0, open_edges = 0;
+	bool parts_dropped = false;
+};
+
+inline Vec3 load_position(const float* base, size_t stride, size_t i) {
+	const float* p = reinterpret_cast<const float*>(reinterpret_cast<const char*>(base) + i * stride);
+	return Vec3(p[0], p[1], p[2]);
+}
+
+struct UnionFind {
+	Buf<uint32_t> parent;
+	explicit UnionFind(Arena& a) : parent(a) {}
+	bool init(size_t n) {
+		if (!parent.resize(n)) return false;
+		for (size_t i = 0; i < n; ++i) parent[i] = uint32_t(i);
+		return true;
+	}
+	uint32_t find(uint32_t x) {
+		while (parent[x] != x) {
+			parent[x] = parent[parent[x]];
+			x = parent[x];
+		}
+		return x;
+	}
+	// The smaller index becomes the root, so results do not depend on the order of unions.
+	void unite(uint32_t a, uint32_t b) {
+		a = find(a);
+		b = find(b);
+		if (a == b) return;
+		if (a < b) parent[b] = a;
+		else parent[a] = b;
+	}
+};
+
+// Parity of crossings of the ray p + s d (s > 0) with the triangles of one component; d is one of
+// three fixed skew directions so that the ray avoids hitting vertices and edges of regular grids.
+static bool ray_inside(const Mesh& m, const Buf<uint32_t>& tris, Vec3 p, Vec3 d) {
+	int hits = 0;
+	for (size_t k = 0; k < tris.size(); ++k) {
+		size_t t = tris[k];
+		Vec3 a = m.corner(t, 0), b = m.corner(t, 1), c = m.corner(t, 2);
+		// Moller-Trumbore.
+		Vec3 e1 = b - a, e2 = c - a, q = cross(d, e2);
+		double det = dot(e1, q);
+		if (fabs(det) < 1e-300) continue;
+		double inv = 1 / det;
+		Vec3 s = p - a;
+		double u = dot(s, q) * inv;
+		if (u < 0 || u > 1) continue;
+		Vec3 r = cross(s, e1);
+		double v = dot(d, r) * inv;
+		if (v < 0 || u + v > 1) continue;
+		if (dot(e2, r) * inv > 0) ++hits;
+	}
+	return (hits & 1) != 0;
+}
+
+// Welds equal positions, drops degenerate triangles, finds connected components and keeps the body parts.
+// Input: validated positions/indices. Output: `mesh` with the body triangles; stats for the report.
+// Body parts: every component with at least 2% of the total surface area (game characters come as several
+// overlapping pieces: head, torso, limbs), plus smaller components that touch those and are not enclosed
+// by them (hands or feet modelled apart). Small parts enclosed by larger ones (eyeballs, teeth, tongue;
+// tested by ray parity along three directions, majority) and small parts far from the body (debris,
+// props on the ground) are left out: they would add false loops to every section.
+static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_count, const float* positions,
+                            size_t vertex_count, size_t stride, Mesh& mesh, PrepareStats& stats) {
+	// Weld: sort vertex ids by position (ties by id: deterministic), map each to its first equal.
+	Buf<uint32_t> order(arena), remap(arena);
+	if (!order.resize(vertex_count) || !remap.resize(vertex_count)) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	for (size_t i = 0; i < vertex_count; ++i) order[i] = uint32_t(i);
+	std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+		Vec3 pa = load_position(positions, stride, a), pb = load_position(positions, stride, b);
+		if (pa.x != pb.x) return pa.x < pb.x;
+		if (pa.y != pb.y) return pa.y < pb.y;
+		if (pa.z != pb.z) return pa.z < pb.z;
+		return a < b;
+	});
+	// Only vertices that triangles use count (an OBJ may carry unused vertices far away).
+	Buf<uint8_t> used(arena);
+	if (!used.resize(vertex_count)) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	for (size_t i = 0; i < index_count; ++i) used[indices[i]] = 1;
+	mesh.vertices = Buf<Vec3>(arena);
+	Vec3 prev;
+	bool have_prev = false;
+	for (size_t k = 0; k < vertex_count; ++k) {
+		uint32_t id = order[k];
+		Vec3 p = load_position(positions, stride, id);
+		if (!have_prev || p.x != prev.x || p.y != prev.y || p.z != prev.z) {
+			if (!mesh.vertices.push_back(p)) return SKELFIT_ERROR_OUT_OF_MEMORY;
+			prev = p;
+			have_prev = true;
+		}
+		remap[id] = uint32_t(mesh.vertices.size() - 1);
+	}
+	stats.welded_vertices = uint32_t(mesh.vertices.size());
+
+	// Bounding box of the used vertices, for the degeneracy threshold.
+	Vec3 lo(DBL_MAX, DBL_MAX, DBL_MAX), hi(-DBL_MAX, -DBL_MAX, -DBL_MAX);
+	for (size_t i = 0; i < vertex_count; ++i) {
+		if (!used[i]) continue;
+		Vec3 p = load_position(positions, stride, i);
+		for (int a = 0; a < 3; ++a) {
+			lo[a] = std::min(lo[a], p[a]);
+			hi[a] = std::max(hi[a], p[a]);
+		}
+	}
+	double diag = length(hi - lo);
+	if (!(diag > 0)) return SKELFIT_ERROR_EMPTY_MESH;
+
+	// Triangles: drop repeated corners and zero area (relative to the bounding box).
+	Buf<uint32_t> tris(arena);
+	if (!tris.reserve(index_count)) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	double area_eps = 1e-14 * diag * diag;
+	for (size_t t = 0; t + 2 < index_count; t += 3) {
+		uint32_t a = remap[indices[t]], b = remap[indices[t + 1]], c = remap[indices[t + 2]];
+		if (a == b || b == c || a == c) {
+			++stats.degenerate_triangles;
+			continue;
+		}
+		Vec3 n = cross(mesh.vertices[b] - mesh.vertices[a], mesh.vertices[c] - mesh.vertices[a]);
+		if (!(length(n) > area_eps)) {
+			++stats.degenerate_triangles;
+			continue;
+		}
+		tris.push_back(a);
+		tris.push_back(b);
+		tris.push_back(c);
+	}
+	if (arena.failed) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	size_t tri_count = tris.size() / 3;
+	if (tri_count == 0) return SKELFIT_ERROR_EMPTY_MESH;
+
+	// Components over shared vertices.
+	UnionFind uf(arena);
+	if (!uf.init(mesh.vertices.size())) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	for (size_t t = 0; t < tri_count; ++t) {
+		uf.unite(tris[t * 3], tris[t * 3 + 1]);
+		uf.unite(tris[t * 3], tris[t * 3 + 2]);
+	}
+	// Per component (keyed by root vertex): area, bbox, triangle list.
+	Buf<uint32_t> comp_of_root(arena);
+	if (!comp_of_root.resize(mesh.vertices.size())) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	for (size_t i = 0; i < comp_of_root.size(); ++i) comp_of_root[i] = UINT32_MAX;
+	struct Comp {
+		double area;
+		Vec3 lo, hi;
+		uint32_t triangles;
+		uint32_t first_vertex;
+		uint8_t keep;
+	};
+	Buf<Comp> comps(arena);
+	Buf<uint32_t> tri_comp(arena);
+	if (!tri_comp.resize(tri_count)) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	double total_area = 0;
+	for (size_t t = 0; t < tri_count; ++t) {
+		uint32_t root = uf.find(tris[t * 3]);
+		if (comp_of_root[root] == UINT32_MAX) {
+			Comp c;
+			c.area = 0;
+			c.lo = Vec3(DBL_MAX, DBL_MAX, DBL_MAX);
+			c.hi = -c.lo;
+			c.triangles = 0;
+			c.first_vertex = tris[t * 3];
+			c.keep = 0;
+			comp_of_root[root] = uint32_t(comps.size());
+			if (!comps.push_back(c)) return SKELFIT_ERROR_OUT_OF_MEMORY;
+		}
+		Comp& c = comps[comp_of_root[root]];
+		tri_comp[t] = comp_of_root[root];
+		Vec3 a = mesh.vertices[tris[t * 3]], b = mesh.vertices[tris[t * 3 + 1]], d = mesh.vertices[tris[t * 3 + 2]];
+		double area = 0.5 * length(cross(b - a, d - a));
+		c.area += area;
+		total_area += area;
+		c.triangles++;
+		for (int k = 0; k < 3; ++k) {
+			Vec3 p = mesh.vertices[tris[t * 3 + size_t(k)]];
+			for (int ax = 0; ax < 3; ++ax) {
+				c.lo[ax] = std::min(c.lo[ax], p[ax]);
+				c.hi[ax] = std::max(c.hi[ax], p[ax]);
+			}
+		}
+	}
+	stats.component_count = uint32_t(comps.size());
+
+	// Large parts first; the largest always counts.
+	size_t largest = 0;
+	for (size_t i = 0; i < comps.size(); ++i)
+		if (comps[i].area > comps[largest].area) largest = i;
+	Vec3 body_lo = comps[largest].lo, body_hi = comps[largest].hi;
+	for (size_t i = 0; i < comps.size(); ++i) {
+		if (i == largest || comps[i].area >= 0.02 * total_area) {
+			comps[i].keep = 1;
+			for (int ax = 0; ax < 3; ++ax) {
+				body_lo[ax] = std::min(body_lo[ax], comps[i].lo[ax]);
+				body_hi[ax] = std::max(body_hi[ax], comps[i].hi[ax]);
+			}
+		}
+	}
+	// Large parts' triangles, for the enclosure test of the small ones.
+	Buf<uint32_t> big_tris(arena);
+	for (size_t t = 0; t < tri_count; ++t)
+		if (comps[tri_comp[t]].keep) big_tris.push_back(uint32_t(t));
+	// Temporarily expose all triangles through mesh for ray_inside.
+	mesh.triangles = static_cast<Buf<uint32_t>&&>(tris);
+	double margin = 0.01 * length(body_hi - body_lo);
+	int tested = 0;
+	for (size_t i = 0; i < comps.size(); ++i) {
+		Comp& c = comps[i];
+		if (c.keep) continue;
+		bool touches = true;
+		for (int ax = 0; ax < 3; ++ax)
+			if (c.lo[ax] > body_hi[ax] + margin || c.hi[ax] < body_lo[ax] - margin) touches = false;
+		// Tiny bits (< 0.05% of the area) carry no shape worth the test.
+		if (!touches || c.area < 0.0005 * total_area || tested >= 64) {
+			stats.parts_dropped = true;
+			continue;
+		}
+		++tested;
+		Vec3 centre = (c.lo + c.hi) * 0.5;
+		Vec3 probe = mesh.vertices[c.first_vertex];
+		static const double dirs[3][3] = {{0.5773, 0.5774, 0.5775}, {-0.6011, 0.4987, -0.6245}, {0.3121, -0.8123, 0.4925}};
+		int inside = 0;
+		for (int r = 0; r < 3; ++r) {
+			Vec3 d(dirs[r][0], dirs[r][1], dirs[r][2]);
+			inside += ray_inside(mesh, big_tris, lerp(probe, centre, 0.5), normalize(d)) ? 1 : 0;
+		}
+		if (inside >= 2) stats.parts_dropped = true;
+		else c.keep = 1;
+	}
+	// Final triangle list: kept components only.
+	Buf<uint32_t> body(arena);
+	for (size_t t = 0; t < tri_count; ++t) {
+		if (!comps[tri_comp[t]].keep) continue;
+		body.push_back(mesh.triangles[t * 3]);
+		body.push_back(mesh.triangles[t * 3 + 1]);
+		body.push_back(mesh.triangles[t * 3 + 2]);
+	}
+	if (arena.failed) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	mesh.triangles = static_cast<Buf<uint32_t>&&>(body);
+	for (size_t i = 0; i < comps.size(); ++i) stats.body_component_count += comps[i].keep;
+	stats.body_triangles = uint32_t(mesh.triangle_count());
+
+	// Bounding box of the body; open edges (used by one triangle) of the body.
+	mesh.bbox_min = Vec3(DBL_MAX, DBL_MAX, DBL_MAX);
+	mesh.bbox_max = -mesh.bbox_min;
+	Buf<uint64_t> edges(arena);
+	if (!edges.reserve(mesh.triangles.size())) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	for (size_t t = 0; t < mesh.triangle_count(); ++t)
+		for (int k = 0; k < 3; ++k) {
+			uint32_t a = mesh.triangles[t * 3 + size_t(k)], b = mesh.triangles[t * 3 + size_t((k + 1) % 3)];
+			edges.push_back((uint64_t(std::min(a, b)) << 32) | std::max(a, b));
+			Vec3 p = mesh.vertices[a];
+			for (int ax = 0; ax < 3; ++ax) {
+				mesh.bbox_min[ax] = std::min(mesh.bbox_min[ax], p[ax]);
+				mesh.bbox_max[ax] = std::max(mesh.bbox_max[ax], p[ax]);
+			}
+		}
+	std::sort(edges.begin(), edges.end());
+	for (size_t i = 0; i < edges.size();) {
+		size_t j = i;
+		while (j < edges.size() && edges[j] == edges[i]) ++j;
+		if (j - i == 1) ++stats.open_edges;
+		i = j;
+	}
+	mesh.diagonal = length(mesh.bbox_max - mesh.bbox_min);
+	if (!(mesh.diagonal > 0)) return SKELFIT_ERROR_EMPTY_MESH;
+	return SKELFIT_OK;
+}
+
+} // namespace skelfit
+
+// [SECTION] sections
+namespace skelfit {
+
+// One connected curve of a section: points[first .. first + count) of its Section. Measures are
+// length-weighted (the curve is treated as a uniform wire), which makes them independent of how densely the
+// mesh is tessellated where the curve runs (see PAPER-NOTES: vertex-weighted PCA flips at the ears).
+struct Loop {
+	uint32_t first = 0, count = 0;
+	bool closed = false;
+	Vec3 centroid;      // length-weighted barycentre of the curve
+	double perimeter = 0;
+	Vec3 axis[3];       // principal axes of the curve, major first; axis[2] ~ the curve's plane normal
+	double diameter[2] = {0, 0}; // extent along axis[0] and axis[1]
+	double area = 0;    // enclosed area (closed curves, projected on axis[2] or the section plane)
+	Vec3 lo, hi;        // bounding box
+	uint32_t blob = 0;  // cluster id of overlapping loops (plane sections)
+};
+
+struct Section {
+	Buf<Vec3> points;
+	Buf<Loop> loops;
+	uint32_t blob_count = 0;
+	explicit Section(Arena& a) : points(a), loops(a) {}
+	void clear() {
+		points.clear();
+		loops.clear();
+		blob_count = 0;
+	}
+};
+
+// Implicit surfaces to cut with: the section is where value() changes sign along a mesh edge.
+// A vertex with value exactly 0 counts as positive (symbolic perturbation), so vertices lying on the
+// plane or sphere give well-defined, closed curves.
+struct PlaneCut {
+	Vec3 normal;
+	double offset; // plane: dot(normal, p) = offset
+	double value(Vec3 p) const { return dot(normal, p) - offset; }
+	Vec3 crossing(Vec3 a, double fa, Vec3 b, double fb) const { return lerp(a, b, fa / (fa - fb)); }
+};
+struct SphereCut {
+	Vec3 center;
+	double radius;
+	double value(Vec3 p) const {
+		Vec3 d = p - center;
+		return dot(d, d) - radius * radius;
+	}
+	// Exact intersection of the edge with the sphere (root of |a + t (b - a) - c|^2 = r^2 in [0, 1]).
+	Vec3 crossing(Vec3 a, double fa, Vec3 b, double fb) const {
+		Vec3 e = b - a, d = a - center;
+		double qa = dot(e, e), qb = 2 * dot(d, e), qc = dot(d, d) - radius * radius;
+		double disc = qb * qb - 4 * qa * qc;
+		double t = fa / (fa - fb);
+		if (qa > 0 && disc >= 0) {
+			double s = sqrt(disc);
+			double t1 = (-qb - s) / (2 * qa), t2 = (-qb + s) / (2 * qa);
+			if (t1 >= 0 && t1 <= 1) t = t1;
+			else if (t2 >= 0 && t2 <= 1) t = t2;
+		}
+		return lerp(a, b, std::min(std::max(t, 0.0), 1.0));
+	}
+};
+
+struct CutSegment {
+	uint64_t key[2];
+	Vec3 p[2];
+};
+struct KeyRef {
+	uint64_t key;
+	uint32_t ref; // segment * 2 + end
+	bool operator<(const KeyRef& o) const { return key != o.key ? key < o.key : ref < o.ref; }
+};
+
+static void measure_loop(const Vec3* q, Loop& loop) {
+	size_t m = loop.count;
+	size_t segs = loop.closed ? m : (m > 0 ? m - 1 : 0);
+	double total = 0;
+	Vec3 c;
+	loop.lo = Vec3(DBL_MAX, DBL_MAX, DBL_MAX);
+	loop.hi = -loop.lo;
+	for (size_t i = 0; i < m; ++i)
+		for (int a = 0; a < 3; ++a) {
+			loop.lo[a] = std::min(loop.lo[a], q[i][a]);
+			loop.hi[a] = std::max(loop.hi[a], q[i][a]);
+		}
+	for (size_t i = 0; i < segs; ++i) {
+		Vec3 a = q[i], b = q[(i + 1) % m];
+		double l = distance(a, b);
+		total += l;
+		c += (a + b) * (0.5 * l);
+	}
+	loop.perimeter = total;
+	if (!(total > 0)) {
+		loop.centroid = m ? q[0] : Vec3();
+		loop.axis[0] = Vec3(1, 0, 0);
+		loop.axis[1] = Vec3(0, 1, 0);
+		loop.axis[2] = Vec3(0, 0, 1);
+		loop.diameter[0] = loop.diameter[1] = 0;
+		loop.area = 0;
+		return;
+	}
+	c = c * (1 / total);
+	loop.centroid = c;
+	// Second moment of the wire: for a segment a->b, integral of p p^T = L ((aa' + bb') / 3 + (ab' + ba') / 6).
+	Mat3 cov;
+	for (size_t i = 0; i < segs; ++i) {
+		Vec3 a = q[i] - c, b = q[(i + 1) % m] - c;
+		double l = distance(a, b) / total;
+		for (int u = 0; u < 3; ++u)
+			for (int v = 0; v < 3; ++v)
+				cov.m[u][v] += l * ((a[u] * a[v] + b[u] * b[v]) / 3 + (a[u] * b[v] + b[u] * a[v]) / 6);
+	}
+	Eigen3 e = eigen_symmetric3(cov);
+	for (int k = 0; k < 3; ++k) loop.axis[k] = e.vectors[k];
+	for (int k = 0; k < 2; ++k) {
+		double lo = DBL_MAX, hi = -DBL_MAX;
+		for (size_t i = 0; i < m; ++i) {
+			double s = dot(q[i] - c, loop.axis[k]);
+			lo = std::min(lo, s);
+			hi = std::max(hi, s);
+		}
+		loop.diameter[k] = hi - lo;
+	}
+	double area = 0;
+	if (loop.closed)
+		for (size_t i = 0; i < m; ++i) area += dot(cross(q[i] - c, q[(i + 1) % m] - c), loop.axis[2]);
+	loop.area = 0.5 * fabs(area);
+}
+
+// Cuts the triangles `tris` (all triangles when tris == nullptr) of `mesh` with the surface `cut` and links the
+// crossing segments by their shared mesh edges into loops (closed) or chains (open, at mesh holes).
+// Non-manifold edges (more than two triangles) pair up in a fixed order. Appends to `out`.
+template <typename Cut>
+static bool section_mesh(Arena& arena, const Mesh& mesh, const uint32_t* tris, size_t tri_count, const Cut& cut,
+                         Section& out) {
+	Buf<CutSegment> segs(arena);
+	size_t n = tris ? tri_count : mesh.triangle_count();
+	for (size_t k = 0; k < n; ++k) {
+		size_t t = tris ? tris[k] : k;
+		uint32_t id[3] = {mesh.triangles[t * 3], mesh.triangles[t * 3 + 1], mesh.triangles[t * 3 + 2]};
+		Vec3 p[3] = {mesh.vertices[id[0]], mesh.vertices[id[1]], mesh.vertices[id[2]]};
+		double f[3] = {cut.value(p[0]), cut.value(p[1]), cut.value(p[2])};
+		bool pos[3] = {f[0] >= 0, f[1] >= 0, f[2] >= 0};
+		if (pos[0] == pos[1] && pos[1] == pos[2]) continue;
+		CutSegment s;
+		int e = 0;
+		for (int j = 0; j < 3 && e < 2; ++j) {
+			int a = j, b = (j + 1) % 3;
+			if (pos[a] == pos[b]) continue;
+			// Canonical edge direction (smaller vertex id first) so both triangles compute the same bits.
+			if (id[a] > id[b]) std::swap(a, b);
+			s.key[e] = (uint64_t(id[a]) << 32) | id[b];
+			s.p[e] = cut.crossing(p[a], f[a], p[b], f[b]);
+			++e;
+		}
+		if (!segs.push_back(s)) return false;
+	}
+	size_t ns = segs.size();
+	if (ns == 0) return true;
+	Buf<KeyRef> refs(arena);
+	Buf<uint32_t> partner(arena);
+	Buf<uint8_t> visited(arena);
+	if (!refs.resize(ns * 2) || !partner.resize(ns * 2) || !visited.resize(ns)) return false;
+	for (size_t i = 0; i < ns; ++i)
+		for (int e = 0; e < 2; ++e) {
+			refs[i * 2 + size_t(e)].key = segs[i].key[e];
+			refs[i * 2 + size_t(e)].ref = uint32_t(i * 2 + size_t(e));
+		}
+	std::sort(refs.begin(), refs.end());
+	for (size_t i = 0; i < ns * 2; ++i) partner[i] = UINT32_MAX;
+	for (size_t i = 0; i < refs.size();) {
+		size_t j = i;
+		while (j < refs.size() && refs[j].key == refs[i].key) ++j;
+		for (size_t k = i; k + 1 < j; k += 2) {
+			partner[refs[k].ref] = refs[k + 1].ref;
+			partner[refs[k + 1].ref] = refs[k].ref;
+		}
+		i = j;
+	}
+	// Walk open chains first (they start at an unpaired end), then the closed loops.
+	for (int pass = 0; pass < 2; ++pass) {
+		for (size_t s0 = 0; s0 < ns; ++s0) {
+			if (visited[s0]) continue;
+			int start_end = -1;
+			if (pass == 0) {
+				if (partner[s0 * 2] == UINT32_MAX) start_end = 0;
+				else if (partner[s0 * 2 + 1] == UINT32_MAX) start_end = 1;
+				else continue;
+			} else {
+				start_end = 0;
+			}
+			Loop loop;
+			loop.first = uint32_t(out.points.size());
+			size_t s = s0;
+			int e = start_end;
+			out.points.push_back(segs[s].p[e]);
+			bool closed = false;
+			for (;;) {
+				visited[s] = 1;
+				int other = 1 - e;
+				uint32_t next = partner[s * 2 + size_t(other)];
+				if (next == UINT32_MAX) break;
+				size_t ns2 = next / 2;
+				if (ns2 == s0 && pass == 1) {
+					closed = true;
+					break;
+				}
+				if (visited[ns2]) break;
+				out.points.push_back(segs[s].p[other]);
+				s = ns2;
+				e = int(next % 2);
+			}
+			if (!closed) out.points.push_back(segs[s].p[1 - e]);
+			if (arena.failed) return false;
+			loop.count = uint32_t(out.points.size() - loop.first);
+			loop.closed = closed;
+			measure_loop(out.points.data + loop.first, loop);
+			if (!out.loops.push_back(loop)) return false;
+		}
+	}
+	return !arena.failed;
+}
+
+// 2D coordinates of a point in the plane with orthonormal basis (u, w).
+inline Vec2 plane_coords(Vec3 p, Vec3 u, Vec3 w) { return Vec2(dot(p, u), dot(p, w)); }
+
+static bool point_in_loop(const Section& s, const Loop& l, Vec2 p, Vec3 u, Vec3 w) {
+	bool inside = false;
+	for (uint32_t i = 0; i < l.count; ++i) {
+		Vec2 a = plane_coords(s.points[l.first + i], u, w);
+		Vec2 b = plane_coords(s.points[l.first + (i + 1) % l.count], u, w);
+		if ((a.y > p.y) != (b.y > p.y)) {
+			double x = a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y);
+			if (x > p.x) inside = !inside;
+		}
+	}
+	return inside;
+}
+
+static bool segments_cross(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
+	double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a), d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
+	return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0));
+}
+
+// Groups the loops of a plane section (normal n) into blobs: loops that cross or contain one another form one
+// region of the body (overlapping pieces of a multi-part character, a hole inside a loop). Sets Loop::blob to a
+// dense id ordered by first loop, and blob_count.
+static void cluster_loops(Arena& arena, Section& s, Vec3 n) {
+	size_t nl = s.loops.size();
+	s.blob_count = 0;
+	if (nl == 0) return;
+	Vec3 u = any_orthogonal(n), w = cross(n, u);
+	UnionFind uf(arena);
+	if (!uf.init(nl)) return;
+	for (size_t i = 0; i < nl; ++i)
+		for (size_t j = i + 1; j < nl; ++j) {
+			const Loop &a = s.loops[i], &b = s.loops[j];
+			bool overlap = true;
+			for (int ax = 0; ax < 3; ++ax)
+				if (a.lo[ax] > b.hi[ax] || b.lo[ax] > a.hi[ax]) overlap = false;
+			if (!overlap) continue;
+			bool joined = (b.closed && point_in_loop(s, b, plane_coords(s.points[a.first], u, w), u, w)) ||
+			              (a.closed && point_in_loop(s, a, plane_coords(s.points[b.first], u, w), u, w));
+			for (uint32_t p = 0; p + 1 < a.count && !joined; ++p)
+				for (uint32_t q = 0; q + 1 < b.count && !joined; ++q)
+					joined = segments_cross(plane_coords(s.points[a.first + p], u, w),
+					                        plane_coords(s.points[a.first + p + 1], u, w),
+					                        plane_coords(s.points[b.first + q], u, w),
+					                        plane_coords(s.points[b.first + q + 1], u, w));
+			if (joined) uf.unite(uint32_t(i), uint32_t(j));
+		}
+	Buf<uint32_t> id(arena);
+	if (!id.resize(nl)) return;
+	for (size_t i = 0; i < nl; ++i) id[i] = UINT32_MAX;
+	for (size_t i = 0; i < nl; ++i) {
+		uint32_t r = uf.find(uint32_t(i));
+		if (id[r] == UINT32_MAX) id[r] = s.blob_count++;
+		s.loops[i].blob = id[r];
+	}
+}
+
+// A region of a plane section: the loops of one blob merged. The centroid is the perimeter-weighted mean of
+// the loop centroids.
+struct Blob {
+	Vec3 centroid;
+	double perimeter = 0, area = 0;
+	Vec3 lo, hi;
+	uint32_t loops = 0;
+};
+
+static void blobs_of(const Section& s, Blob* out, uint32_t capacity) {
+	for (uint32_t b = 0; b < capacity; ++b) {
+		out[b] = Blob();
+		out[b].lo = Vec3(DBL_MAX, DBL_MAX, DBL_MAX);
+		out[b].hi = -out[b].lo;
+	}
+	for (size_t i = 0; i < s.loops.size(); ++i) {
+		const Loop& l = s.loops[i];
+		if (l.blob >= capacity) continue;
+		Blob& b = out[l.blob];
+		b.centroid += l.centroid * l.perimeter;
+		b.perimeter += l.perimeter;
+		// A loop inside another of its blob is a hole: the larger area wins (outer outline).
+		b.area = std::max(b.area, l.area);
+		b.loops++;
+		for (int ax = 0; ax < 3; ++ax) {
+			b.lo[ax] = std::min(b.lo[ax], l.lo[ax]);
+			b.hi[ax] = std::max(b.hi[ax], l.hi[ax]);
+		}
+	}
+	for (uint32_t b = 0; b < capacity; ++b)
+		if (out[b].perimeter > 0) out[b].centroid = out[b].centroid * (1 / out[b].perimeter);
+}
+
+// Slicing index for many parallel planes along one axis: triangles bucketed by their extent along the axis,
+// so that a plane at height h only visits the triangles of h's bucket (each triangle is in every bucket its
+// extent touches). Build O(n), query O(bucket).
+struct AxisIndex {
+	Vec3 axis;
+	double lo = 0, hi = 0, bucket_size = 1;
+	uint32_t buckets = 0;
+	Buf<uint32_t> start; // CSR: triangles of bucket b are items[start[b] .. start[b + 1])
+	Buf<uint32_t> items;
+	explicit AxisIndex(Arena& a) : start(a), items(a) {}
+
+	bool build(const Mesh& m, Vec3 axis_) {
+		axis = axis_;
+		size_t n = m.triangle_count();
+		lo = DBL_MAX;
+		hi = -DBL_MAX;
+		for (size_t i = 0; i < m.vertices.size(); ++i) {
+			double h = dot(m.vertices[i], axis);
+			lo = std::min(lo, h);
+			hi = std::max(hi, h);
+		}
+		buckets = uint32_t(std::min<size_t>(4096, std::max<size_t>(16, n / 8)));
+		bucket_size = std::max((hi - lo) / buckets, 1e-300);
+		if (!start.resize(size_t(buckets) + 1)) return false;
+		for (int pass = 0; pass < 2; ++pass) {
+			if (pass == 1) {
+				uint32_t sum = 0;
+				for (uint32_t b = 0; b <= buckets; ++b) {
+					uint32_t c = start[b];
+					start[b] = sum;
+					sum += c;
+				}
+				if (!items.resize(sum)) return false;
+			}
+			for (size_t t = 0; t < n; ++t) {
+				double a = dot(m.corner(t, 0), axis), b = dot(m.corner(t, 1), axis), c = dot(m.corner(t, 2), axis);
+				uint32_t b0 = bucket_of(std::min(a, std::min(b, c))), b1 = bucket_of(std::max(a, std::max(b, c)));
+				for (uint32_t k = b0; k <= b1; ++k) {
+					if (pass == 0) start[k]++;
+					else items[start[k]++] = uint32_t(t);
+				}
+			}
+			if (pass == 1) {
+				for (uint32_t b = buckets; b > 0; --b) start[b] = start[b - 1];
+				start[0] = 0;
+			}
+		}
+		return true;
+	}
+	uint32_t bucket_of(double h) const {
+		double f = (h - lo) / bucket_size;
+		if (!(f > 0)) return 0;
+		return uint32_t(std::min<double>(f, buckets - 1));
+	}
+	// Plane section perpendicular to the axis at height h.
+	bool section(Arena& arena, const Mesh& m, double h, Section& out) const {
+		uint32_t b = bucket_of(h);
+		PlaneCut cut{axis, h};
+		if (!section_mesh(arena, m, items.data + start[b], start[b + 1] - start[b], cut, out)) return false;
+		cluster_loops(arena, out, axis);
+		return !arena.failed;
+	}
+};
+
+} // namespace skelfit
+
+// [SECTION] prealign
+namespace skelfit {
+
+// Body frame: up = normal of the transverse plane, front = normal of the frontal plane, left = up x front.
+// Heights are measured along up from the lowest point of the body (h_min).
+struct Frame {
+	Vec3 up, front, left;
+	double h_min = 0, h_max = 0, height = 0;
+	uint32_t up_cue = SKELFIT_CUE_NONE, front_cue = SKELFIT_CUE_NONE;
+	Vec3 at(double lateral, double frontal, double h) const { return left * lateral + front * frontal + up * (h_min + h); }
+};
+
+// Joint positions with a validity mask, indexed by skelfit_joint_id.
+struct Skeleton {
+	Vec3 p[SKELFIT_JOINT_COUNT];
+	uint32_t flags[SKELFIT_JOINT_COUNT] = {};
+	float confidence[SKELFIT_JOINT_COUNT] = {};
+	void set(int j, Vec3 v, uint32_t f, float c) {
+		p[j] = v;
+		flags[j] = f | SKELFIT_JOINT_FLAG_VALID;
+		confidence[j] = c;
+	}
+	bool valid(int j) const { return (flags[j] & SKELFIT_JOINT_FLAG_VALID) != 0; }
+};
+
+// Area-weighted PCA of the surface (triangle centroids weighted by area): tessellation independent.
+static Pca3 surface_pca(Arena& arena, const Mesh& m) {
+	Buf<Vec3> c(arena);
+	Buf<double> w(arena);
+	size_t n = m.triangle_count();
+	if (!c.resize(n) || !w.resize(n)) return Pca3();
+	for (size_t t = 0; t < n; ++t) {
+		Vec3 a = m.corner(t, 0), b = m.corner(t, 1), d = m.corner(t, 2);
+		c[t] = (a + b + d) * (1.0 / 3);
+		w[t] = 0.5 * length(cross(b - a, d - a));
+	}
+	return pca3(c.data, w.data, n);
+}
+
+static void extent_along(const Mesh& m, Vec3 axis, double& lo, double& hi) {
+	lo = DBL_MAX;
+	hi = -DBL_MAX;
+	for (size_t t = 0; t < m.triangles.size(); ++t) {
+		double h = dot(m.vertices[m.triangles[t]], axis);
+		lo = std::min(lo, h);
+		hi = std::max(hi, h);
+	}
+}
+
+// Number of blobs of a full-pass plane section, and the perimeters of the two largest.
+static uint32_t count_blobs(Arena& arena, const Mesh& m, Vec3 axis, double h, double* p0, double* p1) {
+	Section s(arena);
+	PlaneCut cut{axis, h};
+	if (!section_mesh(arena, m, nullptr, 0, cut, s)) return 0;
+	cluster_loops(arena, s, axis);
+	Blob blobs[32];
+	uint32_t nb = std::min<uint32_t>(s.blob_count, 32);
+	blobs_of(s, blobs, nb);
+	double a = 0, b = 0;
+	for (uint32_t i = 0; i < nb; ++i) {
+		double p = blobs[i].perimeter;
+		if (p > a) {
+			b = a;
+			a = p;
+		} else if (p > b) {
+			b = p;
+		}
+	}
+	if (p0) *p0 = a;
+	if (p1) *p1 = b;
+	return s.blob_count;
+}
+
+// Up axis without a hint: of the six signed principal axes, the one along which the body shows a human's
+// loop structure — two legs of similar girth low down, one head at the top (works for A- and T-pose, where
+// the arm span may equal the height and the PCA alone cannot tell). Returns false if no axis shows it.
+static bool detect_up(Arena& arena, const Mesh& m, Vec3& up, uint32_t& warnings) {
+	Pca3 p = surface_pca(arena, m);
+	static const double low[4] = {0.08, 0.15, 0.22, 0.30};
+	static const double high[2] = {0.93, 0.965};
+	int best_score = -1;
+	Vec3 best;
+	for (int a = 0; a < 3; ++a) {
+		Vec3 axis = p.eigen.vectors[a];
+		double lo, hi;
+		extent_along(m, axis, lo, hi);
+		for (int sign = 1; sign >= -1; sign -= 2) {
+			int score = 0;
+			for (double f : low) {
+				double h = sign > 0 ? lo + f * (hi - lo) : hi - f * (hi - lo);
+				double p0 = 0, p1 = 0;
+				uint32_t n = count_blobs(arena, m, axis, h, &p0, &p1);
+				if (n == 2 && p1 > 0.5 * p0) score += 2;
+			}
+			for (double f : high) {
+				double h = sign > 0 ? lo + f * (hi - lo) : hi - f * (hi - lo);
+				if (count_blobs(arena, m, axis, h, nullptr, nullptr) == 1) score += 1;
+			}
+			// Ties go to the longer principal axis (a = 0 first), then to +axis.
+			if (score > best_score) {
+				best_score = score;
+				best = axis * double(sign);
+			}
+		}
+	}
+	if (arena.failed || best_score < 4) return false;
+	if (best_score < 8) warnings |= SKELFIT_WARNING_UP_GUESSED;
+	up = best;
+	return true;
+}
+
+// One level of the transverse sweep: its blobs (at most kMaxBlobs, the largest by perimeter).
+static const uint32_t kMaxBlobs = 12;
+struct Level {
+	double h = 0; // height above h_min
+	uint32_t count = 0;
+	Blob blobs[kMaxBlobs];
+};
+
+struct Sweep {
+	Buf<Level> levels;
+	explicit Sweep(Arena& a) : levels(a) {}
+	int level_at(double h, double H) const {
+		int i = int(floor(h / H * kSweepLevels));
+		return std::min(std::max(i, 0), int(levels.size()) - 1);
+	}
+};
+
+static bool run_sweep(Arena& arena, const Mesh& m, const AxisIndex& index, const Frame& f, Sweep& sweep) {
+	if (!sweep.levels.resize(kSweepLevels)) return false;
+	Section s(arena);
+	Blob tmp[64];
+	for (int i = 0; i < kSweepLevels; ++i) {
+		Level& L = sweep.levels[size_t(i)];
+		L.h = (i + 0.5) / kSweepLevels * f.height;
+		s.clear();
+		if (!index.section(arena, m, f.h_min + L.h, s)) return false;
+		uint32_t nb = std::min<uint32_t>(s.blob_count, 64);
+		blobs_of(s, tmp, nb);
+		std::sort(tmp, tmp + nb, [](const Blob& a, const Blob& b) { return a.perimeter > b.perimeter; });
+		L.count = std::min(nb, kMaxBlobs);
+		for (uint32_t k = 0; k < L.count; ++k) L.blobs[k] = tmp[k];
+	}
+	return true;
+}
+
+// Index of the blob of a level nearest to p (in the transverse plane), within max_dist; -1 if none.
+static int nearest_blob(const Level& L, Vec3 p, Vec3 up, double max_dist) {
+	int best = -1;
+	double bd = max_dist;
+	for (uint32_t k = 0; k < L.count; ++k) {
+		double d = length(reject(L.blobs[k].centroid - p, up));
+		if (d < bd) {
+			bd = d;
+			best = int(k);
+		}
+	}
+	return best;
+}
+
+// The two legs read off the sweep: per level, the blob of each leg (or -1), and the crotch level where the
+// two merge into the pelvis.
+struct LegTracks {
+	int blob[2][kSweepLevels];
+	int first = 0, crotch = -1; // lowest tracked level; first level of the merged pelvis
+};
+
+static bool track_legs(const Sweep& sw, const Frame& f, LegTracks& lt) {
+	for (int s = 0; s < 2; ++s)
+		for (int i = 0; i < kSweepLevels; ++i) lt.blob[s][i] = -1;
+	const double H = f.height;
+	// Start above the feet (toes may split into several loops), at 6% of H: two shins.
+	int start = sw.level_at(0.06 * H, H);
+	const Level& L0 = sw.levels[size_t(start)];
+	if (L0.count < 2 || L0.blobs[1].perimeter < 0.4 * L0.blobs[0].perimeter) return false;
+	lt.blob[0][start] = 0;
+	lt.blob[1][start] = 1;
+	// Upward until both legs continue in the same blob.
+	for (int i = start + 1; i < kSweepLevels; ++i) {
+		const Level& L = sw.levels[size_t(i)];
+		int b[2];
+		for (int s = 0; s < 2; ++s) {
+			const Blob& prev = sw.levels[size_t(i - 1)].blobs[lt.blob[s][i - 1]];
+			b[s] = nearest_blob(L, prev.centroid, f.up, 0.12 * H);
+		}
+		if (b[0] < 0 || b[1] < 0) return false;
+		lt.blob[0][i] = b[0];
+		lt.blob[1][i] = b[1];
+		if (b[0] == b[1]) {
+			lt.crotch = i;
+			break;
+		}
+	}
+	if (lt.crotch < 0) return false;
+	// Downward into the feet.
+	lt.first = start;
+	for (int i = start - 1; i >= 0; --i) {
+		const Level& L = sw.levels[size_t(i)];
+		int b[2];
+		for (int s = 0; s < 2; ++s) {
+			const Blob& prev = sw.levels[size_t(i + 1)].blobs[lt.blob[s][i + 1]];
+			b[s] = nearest_blob(L, prev.centroid, f.up, 0.08 * H);
+		}
+		if (b[0] < 0 || b[1] < 0 || b[0] == b[1]) break;
+		lt.blob[0][i] = b[0];
+		lt.blob[1][i] = b[1];
+		lt.first = i;
+	}
+	return true;
+}
+
+static Vec3 leg_centroid(const Sweep& sw, const LegTracks& lt, int side, int level) {
+	level = std::min(std::max(level, lt.first), lt.crotch - 1);
+	return sw.levels[size_t(level)].blobs[lt.blob[side][level]].centroid;
+}
+
+// Front without a hint: the feet point forward from the ankles (cue FEET). The vector from the shin's
+// centroid above the ankle to the centroid of the sole, projected to the transverse plane, for both feet.
+static bool detect_front_from_feet(const Sweep& sw, const LegTracks& lt, const Frame& f, Vec3& front) {
+	const double H = f.height;
+	Vec3 sum;
+	for (int side = 0; side < 2; ++side) {
+		Vec3 shin = leg_centroid(sw, lt, side, sw.level_at(0.08 * H, H));
+		Vec3 sole = leg_centroid(sw, lt, side, lt.first);
+		Vec3 v = reject(sole - shin, f.up);
+		if (length(v) < 0.008 * H) return false;
+		sum += normalize(v);
+	}
+	if (length(sum) < 1.0) return false; // the feet disagree by more than 120 degrees
+	front = normalize(sum);
+	return true;
+}
+
+// Traces an arm from its tip towards the torso with planes perpendicular to the running direction (a
+// simple plane version of Plumber's tube following), returning the centroid polyline tip -> shoulder and
+// each section's perimeter. Stops where the section merges with the torso (perimeter jumps).
+struct ArmTrace {
+	Vec3 c[96];
+	double perimeter[96];
+	int count = 0;
+};
+
+static bool trace_arm(Arena& arena, const Mesh& m, const Frame& f, Vec3 tip, Vec3 toward, ArmTrace& out) {
+	const double H = f.height, step = kTraceStep * H;
+	// Triangles near the arm only: within 0.75 H of the tip.
+	Buf<uint32_t> tris(arena);
+	for (size_t t = 0; t < m.triangle_count(); ++t)
+		if (distance(m.corner(t, 0), tip) < 0.75 * H) tris.push_back(uint32_t(t));
+	if (arena.failed) return false;
+	Vec3 dir = normalize(toward - tip);
+	Vec3 pred = tip + dir * (1.2 * step);
+	Section s(arena);
+	out.count = 0;
+	double travelled = 0;
+	for (int k = 0; k < 96; ++k) {
+		s.clear();
+		PlaneCut cut{dir, dot(dir, pred)};
+		if (!section_mesh(arena, m, tris.data, tris.size(), cut, s)) return false;
+		// The arm's section: the loop around the predicted point, and all loops whose centroid lies near it
+		// (a hand cut across the fingers gives several small loops), perimeter-weighted.
+		double radius = 0.06 * H;
+		Vec3 u = any_orthogonal(dir), w = cross(dir, u);
+		Vec2 pp = plane_coords(pred, u, w);
+		int around = -1;
+		for (size_t i = 0; i < s.loops.size() && around < 0; ++i)
+			if (s.loops[i].closed && point_in_loop(s, s.loops[i], pp, u, w)) around = int(i);
+		Vec3 c;
+		double per = 0, largest = 0;
+		for (size_t i = 0; i < s.loops.size(); ++i) {
+			const Loop& l = s.loops[i];
+			if (int(i) == around || distance(l.centroid, pred) < radius) {
+				c += l.centroid * l.perimeter;
+				per += l.perimeter;
+				largest = std::max(largest, l.perimeter);
+			}
+		}
+		if (!(per > 0)) break;
+		c = c * (1 / per);
+		// Merged with the torso: the section around the arm's axis suddenly is much longer than the arm's.
+		if (out.count >= 6) {
+			double ref = 0;
+			for (int j = out.count - 4; j < out.count; ++j) ref += out.perimeter[j];
+			ref /= 4;
+			if (largest > 1.8 * ref && travelled > 0.2 * H) break;
+			// A gradual merge (T-pose: deltoid into chest): much longer than the arm's median section.
+			double sorted[96];
+			int ns = 0;
+			for (int j = 0; j < out.count; ++j) sorted[ns++] = out.perimeter[j];
+			std::sort(sorted, sorted + ns);
+			if (largest > 1.6 * sorted[ns / 2] && travelled > 0.25 * H) break;
+		}
+		out.c[out.count] = c;
+		out.perimeter[out.count] = per;
+		out.count++;
+		if (out.count >= 2) {
+			travelled += distance(out.c[out.count - 1], out.c[out.count - 2]);
+			int back = std::max(0, out.count - 4);
+			Vec3 d = normalize(out.c[out.count - 1] - out.c[back]);
+			if (length(d) > 0) dir = normalize(dir * 0.3 + d * 0.7);
+		}
+		pred = c + dir * step;
+		if (travelled > 0.62 * H) break;
+	}
+	return out.count >= 8;
+}
+
+// Point at arc length s along a polyline (clamped).
+static Vec3 along(const Vec3* c, int n, double s) {
+	if (n <= 0) return Vec3();
+	for (int i = 1; i < n; ++i) {
+		double l = distance(c[i], c[i - 1]);
+		if (s <= l && l > 0) return lerp(c[i - 1], c[i], s / l);
+		s -= l;
+	}
+	return c[n - 1];
+}
+
+// Typical heights of the spinal segments (vertebral body plus disc), in cm, between consecutive joints from
+// sacroiliac (sacrum centre) up to skullbase: [0] sacrum centre -> L5/S1, [1] L5, ..., [5] L1, [6] T12, ...,
+// [17] T1, [18] C7, ..., [23] C2, [24] C1 (atlas, up to the occipital condyles). Values after the mean
+// vertebral body heights and disc thicknesses of adult spines (e.g. Gray's Anatomy, 41st ed., ch. 43-44).
+static const double kSegmentCm[25] = {4.5, 3.5, 3.5, 3.4, 3.3, 3.2, 2.9, 2.8, 2.7, 2.6, 2.5, 2.4, 2.3,
+                                      2.2, 2.1, 2.0, 2.0, 2.0, 1.7, 1.6, 1.6, 1.6, 1.6, 2.0, 1.2};
+
+// Fraction of the sacroiliac -> skullbase span at which joint id (SACROILIAC .. SKULLBASE) lies.
+static double spine_fraction(int id) {
+	double total = 0, below = 0;
+	for (int i = 0; i < 25; ++i) {
+		total += kSegmentCm[i];
+		if (i < id - SKELFIT_JOINT_SACROILIAC) below += kSegmentCm[i];
+	}
+	return below / total;
+}
+
+// Vertebral joints between valid sacroiliac and skullbase: heights by spine_fraction, in-plane position the
+// centroid of the torso's blob at that height (followed level to level from the pelvis).
+static void fill_spine_by_levels(const Sweep& sw, const Frame& f, Skeleton& sk) {
+	const double H = f.height;
+	Vec3 lo = sk.p[SKELFIT_JOINT_SACROILIAC], hi = sk.p[SKELFIT_JOINT_SKULLBASE];
+	double h0 = dot(lo, f.up) - f.h_min, h1 = dot(hi, f.up) - f.h_min;
+	Vec3 prev = lo;
+	for (int id = SKELFIT_JOINT_VL5; id <= SKELFIT_JOINT_VC1; ++id) {
+		double t = spine_fraction(id);
+		double h = h0 + t * (h1 - h0);
+		Vec3 guess = lerp(lo, hi, t);
+		const Level& L = sw.levels[size_t(sw.level_at(h, H))];
+		int b = nearest_blob(L, prev, f.up, 0.15 * H);
+		Vec3 c = b >= 0 ? L.blobs[b].centroid : guess;
+		// The neck is narrow: where the blob is far from the straight line, keep the line.
+		if (length(reject(c - guess, f.up)) > 0.08 * H) c = guess;
+		Vec3 p = reject(c, f.up) + f.up * (f.h_min + h);
+		sk.set(id, p, SKELFIT_JOINT_FLAG_DERIVED, 0.1f);
+		prev = p;
+	}
+}
+
+struct Prealign {
+	Frame frame;
+	Skeleton seeds;
+	uint32_t sweep_slices = 0;
+	uint32_t warnings = 0;
+};
+
+// Rough skeleton from the mesh alone (used when the caller gives none). Reads the transverse sweep from the
+// feet up: two legs -> crotch -> pelvis -> torso -> head, traces both arms from their tips, and places the
+// joints the later stages refine. Needs the up axis (hint or detected) and a front (hint or the feet).
+// Input contract: a prepared mesh. Output: frame (up/front/left, extent along up) and seeds.
+static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const Vec3* front_hint, Prealign& out,
+                        char* message, size_t message_size) {
+	Frame& f = out.frame;
+	if (up_hint) {
+		f.up = *up_hint;
+		f.up_cue = SKELFIT_CUE_HINT;
+	} else {
+		if (!detect_up(arena, m, f.up, out.warnings)) {
+			if (arena.failed) return SKELFIT_ERROR_OUT_OF_MEMORY;
+			snprintf(message, message_size, "no axis shows two legs below and one head above; give --up");
+			return SKELFIT_ERROR_NOT_HUMAN;
+		}
+		f.up_cue = SKELFIT_CUE_LOOP_STRUCTURE;
+	}
+	extent_along(m, f.up, f.h_min, f.h_max);
+	f.height = f.h_max - f.h_min;
+	const double H = f.height;
+	AxisIndex index(arena);
+	if (!index.build(m, f.up)) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	Sweep sw(arena);
+	if (!run_sweep(arena, m, index, f, sw)) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	out.sweep_slices = kSweepLevels;
+	LegTracks lt;
+	if (!track_legs(sw, f, lt)) {
+		snprintf(message, message_size, "no two legs found in the transverse sweep");
+		return SKELFIT_ERROR_NOT_HUMAN;
+	}
+	if (front_hint) {
+		f.front = normalize(reject(*front_hint, f.up));
+		f.front_cue = SKELFIT_CUE_HINT;
+	} else {
+		if (!detect_front_from_feet(sw, lt, f, f.front)) {
+			// Without feet pointing forward, the weakest cue: the second principal axis of the surface.
+			Pca3 p = surface_pca(arena, m);
+			f.front = normalize(reject(p.eigen.vectors[2], f.up));
+			f.front_cue = SKELFIT_CUE_PCA;
+			out.warnings |= SKELFIT_WARNING_FRONT_GUESSED;
+		} else {
+			f.front_cue = SKELFIT_CUE_FEET;
+		}
+	}
+	f.left = normalize(cross(f.up, f.front));
+	f.front = normalize(cross(f.left, f.up));
+
+	Skeleton& sk = out.seeds;
+	const uint32_t pre = SKELFIT_JOINT_FLAG_PREALIGNED;
+	// Legs: which track is the left one.
+	Vec3 pelvis = sw.levels[size_t(lt.crotch)].blobs[lt.blob[0][lt.crotch]].centroid;
+	int left_side = dot(leg_centroid(sw, lt, 0, lt.crotch - 1) - pelvis, f.left) > 0 ? 0 : 1;
+	double h_crotch = sw.levels[size_t(lt.crotch)].h;
+	// Hip joints lie ~6% of H above the crotch (Winter: hip 0.530 H; crotch ~0.47 H), above the thigh tops.
+	double h_hip = std::max(h_crotch + 0.06 * H, 0.45 * H);
+	double leg_scale = h_hip / kHipHeight; // sole-to-hip height in units of the anthropometric 0.530 H
+	for (int k = 0; k < 2; ++k) {
+		int side = k == 0 ? left_side : 1 - left_side;
+		int hip = k == 0 ? SKELFIT_JOINT_L_HIP : SKELFIT_JOINT_R_HIP;
+		Vec3 thigh = leg_centroid(sw, lt, side, lt.crotch - 1);
+		sk.set(hip, reject(thigh, f.up) + f.up * (f.h_min + h_hip), pre, 0.3f);
+		// Knee: at the anthropometric knee : hip height ratio (Winter: 0.285 : 0.530) of this body's hips.
+		Vec3 kc = leg_centroid(sw, lt, side, sw.level_at(kKneeHeight * leg_scale, H));
+		sk.set(hip + 1, kc, pre, 0.3f);
+		// Ankle: in-plane position from the shin just above the foot, height anthropometric.
+		Vec3 shin = leg_centroid(sw, lt, side, sw.level_at(0.075 * H, H));
+		sk.set(hip + 2, reject(shin, f.up) + f.up * (f.h_min + kAnkleHeight * H), pre, 0.3f);
+		// Ball of the foot: 70% of the way from the heel to the toe tip along front, just above the sole.
+		const Level& sole = sw.levels[size_t(lt.first)];
+		const Blob& fb = sole.blobs[lt.blob[side][lt.first]];
+		double fmin = DBL_MAX, fmax = -DBL_MAX;
+		for (int c = 0; c < 8; ++c) {
+			Vec3 corner((c & 1) ? fb.hi.x : fb.lo.x, (c & 2) ? fb.hi.y : fb.lo.y, (c & 4) ? fb.hi.z : fb.lo.z);
+			fmin = std::min(fmin, dot(corner, f.front));
+			fmax = std::max(fmax, dot(corner, f.front));
+		}
+		Vec3 ball = reject(fb.centroid, f.front) + f.front * (fmin + 0.72 * (fmax - fmin));
+		sk.set(hip + 3, reject(ball, f.up) + f.up * (f.h_min + 0.02 * H), pre, 0.2f);
+	}
+	// Pelvis and root: the torso's centroid at hip height.
+	int lh = sw.level_at(h_hip, H);
+	int pb = nearest_blob(sw.levels[size_t(lh)], pelvis, f.up, 0.2 * H);
+	Vec3 pc = pb >= 0 ? sw.levels[size_t(lh)].blobs[pb].centroid : pelvis;
+	pc = reject(pc, f.up) + f.up * (f.h_min + h_hip);
+	sk.set(SKELFIT_JOINT_HUMANOID_ROOT, pc, pre, 0.3f);
+	sk.set(SKELFIT_JOINT_SACROILIAC, pc + f.up * (0.02 * H), pre, 0.3f);
+
+	// Head: the topmost blob; skull base at about nose height, 8.5% of H below the top (Winter: head and
+	// neck 0.182 H, chin at 0.870 H).
+	double h_skull = H - 0.085 * H;
+	int hl = sw.level_at(h_skull, H);
+	const Level& HL = sw.levels[size_t(hl)];
+	Vec3 top_centroid = sw.levels[size_t(sw.level_at(H - 0.02 * H, H))].blobs[0].centroid;
+	int hb = nearest_blob(HL, top_centroid, f.up, 0.1 * H);
+	Vec3 head = hb >= 0 ? HL.blobs[hb].centroid : top_centroid;
+	head = reject(head, f.up) + f.up * (f.h_min + h_skull);
+	sk.set(SKELFIT_JOINT_SKULLBASE, head, pre, 0.3f);
+	sk.set(SKELFIT_JOINT_SKULL_TIP, reject(head, f.up) + f.up * f.h_max, pre, 0.3f);
+
+	// Arms: from the most lateral point on each side, traced towards the shoulder region.
+	Vec3 chest = reject(pc, f.up) + f.up * (f.h_min + 0.80 * H);
+	for (int k = 0; k < 2; ++k) {
+		double sgn = k == 0 ? 1.0 : -1.0;
+		Vec3 tip;
+		double best = -DBL_MAX;
+		for (size_t t = 0; t < m.triangles.size(); ++t) {
+			Vec3 v = m.vertices[m.triangles[t]];
+			double h = dot(v, f.up) - f.h_min;
+			if (h < h_crotch) continue; // hands hang above the crotch from A- to T-pose
+			double lat = sgn * dot(v - pc, f.left);
+			if (lat > best) {
+				best = lat;
+				tip = v;
+			}
+		}
+		ArmTrace tr;
+		Vec3 toward = chest + f.left * (sgn * 0.10 * H);
+		if (!trace_arm(arena, m, f, tip, toward, tr)) {
+			if (arena.failed) return SKELFIT_ERROR_OUT_OF_MEMORY;
+			snprintf(message, message_size, "the %s arm could not be traced", k == 0 ? "left" : "right");
+			return SKELFIT_ERROR_NOT_HUMAN;
+		}
+		int base = k == 0 ? SKELFIT_JOINT_L_STERNOCLAVICULAR : SKELFIT_JOINT_R_STERNOCLAVICULAR;
+		// Shoulder: the last arm section before the torso, moved on by about an arm radius.
+		Vec3 end = tr.c[tr.count - 1];
+		Vec3 adir = normalize(tr.c[tr.count - 1] - tr.c[std::max(0, tr.count - 5)]);
+		double r_arm = tr.perimeter[tr.count - 1] / (2 * kPi);
+		Vec3 shoulder = end + adir * r_arm;
+		// Wrist: the narrowest section between 0.05 H and 0.15 H from the tip (hand length 0.108 H).
+		double s = 0, best_p = DBL_MAX, s_wrist = kHandLength * H * 0.8;
+		Vec3 wrist = along(tr.c, tr.count, s_wrist);
+		for (int i = 1; i < tr.count; ++i) {
+			s += distance(tr.c[i], tr.c[i - 1]);
+			if (s < 0.05 * H || s > 0.15 * H) continue;
+			if (tr.perimeter[i] < best_p) {
+				best_p = tr.perimeter[i];
+				wrist = tr.c[i];
+				s_wrist = s;
+			}
+		}
+		// Elbow: the point of the wrist -> shoulder part with the smallest angle wrist-point-shoulder (§3.3);
+		// where the arm is nearly straight (> 160 deg), the forearm : upper arm ratio (Winter 0.146 : 0.186).
+		double total = s + distance(end, shoulder);
+		double s_elbow = s_wrist + (total - s_wrist) * kForearmLength / (kForearmLength + kUpperArmLength);
+		Vec3 elbow = along(tr.c, tr.count, s_elbow);
+		double best_angle = 160.0;
+		for (double t = s_wrist + 0.25 * (total - s_wrist); t < s_wrist + 0.75 * (total - s_wrist); t += 0.005 * H) {
+			Vec3 q = along(tr.c, tr.count, t);
+			Vec3 a = normalize(wrist - q), b = normalize(shoulder - q);
+			double angle = acos(std::min(1.0, std::max(-1.0, dot(a, b)))) * 180 / kPi;
+			if (angle < best_angle) {
+				best_angle = angle;
+				elbow = q;
+			}
+		}
+		sk.set(base + 2, shoulder, pre, 0.3f);
+		sk.set(base + 3, elbow, pre, 0.3f);
+		sk.set(base + 4, wrist, pre, 0.3f);
+	}
+	// Clavicles from the shoulders: sternoclavicular at the top of the sternum (torso centre, 1.7% of H above
+	// the shoulder joints), acromioclavicular above the shoulder joint, 45% of the way in from it.
+	double h_sh = 0.5 * (dot(sk.p[SKELFIT_JOINT_L_SHOULDER], f.up) + dot(sk.p[SKELFIT_JOINT_R_SHOULDER], f.up)) - f.h_min;
+	int sl = sw.level_at(h_sh + 0.017 * H, H);
+	int tb = nearest_blob(sw.levels[size_t(sl)], pc, f.up, 0.15 * H);
+	Vec3 sternum = tb >= 0 ? sw.levels[size_t(sl)].blobs[tb].centroid : pc;
+	sternum = reject(sternum, f.up) + f.up * (f.h_min + h_sh + 0.017 * H);
+	for (int k = 0; k < 2; ++k) {
+		int base = k == 0 ? SKELFIT_JOINT_L_STERNOCLAVICULAR : SKELFIT_JOINT_R_STERNOCLAVICULAR;
+		Vec3 sh = sk.p[base + 2];
+		Vec3 sc = sternum + f.left * ((k == 0 ? 1 : -1) * 0.013 * H);
+		sk.set(base, sc, SKELFIT_JOINT_FLAG_DERIVED, 0.1f);
+		Vec3 ac = lerp(sh, reject(sc, f.up) + f.up * dot(sh, f.up), 0.45) + f.up * (0.025 * H);
+		sk.set(base + 1, ac, SKELFIT_JOINT_FLAG_DERIVED, 0.1f);
+	}
+	// Vertebral joints: on the torso's centre line between sacroiliac and skull base, spaced by typical
+	// vertebral heights (the spine stage replaces them with the paper's curve).
+	fill_spine_by_levels(sw, f, sk);
+	if (arena.failed) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	return SKELFIT_OK;
+}
+
+} // namespace skelfit
+
+// [SECTION] report
+namespace skelfit {
+
+static void store(float* out, Vec3 v) {
+	out[0] = float(v.x);
+	out[1] = float(v.y);
+	out[2] = float(v.z);
+}
+
+static void report_frame(const Frame& f, skelfit_frame& out) {
+	store(out.origin, f.up * f.h_min);
+	store(out.up, f.up);
+	store(out.front, f.front);
+	store(out.left, f.left);
+	out.height = float(f.height);
+	out.up_cue = f.up_cue;
+	out.front_cue = f.front_cue;
+}
+
+} // namespace skelfit
+
+// [SECTION] public C API
+namespace skelfit {
+
+struct JointInfo {
+	const char* name;
+	int32_t parent;
+};
+
+static const JointInfo kJoints[SKELFIT_JOINT_COUNT] = {
+    {"humanoid_root", SKELFIT_JOINT_UNKNOWN},
+    {"sacroiliac", SKELFIT_JOINT_HUMANOID_ROOT},
+    {"vl5", SKELFIT_JOINT_HUMANOID_ROOT},
+    {"vl4", SKELFIT_JOINT_VL5},
+    {"vl3", SKELFIT_JOINT_VL4},
+    {"vl2", SKELFIT_JOINT_VL3},
+    {"vl1", SKELFIT_JOINT_VL2},
+    {"vt12", SKELFIT_JOINT_VL1},
+    {"vt11", SKELFIT_JOINT_VT12},
+    {"vt10", SKELFIT_JOINT_VT11},
+    {"vt9", SKELFIT_JOINT_VT10},
+    {"vt8", SKELFIT_JOINT_VT9},
+    {"vt7", SKELFIT_JOINT_VT8},
+    {"vt6", SKELFIT_JOINT_VT7},
+    {"vt5", SKELFIT_JOINT_VT6},
+    {"vt4", SKELFIT_JOINT_VT5},
+    {"vt3", SKELFIT_JOINT_VT4},
+    {"vt2", SKELFIT_JOINT_VT3},
+    {"vt1", SKELFIT_JOINT_VT2},
+    {"vc7", SKELFIT_JOINT_VT1},
+    {"vc6", SKELFIT_JOINT_VC7},
+    {"vc5", SKELFIT_JOINT_VC6},
+    {"vc4", SKELFIT_JOINT_VC5},
+    {"vc3", SKELFIT_JOINT_VC4},
+    {"vc2", SKELFIT_JOINT_VC3},
+    {"vc1", SKELFIT_JOINT_VC2},
+    {"skullbase", SKELFIT_JOINT_VC1},
+    {"skull_tip", SKELFIT_JOINT_SKULLBASE},
+    {"l_hip", SKELFIT_JOINT_SACROILIAC},
+    {"l_knee", SKELFIT_JOINT_L_HIP},
+    {"l_talocrural", SKELFIT_JOINT_L_KNEE},
+    {"l_metatarsophalangeal", SKELFIT_JOINT_L_TALOCRURAL},
+    {"r_hip", SKELFIT_JOINT_SACROILIAC},
+    {"r_knee", SKELFIT_JOINT_R_HIP},
+    {"r_talocrural", SKELFIT_JOINT_R_KNEE},
+    {"r_metatarsophalangeal", SKELFIT_JOINT_R_TALOCRURAL},
+    {"l_sternoclavicular", SKELFIT_JOINT_VT1},
+    {"l_acromioclavicular", SKELFIT_JOINT_L_STERNOCLAVICULAR},
+    {"l_shoulder", SKELFIT_JOINT_L_ACROMIOCLAVICULAR},
+    {"l_elbow", SKELFIT_JOINT_L_SHOULDER},
+    {"l_radiocarpal", SKELFIT_JOINT_L_ELBOW},
+    {"r_sternoclavicular", SKELFIT_JOINT_VT1},
+    {"r_acromioclavicular", SKELFIT_JOINT_R_STERNOCLAVICULAR},
+    {"r_shoulder", SKELFIT_JOINT_R_ACROMIOCLAVICULAR},
+    {"r_elbow", SKELFIT_JOINT_R_SHOULDER},
+    {"r_radiocarpal", SKELFIT_JOINT_R_ELBOW},
+};
+
+static bool finite3(const float* p) { return isfinite(p[0]) && isfinite(p[1]) && isfinite(p[2]); }
+static bool in_range3(const float* p) {
+	return fabsf(p[0]) <= SKELFIT_MAX_COORDINATE && fabsf(p[1]) <= SKELFIT_MAX_COORDINATE &&
+	       fabsf(p[2]) <= SKELFIT_MAX_COORDINATE;
+}
+
+// A hint vector: zero = absent; otherwise finite and of usable length.
+static int32_t read_hint(const float* h, Vec3& out, bool& present) {
+	present = false;
+	if (!finite3(h)) return SKELFIT_ERROR_NON_FINITE;
+	Vec3 v(h[0], h[1], h[2]);
+	if (v.x == 0 && v.y == 0 && v.z == 0) return SKELFIT_OK;
+	if (!(length(v) > 1e-20)) return SKELFIT_ERROR_INVALID_OPTIONS;
+	out = normalize(v);
+	present = true;
+	return SKELFIT_OK;
+}
+
+static int32_t validate_rough(const skelfit_input_joint* rough, size_t count) {
+	if (count == 0) return SKELFIT_OK;
+	if (!rough) return SKELFIT_ERROR_NULL_ARGUMENT;
+	if (count > SKELFIT_MAX_ROUGH_JOINTS) return SKELFIT_ERROR_INVALID_SKELETON;
+	bool seen[SKELFIT_JOINT_COUNT] = {};
+	for (size_t i = 0; i < count; ++i) {
+		const skelfit_input_joint& j = rough[i];
+		if (j.id < SKELFIT_JOINT_UNKNOWN || j.id >= SKELFIT_JOINT_COUNT) return SKELFIT_ERROR_INVALID_SKELETON;
+		// Parents come first: this also rules out cycles.
+		if (j.parent < -1 || j.parent >= int64_t(i)) return SKELFIT_ERROR_INVALID_SKELETON;
+		if (j.id >= 0) {
+			if (seen[j.id]) return SKELFIT_ERROR_INVALID_SKELETON;
+			seen[j.id] = true;
+		}
+		if (!finite3(j.position)) return SKELFIT_ERROR_NON_FINITE;
+		if (!in_range3(j.position)) return SKELFIT_ERROR_COORDINATE_RANGE;
+	}
+	return SKELFIT_OK;
+}
+
+static int32_t fail(int32_t status, int32_t stage, skelfit_report* report, const char* message) {
+	if (report) {
+		report->status = status;
+		report->failed_stage = stage;
+		const char* m = message && *message ? message : skelfit_status_string(status);
+		snprintf(report->message, sizeof(report->message), "%s", m);
+	}
+	return status;
+}
+
+// Up from a rough skeleton (§3.1): the mean of the ankle -> hip vectors of both legs.
+static bool up_from_rough(const skelfit_input_joint* rough, size_t count, Vec3& up) {
+	const float* p[4] = {nullptr, nullptr, nullptr, nullptr};
+	for (size_t i = 0; i < count; ++i) {
+		int id = rough[i].id;
+		if (id == SKELFIT_JOINT_L_HIP) p[0] = rough[i].position;
+		if (id == SKELFIT_JOINT_L_TALOCRURAL) p[1] = rough[i].position;
+		if (id == SKELFIT_JOINT_R_HIP) p[2] = rough[i].position;
+		if (id == SKELFIT_JOINT_R_TALOCRURAL) p[3] = rough[i].position;
+	}
+	if (!p[0] || !p[1] || !p[2] || !p[3]) return false;
+	Vec3 v = (Vec3(p[0][0], p[0][1], p[0][2]) - Vec3(p[1][0], p[1][1], p[1][2])) +
+	         (Vec3(p[2][0], p[2][1], p[2][2]) - Vec3(p[3][0], p[3][1], p[3][2]));
+	if (!(length(v) > 0)) return false;
+	up = normalize(v);
+	return true;
+}
+
+static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joint_count, const uint32_t* indices,
+                   size_t index_count, const float* positions, size_t vertex_count, size_t stride,
+                   const skelfit_input_joint* rough, size_t rough_count, const skelfit_options* options,
+                   skelfit_report* report) {
+	// Boundary validation: every input, each class of error its own status.
+	if (report && report->struct_size != 0 && report->struct_size != sizeof(skelfit_report))
+		return SKELFIT_ERROR_STRUCT_SIZE;
+	if (report) {
+		memset(report, 0, sizeof(*report));
+		report->struct_size = sizeof(skelfit_report);
+	}
+	if (joints && joint_capacity) memset(joints, 0, size_t(joint_capacity) * sizeof(skelfit_joint));
+	if (joint_count) *joint_count = 0;
+	const int32_t V = SKELFIT_STAGE_VALIDATE;
+	if (!joints || !joint_count || !indices || !positions) return fail(SKELFIT_ERROR_NULL_ARGUMENT, V, report, nullptr);
+	if (joint_capacity < SKELFIT_JOINT_COUNT) return fail(SKELFIT_ERROR_CAPACITY, V, report, nullptr);
+	if (options && options->struct_size != 0 && options->struct_size != sizeof(skelfit_options))
+		return fail(SKELFIT_ERROR_STRUCT_SIZE, V, report, nullptr);
+	if (stride < 12 || stride % 4 != 0) return fail(SKELFIT_ERROR_INVALID_STRIDE, V, report, nullptr);
+	if (index_count == 0 || index_count % 3 != 0) return fail(SKELFIT_ERROR_INVALID_INDEX_COUNT, V, report, nullptr);
+	if (vertex_count > SKELFIT_MAX_VERTICES || index_count / 3 > SKELFIT_MAX_TRIANGLES)
+		return fail(SKELFIT_ERROR_MESH_TOO_LARGE, V, report, nullptr);
+	if (vertex_count == 0) return fail(SKELFIT_ERROR_INDEX_OUT_OF_RANGE, V, report, nullptr);
+	for (size_t i = 0; i < index_count; ++i)
+		if (indices[i] >= vertex_count) return fail(SKELFIT_ERROR_INDEX_OUT_OF_RANGE, V, report, nullptr);
+	for (size_t i = 0; i < vertex_count; ++i) {
+		const float* p = reinterpret_cast<const float*>(reinterpret_cast<const char*>(positions) + i * stride);
+		if (!finite3(p)) return fail(SKELFIT_ERROR_NON_FINITE, V, report, nullptr);
+		if (!in_range3(p)) return fail(SKELFIT_ERROR_COORDINATE_RANGE, V, report, nullptr);
+	}
+	Vec3 up_hint, front_hint;
+	bool has_up = false, has_front = false;
+	if (options) {
+		int32_t st = read_hint(options->up, up_hint, has_up);
+		if (st == SKELFIT_OK) st = read_hint(options->front, front_hint, has_front);
+		if (st != SKELFIT_OK) return fail(st, V, report, "invalid up/front hint");
+		if (has_up && has_front && length(cross(up_hint, front_hint)) < 1e-3)
+			return fail(SKELFIT_ERROR_INVALID_OPTIONS, V, report, "up and front hints are parallel");
+	}
+	int32_t st = validate_rough(rough, rough_count);
+	if (st != SKELFIT_OK) return fail(st, V, report, nullptr);
+	if (report) {
+		report->input_vertices = uint32_t(vertex_count);
+		report->input_triangles = uint32_t(index_count / 3);
+		report->stages_done |= 1u << SKELFIT_STAGE_VALIDATE;
+	}
+
+	// Prepare: weld, clean, pick the body parts.
+	Arena arena(options ? &options->allocator : nullptr);
+	Mesh mesh;
+	PrepareStats ps;
+	st = prepare_mesh(arena, indices, index_count, positions, vertex_count, stride, mesh, ps);
+	if (st != SKELFIT_OK) return fail(st, SKELFIT_STAGE_PREPARE, report, nullptr);
+	uint32_t warnings = 0;
+	if (ps.parts_dropped) warnings |= SKELFIT_WARNING_PARTS_DROPPED;
+	if (ps.open_edges) warnings |= SKELFIT_WARNING_OPEN_SECTIONS;
+	if (ps.body_triangles < 2000) warnings |= SKELFIT_WARNING_LOW_RESOLUTION;
+	if (report) {
+		report->welded_vertices = ps.welded_vertices;
+		report->degenerate_triangles = ps.degenerate_triangles;
+		report->component_count = ps.component_count;
+		report->body_component_count = ps.body_component_count;
+		report->body_triangles = ps.body_triangles;
+		report->open_edges = ps.open_edges;
+		store(report->bbox_min, mesh.bbox_min);
+		store(report->bbox_max, mesh.bbox_max);
+		report->stages_done |= 1u << SKELFIT_STAGE_PREPARE;
+	}
+
+	// Rough skeleton: the transverse normal from its legs (§3.1) unless the caller gave up.
+	bool up_from_skeleton = false;
+	if (!has_up && rough_count && up_from_rough(rough, rough_count, up_hint)) {
+		has_up = true;
+		up_from_skeleton = true;
+	}
+	Prealign pa;
+	char message[124] = {0};
+	st = prealign(arena, mesh, has_up ? &up_hint : nullptr, has_front ? &front_hint : nullptr, pa, message,
+	              sizeof(message));
+	if (st != SKELFIT_OK) return fail(st, SKELFIT_STAGE_PREALIGN, report, message);
+	if (up_from_skeleton) pa.frame.up_cue = SKELFIT_CUE_ROUGH_SKELETON;
+	warnings |= pa.warnings;
+	Skeleton sk = pa.seeds;
+	// Joints with a role in the rough skeleton replace the pre-aligned seeds.
+	if (rough_count) {
+		uint32_t known = 0;
+		for (size_t i = 0; i < rough_count; ++i) {
+			int id = rough[i].id;
+			if (id < 0) continue;
+			sk.set(id, Vec3(rough[i].position[0], rough[i].position[1], rough[i].position[2]),
+			       SKELFIT_JOINT_FLAG_FROM_ROUGH, 0.5f);
+			++known;
+		}
+		if (known < 13) warnings |= SKELFIT_WARNING_ROUGH_INCOMPLETE;
+	}
+	if (report) {
+		report_frame(pa.frame, report->frame);
+		for (int j = 0; j < SKELFIT_JOINT_COUNT; ++j)
+			if (pa.seeds.valid(j)) {
+				store(report->prealign[j], pa.seeds.p[j]);
+				report->prealign_mask |= uint64_t(1) << j;
+			}
+		report->sweep_slices = pa.sweep_slices;
+		report->stages_done |= 1u << SKELFIT_STAGE_PREALIGN;
+	}
+
+	// Output: every joint, id order.
+	for (int j = 0; j < SKELFIT_JOINT_COUNT; ++j) {
+		if (!sk.valid(j)) return fail(SKELFIT_ERROR_STAGE_FAILED, SKELFIT_STAGE_JOINTS, report, "a joint was not placed");
+		Vec3 p = sk.p[j];
+		if (!(isfinite(p.x) && isfinite(p.y) && isfinite(p.z)))
+			return fail(SKELFIT_ERROR_STAGE_FAILED, SKELFIT_STAGE_JOINTS, report, "a joint position is not finite");
+	}
+	if (arena.failed) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_JOINTS, report, nullptr);
+	for (int j = 0; j < SKELFIT_JOINT_COUNT; ++j) {
+		skelfit_joint& o = joints[j];
+		o.id = j;
+		o.parent = kJoints[j].parent;
+		store(o.position, sk.p[j]);
+		o.confidence = sk.confidence[j];
+		o.flags = sk.flags[j];
+		if (o.flags & SKELFIT_JOINT_FLAG_FALLBACK) warnings |= SKELFIT_WARNING_FALLBACK_USED;
+	}
+	*joint_count = SKELFIT_JOINT_COUNT;
+	if (report) {
+		report->status = SKELFIT_OK;
+		report->warnings = warnings;
+		report->stages_done |= 1u << SKELFIT_STAGE_JOINTS;
+	}
+	return SKELFIT_OK;
+}
+
+} // namespace skelfit
+
+// Public struct layout is part of the ABI (mirrored by tests/c99_check.c and the ctypes test).
+static_assert(sizeof(skelfit_joint) == 32, "skelfit_joint layout");
+static_assert(sizeof(skelfit_input_joint) == 20, "skelfit_input_joint layout");
+static_assert(sizeof(skelfit_point) == 16, "skelfit_point layout");
+static_assert(sizeof(skelfit_frame) == 64, "skelfit_frame layout");
+
+extern "C" {
+
+SKELFIT_API const char* skelfit_status_string(int32_t status) {
+	switch (status) {
+	case SKELFIT_OK: return "success";
+	case SKELFIT_ERROR_NULL_ARGUMENT: return "a required pointer argument is NULL";
+	case SKELFIT_ERROR_INVALID_STRIDE: return "vertex stride must be at least 12 bytes and a multiple of 4";
+	case SKELFIT_ERROR_INVALID_INDEX_COUNT: return "index count must be a positive multiple of 3";
+	case SKELFIT_ERROR_INDEX_OUT_OF_RANGE: return "a triangle index is out of range of the vertex count";
+	case SKELFIT_ERROR_NON_FINITE: return "a coordinate is NaN or infinite";
+	case SKELFIT_ERROR_COORDINATE_RANGE: return "a coordinate exceeds the supported magnitude (1e7)";
+	case SKELFIT_ERROR_EMPTY_MESH: return "the mesh has no non-degenerate triangle or no extent";
+	case SKELFIT_ERROR_MESH_TOO_LARGE: return "the mesh exceeds the supported vertex or triangle count";
+	case SKELFIT_ERROR_CAPACITY: return "the joint output array is smaller than SKELFIT_JOINT_COUNT";
+	case SKELFIT_ERROR_OUT_OF_MEMORY: return "out of memory";
+	case SKELFIT_ERROR_STRUCT_SIZE: return "struct_size does not match this library's structure";
+	case SKELFIT_ERROR_INVALID_OPTIONS: return "invalid options (a hint is degenerate, or up is parallel to front)";
+	case SKELFIT_ERROR_INVALID_SKELETON: return "invalid rough skeleton (bad id, parent order or repeated role)";
+	case SKELFIT_ERROR_NOT_HUMAN: return "the mesh does not show the structure of a standing human";
+	case SKELFIT_ERROR_FRAME: return "the body frame could not be determined";
+	case SKELFIT_ERROR_STAGE_FAILED: return "a fitting stage failed";
+	case SKELFIT_ERROR_INVALID_ARGUMENT: return "an argument is out of its documented range";
+	default: return "unknown status";
+	}
+}
+
+SKELFIT_API uint32_t skelfit_version(void) { return SKELFIT_VERSION; }
+
+SKELFIT_API const char* skelfit_joint_name(int32_t id) {
+	if (id < 0 || id >= SKELFIT_JOINT_COUNT) return nullptr;
+	return skelfit::kJoints[id].name;
+}
+
+SKELFIT_API int32_t skelfit_joint_parent(int32_t id) {
+	if (id < 0 || id >= SKELFIT_JOINT_COUNT) return SKELFIT_JOINT_UNKNOWN;
+	return skelfit::kJoints[id].parent;
+}
+
+SKELFIT_API int32_t skelfit_joint_from_name(const char* name) {
+	if (!name) return SKELFIT_JOINT_UNKNOWN;
+	for (int32_t i = 0; i < SKELFIT_JOINT_COUNT; ++i)
+		if (strcmp(name, skelfit::kJoints[i].name) == 0) return i;
+	return SKELFIT_JOINT_UNKNOWN;
+}
+
+SKELFIT_API int32_t skelfit_fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joint_count,
+                                const uint32_t* indices, size_t index_count, const float* vertex_positions,
+                                size_t vertex_count, size_t vertex_positions_stride,
+                                const skelfit_input_joint* rough_joints, size_t rough_joint_count,
+                                const skelfit_options* options, skelfit_report* report) {
+	return skelfit::fit(joints, joint_capacity, joint_count, indices, index_count, vertex_positions, vertex_count,
+	                    vertex_positions_stride, rough_joints, rough_joint_count, options, report);
+}
+
+} // extern "C"
