@@ -55,7 +55,7 @@ enum skelfit_status_code {
 	SKELFIT_ERROR_CAPACITY = 9,             /* joint_capacity < SKELFIT_JOINT_COUNT */
 	SKELFIT_ERROR_OUT_OF_MEMORY = 10,       /* the allocator returned NULL */
 	SKELFIT_ERROR_STRUCT_SIZE = 11,         /* struct_size is neither 0 nor a size this library knows */
-	SKELFIT_ERROR_INVALID_OPTIONS = 12,     /* a hint is the zero vector, not unit-able, or up is parallel to front */
+	SKELFIT_ERROR_INVALID_OPTIONS = 12,     /* a hint is too short to normalise, or up is parallel to front */
 	SKELFIT_ERROR_INVALID_SKELETON = 13,    /* rough skeleton: bad parent index, cycle, unknown or repeated id */
 	SKELFIT_ERROR_NOT_HUMAN = 14,           /* the mesh does not show the structure of a standing human */
 	SKELFIT_ERROR_FRAME = 15,               /* the body frame could not be determined (give up/front hints) */
@@ -285,7 +285,11 @@ typedef struct skelfit_report {
 	/* limbs (§3.3) */
 	skelfit_limb_report limbs[4];
 
-	uint32_t reserved[64];
+	/* the cues for the front's sign (§3.1), > 0 votes for the chosen front's head axis: [0] face (sharpest
+	 * protrusion, the nose), [1] feet (pointing forward from the ankles), [2] neck (behind the head), [3] unused */
+	float front_votes[4];
+
+	uint32_t reserved[60];
 } skelfit_report;
 
 /* [SECTION] Functions */

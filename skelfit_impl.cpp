@@ -198,6 +198,7 @@ struct Vec2 {
 inline Vec2 operator+(Vec2 a, Vec2 b) { return Vec2(a.x + b.x, a.y + b.y); }
 inline Vec2 operator-(Vec2 a, Vec2 b) { return Vec2(a.x - b.x, a.y - b.y); }
 inline Vec2 operator*(Vec2 a, double s) { return Vec2(a.x * s, a.y * s); }
+inline Vec2 lerp2(Vec2 a, Vec2 b, double t) { return a + (b - a) * t; }
 inline double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
 inline double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
 inline double length(Vec2 a) { return sqrt(dot(a, a)); }
@@ -784,10 +785,11 @@ static bool ray_inside(const Mesh& m, const Buf<uint32_t>& tris, Vec3 p, Vec3 d)
 // Welds equal positions, drops degenerate triangles, finds connected components and keeps the body parts.
 // Input: validated positions/indices. Output: `mesh` with the body triangles; stats for the report.
 // Body parts: every component with at least 2% of the total surface area (game characters come as several
-// overlapping pieces: head, torso, limbs), plus smaller components that touch those and are not enclosed
-// by them (hands or feet modelled apart). Small parts enclosed by larger ones (eyeballs, teeth, tongue;
-// tested by ray parity along three directions, majority) and small parts far from the body (debris,
-// props on the ground) are left out: they would add false loops to every section.
+// overlapping pieces: head, torso, limbs), plus components of 0.5%..2% that touch those and are not enclosed
+// by them (hands or feet modelled apart). Parts enclosed by larger ones (tested by ray parity from nine
+// probes along three directions, majority), details under 0.5% (eyeballs, which in MakeHuman-style heads
+// sit outside the skin in their sockets; teeth; tongue) and parts far from the body (debris, props) are left
+// out: they would add false loops to every section.
 static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_count, const float* positions,
                             size_t vertex_count, size_t stride, Mesh& mesh, PrepareStats& stats) {
 	// Weld: sort vertex ids by position (ties by id: deterministic), map each to its first equal.
@@ -936,20 +938,36 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 		bool touches = true;
 		for (int ax = 0; ax < 3; ++ax)
 			if (c.lo[ax] > body_hi[ax] + margin || c.hi[ax] < body_lo[ax] - margin) touches = false;
-		// Tiny bits (< 0.05% of the area) carry no shape worth the test.
-		if (!touches || c.area < 0.0005 * total_area || tested >= 64) {
+		// Parts under 0.5% of the area are details, not limbs (a separately modelled hand is ~2.5% of the
+		// skin, Lund & Browder's chart): eyeballs in their sockets, teeth, buttons, debris.
+		if (!touches || c.area < 0.005 * total_area || tested >= 64) {
 			stats.parts_dropped = true;
 			continue;
 		}
 		++tested;
+		// Probes: the box centre and eight of the part's vertices, each moved a quarter of the way to the
+		// centre (just under its surface); a probe is inside when two of three rays say so.
 		Vec3 centre = (c.lo + c.hi) * 0.5;
-		Vec3 probe = mesh.vertices[c.first_vertex];
 		static const double dirs[3][3] = {{0.5773, 0.5774, 0.5775}, {-0.6011, 0.4987, -0.6245}, {0.3121, -0.8123, 0.4925}};
-		int inside = 0;
-		for (int r = 0; r < 3; ++r) {
-			Vec3 d(dirs[r][0], dirs[r][1], dirs[r][2]);
-			inside += ray_inside(mesh, big_tris, lerp(probe, centre, 0.5), normalize(d)) ? 1 : 0;
+		int inside = 0, probes = 0;
+		uint32_t step = std::max<uint32_t>(1, c.triangles / 8);
+		for (uint32_t k = 0; k <= c.triangles && probes < 9; k += step) {
+			Vec3 probe = centre;
+			if (probes > 0) {
+				// the k-th triangle of this component
+				size_t seen = 0, t = 0;
+				for (t = 0; t < tri_count; ++t)
+					if (tri_comp[t] == i && seen++ == k) break;
+				if (t == tri_count) break;
+				probe = lerp(mesh.vertices[mesh.triangles[t * 3]], centre, 0.25);
+			}
+			int votes = 0;
+			for (int r = 0; r < 3; ++r)
+				votes += ray_inside(mesh, big_tris, probe, normalize(Vec3(dirs[r][0], dirs[r][1], dirs[r][2]))) ? 1 : 0;
+			inside += votes >= 2 ? 1 : 0;
+			++probes;
 		}
+		inside = 2 * inside > probes ? 2 : 0;
 		if (inside >= 2) stats.parts_dropped = true;
 		else c.keep = 1;
 	}
@@ -1861,11 +1879,13 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 			return SKELFIT_ERROR_NOT_HUMAN;
 		}
 		int base = k == 0 ? SKELFIT_JOINT_L_STERNOCLAVICULAR : SKELFIT_JOINT_R_STERNOCLAVICULAR;
-		// Shoulder: the last arm section before the torso, moved on by about an arm radius.
+		// Shoulder: the last arm section before the torso lies at the armpit. The glenohumeral centre sits about
+		// one arm radius r above the armpit's apex, so the plane perpendicular to an arm hanging at angle theta
+		// from the vertical meets the arm's axis r cos(theta) distal of the joint: move on by that much.
 		Vec3 end = tr.c[tr.count - 1];
 		Vec3 adir = normalize(tr.c[tr.count - 1] - tr.c[std::max(0, tr.count - 5)]);
 		double r_arm = tr.perimeter[tr.count - 1] / (2 * kPi);
-		Vec3 shoulder = end + adir * r_arm;
+		Vec3 shoulder = end + adir * (r_arm * std::max(0.0, dot(adir, f.up)));
 		// Wrist: the narrowest section between 0.05 H and 0.15 H from the tip (hand length 0.108 H).
 		double s = 0, best_p = DBL_MAX, s_wrist = kHandLength * H * 0.8;
 		Vec3 wrist = along(tr.c, tr.count, s_wrist);
@@ -1917,6 +1937,587 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 	fill_spine_by_levels(sw, f, sk);
 	if (arena.failed) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	return SKELFIT_OK;
+}
+
+} // namespace skelfit
+
+// [SECTION] body frame & head
+namespace skelfit {
+
+// One transverse head slice (§3.1): the loops of the head at one height, measured in the transverse plane.
+struct HeadSlice {
+	double h = 0;       // height above h_min
+	Vec3 centroid;      // perimeter-weighted centroid of the slice's loops
+	double perimeter = 0;
+	Vec2 axis;          // major axis in the transverse basis (u, w)
+	double diameter = 0; // extent along the major axis
+	double elongation = 1; // ratio of the principal second moments (major / minor)
+	uint32_t first_point = 0, point_count = 0; // into HeadResult::points (2D, transverse basis)
+};
+
+struct HeadResult {
+	Buf<HeadSlice> slices;
+	Buf<Vec2> points;   // slice outlines in the transverse basis, slice after slice
+	Buf<uint32_t> loop_start; // per loop: index into points (closed loops), terminated by points.size()
+	Vec3 u, w;          // transverse basis used for `points`
+	uint32_t max_slice = 0;
+	uint32_t stop_reason = 0; // 1 diameter shrink (chin -> throat), 2 axes turned (head -> torso), 3 limit
+	double max_diameter = 0;
+	Vec3 neck_centroid;  // centroid of the first slice below the head (the throat), for the front cue
+	bool has_neck = false;
+	explicit HeadResult(Arena& a) : slices(a), points(a), loop_start(a) {}
+};
+
+// Length-weighted second moments of closed 2D polylines (the wire measure of measure_loop, in 2D).
+struct Moments2 {
+	double w = 0;
+	Vec2 mean;
+	double xx = 0, xy = 0, yy = 0;
+};
+static Moments2 wire_moments(const Vec2* p, const uint32_t* starts, size_t loops) {
+	Moments2 m;
+	for (size_t l = 0; l < loops; ++l)
+		for (uint32_t i = starts[l]; i < starts[l + 1]; ++i) {
+			uint32_t j = i + 1 < starts[l + 1] ? i + 1 : starts[l];
+			double len = length(p[j] - p[i]);
+			m.w += len;
+			m.mean = m.mean + (p[i] + p[j]) * (0.5 * len);
+		}
+	if (!(m.w > 0)) return m;
+	m.mean = m.mean * (1 / m.w);
+	for (size_t l = 0; l < loops; ++l)
+		for (uint32_t i = starts[l]; i < starts[l + 1]; ++i) {
+			uint32_t j = i + 1 < starts[l + 1] ? i + 1 : starts[l];
+			Vec2 a = p[i] - m.mean, b = p[j] - m.mean;
+			double len = length(p[j] - p[i]) / m.w;
+			m.xx += len * ((a.x * a.x + b.x * b.x) / 3 + a.x * b.x / 3);
+			m.yy += len * ((a.y * a.y + b.y * b.y) / 3 + a.y * b.y / 3);
+			m.xy += len * ((a.x * a.y + b.x * b.y) / 3 + (a.x * b.y + b.x * a.y) / 6);
+		}
+	return m;
+}
+
+// Head extraction (§3.1): transverse slices from the top of the body downward (step 0.4% of H). Per slice a
+// length-weighted 2D PCA gives the diameter (extent along the major axis). The slice of maximal diameter is
+// kept; the sweep stops at the chin -> throat transfer (diameter below 80% of the maximum, the threshold
+// PAPER-NOTES measured to work) or at the head -> torso transfer (major axis turned by more than 60 degrees
+// against the maximal slice; only tested where both slices are clearly elongated, since a near-circular slice
+// has no stable axis). Departure from the paper: the PCA is weighted by curve length, not by vertices
+// (dense ear and face vertices flip the axes, PAPER-NOTES).
+// Input: the prepared mesh, an index along f.up, the frame's up and height. Output: the head slices.
+static bool extract_head(Arena& arena, const Mesh& m, const AxisIndex& index, const Frame& f, HeadResult& out) {
+	const double H = f.height, step = 0.004 * H;
+	out.u = any_orthogonal(f.up);
+	out.w = cross(f.up, out.u);
+	Section s(arena);
+	Vec3 prev;
+	bool have_prev = false;
+	for (int k = 0; k * step < 0.3 * H; ++k) {
+		double h = H - (k + 0.5) * step;
+		s.clear();
+		if (!index.section(arena, m, f.h_min + h, s)) return false;
+		if (s.loops.empty()) continue;
+		// The head's loops: at the top, the longest loop; further down those near the previous centroid.
+		size_t seed = 0;
+		for (size_t i = 1; i < s.loops.size(); ++i)
+			if (have_prev ? distance(s.loops[i].centroid, prev) < distance(s.loops[seed].centroid, prev)
+			              : s.loops[i].perimeter > s.loops[seed].perimeter)
+				seed = i;
+		HeadSlice hs;
+		hs.h = h;
+		hs.first_point = uint32_t(out.points.size());
+		uint32_t first_loop = uint32_t(out.loop_start.size());
+		Vec3 c;
+		double per = 0;
+		for (size_t i = 0; i < s.loops.size(); ++i) {
+			const Loop& l = s.loops[i];
+			if (l.blob != s.loops[seed].blob && distance(l.centroid, s.loops[seed].centroid) > 0.05 * H) continue;
+			if (l.count < 3) continue;
+			out.loop_start.push_back(uint32_t(out.points.size()));
+			for (uint32_t q = 0; q < l.count; ++q) out.points.push_back(plane_coords(s.points[l.first + q], out.u, out.w));
+			c += l.centroid * l.perimeter;
+			per += l.perimeter;
+		}
+		if (arena.failed) return false;
+		if (!(per > 0)) continue;
+		hs.point_count = uint32_t(out.points.size()) - hs.first_point;
+		hs.centroid = c * (1 / per);
+		hs.perimeter = per;
+		size_t nloops = out.loop_start.size() - first_loop;
+		out.loop_start.push_back(uint32_t(out.points.size())); // sentinel, popped below
+		Moments2 mo = wire_moments(out.points.data, out.loop_start.data + first_loop, nloops);
+		out.loop_start.count--;
+		Eigen2 e = eigen_symmetric2(mo.xx, mo.xy, mo.yy);
+		hs.axis = e.vectors[0];
+		hs.elongation = e.values[1] > 0 ? e.values[0] / e.values[1] : 1e9;
+		double lo = DBL_MAX, hi = -DBL_MAX;
+		for (uint32_t q = hs.first_point; q < hs.first_point + hs.point_count; ++q) {
+			double t = dot(out.points[q], hs.axis);
+			lo = std::min(lo, t);
+			hi = std::max(hi, t);
+		}
+		hs.diameter = hi - lo;
+		// Termination (§3.1), tested against the maximal slice so far.
+		if (!out.slices.empty()) {
+			const HeadSlice& mx = out.slices[out.max_slice];
+			bool shrunk = hs.diameter < 0.8 * out.max_diameter;
+			bool turned = hs.elongation > 1.15 && mx.elongation > 1.15 && fabs(dot(hs.axis, mx.axis)) < 0.5;
+			if (shrunk || turned) {
+				out.stop_reason = shrunk ? 1 : 2;
+				out.neck_centroid = hs.centroid;
+				out.has_neck = true;
+				out.points.count = hs.first_point;
+				out.loop_start.count = first_loop;
+				break;
+			}
+		}
+		if (hs.diameter > out.max_diameter) {
+			out.max_diameter = hs.diameter;
+			out.max_slice = uint32_t(out.slices.size());
+		}
+		out.slices.push_back(hs);
+		prev = hs.centroid;
+		have_prev = true;
+	}
+	if (arena.failed) return false;
+	if (out.stop_reason == 0) out.stop_reason = 3;
+	out.loop_start.push_back(uint32_t(out.points.size()));
+	return out.slices.size() >= 5;
+}
+
+// Width of the 2D outline (loops of one slice) along the line {q : dot(q, a) = t}: max - min of the crossings'
+// coordinate along b. Returns 0 when the line misses the outline.
+static double chord_width(const HeadResult& hr, const HeadSlice& hs, Vec2 a, Vec2 b, double t) {
+	double lo = DBL_MAX, hi = -DBL_MAX;
+	for (size_t l = 0; l + 1 < hr.loop_start.size(); ++l) {
+		uint32_t s0 = hr.loop_start[l], s1 = hr.loop_start[l + 1];
+		if (s0 < hs.first_point || s0 >= hs.first_point + hs.point_count) continue;
+		for (uint32_t i = s0; i < s1; ++i) {
+			Vec2 p = hr.points[i], q = hr.points[i + 1 < s1 ? i + 1 : s0];
+			double fp = dot(p, a) - t, fq = dot(q, a) - t;
+			if ((fp >= 0) == (fq >= 0)) continue;
+			double y = dot(lerp2(p, q, fp / (fp - fq)), b);
+			lo = std::min(lo, y);
+			hi = std::max(hi, y);
+		}
+	}
+	return hi > lo ? hi - lo : 0.0;
+}
+
+// The body frame from the head (§3.1) and the cue that fixed the front's sign.
+struct FrameResult {
+	Frame frame;
+	double face_vote = 0;   // > 0: the sharp protrusion (nose) lies on +major axis
+	double neck_vote = 0;   // > 0: the neck lies behind the head centroid along -major axis
+	double feet_vote = 0;   // dot of the prealign's feet direction with +major axis
+	Vec3 major;             // the head's major axis (unsigned front axis)
+};
+
+// Sagittal and frontal normals (§3.1): principal axes of all head-slice outline points projected into one
+// transverse plane (length-weighted); the head is longer front-to-back than side-to-side, so the major axis is
+// the front axis. Its sign, in order of strength: the caller's hint; the face, i.e. the side of the sharpest
+// protrusion (the nose: at 1% of H behind the extreme point its chord is narrow, while the occiput's is wide);
+// agreement of the feet (prealign) and the neck (behind the head's centroid). left = up x front.
+static void frame_from_head(const HeadResult& hr, const Frame& pre, const Vec3* front_hint, FrameResult& out) {
+	Frame f = pre;
+	const double H = f.height;
+	Moments2 mo = wire_moments(hr.points.data, hr.loop_start.data, hr.loop_start.size() - 1);
+	Eigen2 e = eigen_symmetric2(mo.xx, mo.xy, mo.yy);
+	Vec2 a = e.vectors[0], b = e.vectors[1];
+	Vec3 major = normalize(hr.u * a.x + hr.w * a.y);
+	out.major = major;
+	// Face: the narrowest chord 1% of H inside the extreme point, per side, over the main head slices.
+	double narrow[2] = {DBL_MAX, DBL_MAX};
+	for (size_t k = 0; k < hr.slices.size(); ++k) {
+		const HeadSlice& hs = hr.slices[k];
+		if (hs.diameter < 0.85 * hr.max_diameter) continue;
+		for (int side = 0; side < 2; ++side) {
+			Vec2 dir = side == 0 ? a : a * -1.0;
+			double ext = -DBL_MAX;
+			for (uint32_t q = hs.first_point; q < hs.first_point + hs.point_count; ++q)
+				ext = std::max(ext, dot(hr.points[q], dir));
+			double wdt = chord_width(hr, hs, dir, b, ext - 0.01 * H);
+			if (wdt > 0) narrow[side] = std::min(narrow[side], wdt / hs.diameter);
+		}
+	}
+	if (narrow[0] < DBL_MAX && narrow[1] < DBL_MAX) out.face_vote = (narrow[1] - narrow[0]) / std::max(narrow[0], narrow[1]);
+	// Neck: the slice below the head lies behind the head centroid.
+	Vec3 head_c;
+	double wsum = 0;
+	for (size_t k = 0; k < hr.slices.size(); ++k) {
+		head_c += hr.slices[k].centroid * hr.slices[k].perimeter;
+		wsum += hr.slices[k].perimeter;
+	}
+	head_c = head_c * (1 / wsum);
+	if (hr.has_neck) out.neck_vote = -dot(reject(hr.neck_centroid - head_c, f.up), major) / (0.01 * H);
+	out.feet_vote = pre.front_cue == SKELFIT_CUE_FEET ? dot(pre.front, major) : 0.0;
+	double sign;
+	if (front_hint) {
+		sign = dot(*front_hint, major) >= 0 ? 1 : -1;
+		f.front_cue = SKELFIT_CUE_HINT;
+	} else if (fabs(out.face_vote) > 0.15) {
+		sign = out.face_vote > 0 ? 1 : -1;
+		f.front_cue = SKELFIT_CUE_FACE;
+	} else if (out.feet_vote != 0) {
+		sign = out.feet_vote > 0 ? 1 : -1;
+		f.front_cue = SKELFIT_CUE_FEET;
+	} else {
+		sign = out.neck_vote >= 0 ? 1 : -1;
+		f.front_cue = SKELFIT_CUE_PCA;
+	}
+	f.front = major * sign;
+	if (front_hint) f.front = normalize(reject(*front_hint, f.up)); // the hint wins (DESIGN §4)
+	f.left = normalize(cross(f.up, f.front));
+	f.front = normalize(cross(f.left, f.up));
+	out.frame = f;
+}
+
+// Skull base (§3.1): the head centroid (perimeter-weighted mean of the slice centroids) projected onto the
+// slice of largest forward extent (the nose), averaged with the centre of a least-squares circle fitted to the
+// back of that slice (the occiput, whose centre lies near the joint; the paper's Fig. 2). skull_tip is
+// that joint moved along up to the cranial roof.
+struct SkullResult {
+	Vec3 centroid, projected, occipital_center, joint, tip;
+	uint32_t nose_slice = 0;
+	bool circle_ok = false;
+};
+
+static bool fit_skull(Arena& arena, const HeadResult& hr, const Frame& f, SkullResult& out) {
+	Vec3 c;
+	double wsum = 0;
+	for (size_t k = 0; k < hr.slices.size(); ++k) {
+		c += hr.slices[k].centroid * hr.slices[k].perimeter;
+		wsum += hr.slices[k].perimeter;
+	}
+	if (!(wsum > 0)) return false;
+	out.centroid = c * (1 / wsum);
+	Vec2 front2(dot(f.front, hr.u), dot(f.front, hr.w));
+	double best = -DBL_MAX;
+	for (size_t k = 0; k < hr.slices.size(); ++k) {
+		const HeadSlice& hs = hr.slices[k];
+		for (uint32_t q = hs.first_point; q < hs.first_point + hs.point_count; ++q) {
+			double e = dot(hr.points[q], front2);
+			if (e > best) {
+				best = e;
+				out.nose_slice = uint32_t(k);
+			}
+		}
+	}
+	const HeadSlice& ns = hr.slices[out.nose_slice];
+	out.projected = reject(out.centroid, f.up) + f.up * (f.h_min + ns.h);
+	Vec2 pc = plane_coords(out.projected, hr.u, hr.w);
+	Buf<Vec2> back(arena);
+	// The back of the slice: points within 60 degrees of straight backwards as seen from the projected centroid
+	// (wider windows reach the ears, whose bulge pulls the circle's centre forward).
+	for (uint32_t q = ns.first_point; q < ns.first_point + ns.point_count; ++q) {
+		Vec2 d = hr.points[q] - pc;
+		if (dot(d, front2) < -0.5 * length(d)) back.push_back(hr.points[q]);
+	}
+	if (arena.failed) return false;
+	Circle2 circle;
+	out.circle_ok = fit_circle(back.data, back.size(), circle);
+	Vec2 joint2 = out.circle_ok ? (pc + circle.center) * 0.5 : pc;
+	Vec3 in_plane = hr.u * joint2.x + hr.w * joint2.y;
+	out.occipital_center = hr.u * circle.center.x + hr.w * circle.center.y + f.up * (f.h_min + ns.h);
+	out.joint = in_plane + f.up * (f.h_min + ns.h);
+	out.tip = in_plane + f.up * f.h_max;
+	return true;
+}
+
+} // namespace skelfit
+
+// [SECTION] torso & spine
+namespace skelfit {
+
+// Depth of the intervertebral joints behind the skin of the back, fraction of H, for the paper's "heuristic
+// value depending on the body's overall height" (§3.2). From typical adult sagittal anatomy (1.75 m): at
+// T6/T7 the skin over the spinous process lies ~5.5 cm behind the centre of the disc (spinous process and
+// lamina ~3 cm, half the vertebral body ~1.5 cm, soft tissue ~1 cm); at L3/L4 ~7.5 cm (longer spinous
+// processes, deeper bodies, more soft tissue); the sacrum's centre lies ~6 cm in front of its dorsal skin.
+static const double kThoracicDepth = 0.032;
+static const double kLumbarDepth = 0.043;
+static const double kSacrumDepth = 0.036;
+static const double kCervicaleHeight = 0.856; // C7/T1 above the sole, fraction of stature (ANSUR II)
+
+// Front and back envelope of the median silhouette as functions of height (§3.2): F(h) the most forward,
+// B(h) the most backward point of the front and back segments at height h (signed distance to the frontal
+// plane, normal forward). Departure from the paper: the characteristic points are taken on the outer envelope,
+// because the closed median section runs into the mouth and nose cavities (PAPER-NOTES: the literal throat
+// lands inside the mouth).
+struct Silhouette {
+	double h0 = 0, dh = 0; // sample k is at height h0 + k dh (above h_min)
+	int count = 0;
+	Buf<double> front, back; // NaN where the segment has no point at that height
+	double lateral = 0;      // offset of the median plane along left
+	Vec3 crotch;             // lowest point of the silhouette
+	explicit Silhouette(Arena& a) : front(a), back(a) {}
+};
+
+struct TorsoPoints {
+	double h[6] = {0, 0, 0, 0, 0, 0}, d[6] = {0, 0, 0, 0, 0, 0}; // neck, back, lumbar, sacroiliac, throat, crotch
+	bool found[6] = {false, false, false, false, false, false};    // a true local extremum (not a window end)
+	enum { NECK = 0, BACK = 1, LUMBAR = 2, SACROILIAC = 3, THROAT = 4, CROTCH = 5 };
+};
+
+// Median section (§3.2): the mesh cut by the sagittal plane through the torso's centre; the longest closed loop
+// is the silhouette of head, neck and torso. Interpolated by a closed cubic B-spline, split at its lowest and
+// highest points into the front and back segments, resampled as envelopes over height.
+static bool torso_silhouette(Arena& arena, const Mesh& m, const Frame& f, double lateral, Silhouette& out) {
+	const double H = f.height;
+	Section s(arena);
+	PlaneCut cut{f.left, lateral};
+	if (!section_mesh(arena, m, nullptr, 0, cut, s)) return false;
+	// The silhouette is the curve of largest extent along up. A mesh open at the mouth (low-poly proxies) gives
+	// an open chain there; the B-spline closes the gap.
+	int best = -1;
+	double best_extent = 0;
+	for (size_t i = 0; i < s.loops.size(); ++i) {
+		const Loop& l = s.loops[i];
+		double extent = dot(l.hi - l.lo, Vec3(fabs(f.up.x), fabs(f.up.y), fabs(f.up.z)));
+		if (l.count >= 8 && extent > best_extent) {
+			best_extent = extent;
+			best = int(i);
+		}
+	}
+	if (best < 0 || best_extent < 0.3 * H) return false;
+	const Loop& loop = s.loops[size_t(best)];
+	BSpline spline;
+	if (!bspline_interpolate(arena, s.points.data + loop.first, loop.count, true, spline)) return false;
+	// Dense samples of the spline in (d, h): 4 per span.
+	size_t ns = size_t(loop.count) * 4;
+	Buf<Vec2> q(arena);
+	if (!q.resize(ns)) return false;
+	size_t lo = 0, hi = 0;
+	for (size_t i = 0; i < ns; ++i) {
+		Vec3 p = spline.evaluate(double(i) / 4);
+		q[i] = Vec2(dot(p, f.front), dot(p, f.up) - f.h_min);
+		if (q[i].y < q[lo].y) lo = i;
+		if (q[i].y > q[hi].y) hi = i;
+	}
+	out.lateral = lateral;
+	Vec3 low = spline.evaluate(double(lo) / 4);
+	out.crotch = low;
+	// The two arcs between lowest and highest point; the one further forward on average is the front.
+	double mean[2] = {0, 0};
+	size_t len[2] = {0, 0};
+	for (size_t k = 0; k < ns; ++k) {
+		size_t i = (lo + k) % ns;
+		int arc = ((i + ns - lo) % ns) <= ((hi + ns - lo) % ns) ? 0 : 1;
+		mean[arc] += q[i].x;
+		len[arc]++;
+	}
+	int front_arc = (len[0] && len[1] && mean[0] / double(len[0]) > mean[1] / double(len[1])) ? 0 : 1;
+	out.dh = 0.002 * H;
+	out.h0 = q[lo].y;
+	out.count = int((q[hi].y - q[lo].y) / out.dh) + 1;
+	if (out.count < 50 || !out.front.resize(size_t(out.count)) || !out.back.resize(size_t(out.count))) return false;
+	for (int k = 0; k < out.count; ++k) out.front[size_t(k)] = out.back[size_t(k)] = NAN;
+	// Envelopes: every spline edge of an arc contributes its crossings with the sample heights it spans.
+	for (size_t i = 0; i < ns; ++i) {
+		size_t j = (i + 1) % ns;
+		int arc = ((i + ns - lo) % ns) < ((hi + ns - lo) % ns) ? 0 : 1;
+		Buf<double>& env = arc == front_arc ? out.front : out.back;
+		bool is_front = arc == front_arc;
+		Vec2 a = q[i], b = q[j];
+		double y0 = std::min(a.y, b.y), y1 = std::max(a.y, b.y);
+		int k0 = int(ceil((y0 - out.h0) / out.dh)), k1 = int(floor((y1 - out.h0) / out.dh));
+		for (int k = std::max(k0, 0); k <= std::min(k1, out.count - 1); ++k) {
+			double y = out.h0 + k * out.dh;
+			double t = b.y != a.y ? (y - a.y) / (b.y - a.y) : 0.5;
+			double d = a.x + t * (b.x - a.x);
+			double& e = env[size_t(k)];
+			if (isnan(e) || (is_front ? d > e : d < e)) e = d;
+		}
+	}
+	// Fill gaps (heights an arc does not reach) from the neighbours.
+	for (int pass = 0; pass < 2; ++pass) {
+		Buf<double>& env = pass == 0 ? out.front : out.back;
+		double last = NAN;
+		for (int k = 0; k < out.count; ++k) {
+			if (isnan(env[size_t(k)])) env[size_t(k)] = last;
+			else last = env[size_t(k)];
+		}
+		last = NAN;
+		for (int k = out.count - 1; k >= 0; --k) {
+			if (isnan(env[size_t(k)])) env[size_t(k)] = last;
+			else last = env[size_t(k)];
+		}
+	}
+	return !isnan(out.front[0]) && !isnan(out.back[0]);
+}
+
+// Extremum of an envelope over heights [ha, hb]: sign +1 maximum, -1 minimum. Sets `interior` when it is a
+// true local extremum (not at a window end).
+static int envelope_extremum(const Silhouette& s, const Buf<double>& env, double ha, double hb, int sign, bool& interior) {
+	int k0 = std::max(0, int(ceil((ha - s.h0) / s.dh))), k1 = std::min(s.count - 1, int(floor((hb - s.h0) / s.dh)));
+	if (k1 < k0) {
+		interior = false;
+		return std::min(std::max(k0, 0), s.count - 1);
+	}
+	int best = k0;
+	for (int k = k0; k <= k1; ++k)
+		if (sign * env[size_t(k)] > sign * env[size_t(best)]) best = k;
+	interior = best > k0 && best < k1;
+	return best;
+}
+
+// Deepest point of the back envelope (largest d) below the chord from height ha to hb; false if the back never
+// rises above the chord (no hollow).
+static bool hollow(const Silhouette& s, double ha, double hb, int& best) {
+	int k0 = std::max(0, int(lround((ha - s.h0) / s.dh))), k1 = std::min(s.count - 1, int(lround((hb - s.h0) / s.dh)));
+	best = k0;
+	if (k1 <= k0 + 1) return false;
+	double d0 = s.back[size_t(k0)], d1 = s.back[size_t(k1)], depth = 0;
+	for (int k = k0 + 1; k < k1; ++k) {
+		double chord = d0 + (d1 - d0) * double(k - k0) / double(k1 - k0);
+		if (s.back[size_t(k)] - chord > depth) {
+			depth = s.back[size_t(k)] - chord;
+			best = k;
+		}
+	}
+	if (depth == 0) best = (k0 + k1) / 2;
+	return depth > 0;
+}
+
+// Characteristic points (§3.2) on the envelopes. On the back (signed distance d, forward positive): neck and
+// lumbar point are local maxima (the hollows of the cervical and lumbar lordosis), back and sacroiliac point
+// local minima (the thoracic kyphosis and the buttocks); the throat is the minimum of the front between the
+// heights of the back and neck points; the crotch is the lowest point. The paper does not say where to look for
+// which extremum: the windows are fractions of the crotch -> skull base span S, ordered as the anatomy orders
+// them (sacroiliac point in the lowest 40%, back point in 50..85%, the hollows between their neighbours).
+static void torso_points(const Silhouette& s, double h_skull, TorsoPoints& tp) {
+	double hc = s.h0, S = h_skull - hc;
+	int k;
+	k = envelope_extremum(s, s.back, hc + 0.02 * S, hc + 0.40 * S, -1, tp.found[TorsoPoints::SACROILIAC]);
+	tp.h[TorsoPoints::SACROILIAC] = s.h0 + k * s.dh;
+	tp.d[TorsoPoints::SACROILIAC] = s.back[size_t(k)];
+	k = envelope_extremum(s, s.back, hc + 0.50 * S, hc + 0.85 * S, -1, tp.found[TorsoPoints::BACK]);
+	tp.h[TorsoPoints::BACK] = s.h0 + k * s.dh;
+	tp.d[TorsoPoints::BACK] = s.back[size_t(k)];
+	// The occiput: the back of the head bulges behind the neck above the skull base.
+	bool occ_found;
+	int ko = envelope_extremum(s, s.back, h_skull - 0.05 * S, h_skull + 0.25 * S, -1, occ_found);
+	// The hollows are the maxima of the back's depth below the chord between the neighbouring bulges: a weak
+	// lordosis (a straight neck) still has a well-defined deepest point that way.
+	tp.found[TorsoPoints::LUMBAR] = hollow(s, tp.h[TorsoPoints::SACROILIAC], tp.h[TorsoPoints::BACK], k);
+	tp.h[TorsoPoints::LUMBAR] = s.h0 + k * s.dh;
+	tp.d[TorsoPoints::LUMBAR] = s.back[size_t(k)];
+	tp.found[TorsoPoints::NECK] = hollow(s, tp.h[TorsoPoints::BACK], s.h0 + ko * s.dh, k);
+	tp.h[TorsoPoints::NECK] = s.h0 + k * s.dh;
+	tp.d[TorsoPoints::NECK] = s.back[size_t(k)];
+	bool dummy;
+	k = envelope_extremum(s, s.front, tp.h[TorsoPoints::BACK], tp.h[TorsoPoints::NECK], -1, dummy);
+	tp.h[TorsoPoints::THROAT] = s.h0 + k * s.dh;
+	tp.d[TorsoPoints::THROAT] = s.front[size_t(k)];
+	tp.found[TorsoPoints::THROAT] = dummy;
+	tp.h[TorsoPoints::CROTCH] = s.h0;
+	tp.d[TorsoPoints::CROTCH] = s.front[0];
+	tp.found[TorsoPoints::CROTCH] = true;
+}
+
+// Eq. (1) of §3.2: the parameters t[0..n) of the intervertebral joints minimise
+// sum_{i=1}^{n-2} (t_i - (t_{i-1} + t_{i+1}) / 2)^2 with t fixed where fixed[i]. The normal equations in the
+// free unknowns are pentadiagonal (D^T D for the second-difference operator D), solved exactly by
+// solve_banded with two sub- and super-diagonals.
+static bool place_by_equal_spacing(Arena& arena, double* t, const bool* fixed, int n) {
+	Buf<int> index(arena);
+	if (!index.resize(size_t(n))) return false;
+	int nf = 0;
+	for (int i = 0; i < n; ++i) index[size_t(i)] = fixed[i] ? -1 : nf++;
+	if (nf == 0) return true;
+	Buf<double> band(arena), rhs(arena);
+	if (!band_alloc(band, nf, 2, 2) || !rhs.resize(size_t(nf))) return false;
+	// Row r of D: coefficients -1/2, 1, -1/2 on t_{r-1}, t_r, t_{r+1}.
+	for (int r = 1; r + 1 < n; ++r) {
+		int cols[3] = {r - 1, r, r + 1};
+		double coef[3] = {-0.5, 1.0, -0.5};
+		double fixed_part = 0;
+		for (int a = 0; a < 3; ++a)
+			if (fixed[cols[a]]) fixed_part += coef[a] * t[cols[a]];
+		for (int a = 0; a < 3; ++a) {
+			int ia = index[size_t(cols[a])];
+			if (ia < 0) continue;
+			rhs[size_t(ia)] -= coef[a] * fixed_part;
+			for (int b = 0; b < 3; ++b) {
+				int ib = index[size_t(cols[b])];
+				if (ib >= 0) band_at(band, 2, 2, ia, ib) += coef[a] * coef[b];
+			}
+		}
+	}
+	if (!solve_banded(band.data, nf, 2, 2, rhs.data)) return false;
+	for (int i = 0; i < n; ++i)
+		if (!fixed[i]) t[i] = rhs[size_t(index[size_t(i)])];
+	return true;
+}
+
+struct SpineResult {
+	Vec3 control[SKELFIT_MAX_SPINE_CONTROL_POINTS];
+	int control_count = 0;
+	Vec3 joints[26]; // sacroiliac (index 0) .. skullbase (index 25), i.e. joint id - 1
+	TorsoPoints points;
+	Vec3 point3[6];  // the characteristic points in 3D (on the median plane)
+};
+
+// The spine (§3.2). Control points: the lower end (between the heights of the sacroiliac point and the crotch),
+// sacrum centre at the sacroiliac point's height, L3/L4 and T6/T7 = lumbar and back points moved into the body,
+// C7/T1 = mean of throat and neck points, skull base. Catmull-Rom with chordal parameterisation through them;
+// chordal parameters approximate arc length, so Eq. (1) spaces the vertebrae evenly between fixed joints.
+static bool fit_spine(Arena& arena, const Mesh& m, const Frame& f, double lateral, Vec3 skullbase, SpineResult& out) {
+	const double H = f.height;
+	Silhouette sil(arena);
+	if (!torso_silhouette(arena, m, f, lateral, sil)) return false;
+	double h_skull = dot(skullbase, f.up) - f.h_min;
+	TorsoPoints& tp = out.points;
+	torso_points(sil, h_skull, tp);
+	auto at = [&](double d, double h) { return f.left * lateral + f.front * d + f.up * (f.h_min + h); };
+	for (int i = 0; i < 6; ++i) out.point3[i] = at(tp.d[i], tp.h[i]);
+	auto back_at = [&](double h) {
+		int k = std::min(std::max(int(lround((h - sil.h0) / sil.dh)), 0), sil.count - 1);
+		return sil.back[size_t(k)];
+	};
+	auto front_at = [&](double h) {
+		int k = std::min(std::max(int(lround((h - sil.h0) / sil.dh)), 0), sil.count - 1);
+		return sil.front[size_t(k)];
+	};
+	double h_sacro = tp.h[TorsoPoints::SACROILIAC];
+	double h_low = 0.5 * (h_sacro + tp.h[TorsoPoints::CROTCH]);
+	Vec3 c[6];
+	c[0] = at(back_at(h_low) + kSacrumDepth * H, h_low);
+	c[1] = at(tp.d[TorsoPoints::SACROILIAC] + kSacrumDepth * H, h_sacro);
+	c[2] = at(tp.d[TorsoPoints::LUMBAR] + kLumbarDepth * H, tp.h[TorsoPoints::LUMBAR]);
+	c[3] = at(tp.d[TorsoPoints::BACK] + kThoracicDepth * H, tp.h[TorsoPoints::BACK]);
+	// C7/T1. The paper takes the mean of the throat and neck points. Departures, both measured on the MakeHuman
+	// corpus: (1) height — the mean of the two heights scatters by +-25 mm (mean error 16.7 mm, max 33 mm: the
+	// throat and the neck hollow are shallow, ill-defined extrema), while the anthropometric cervicale height
+	// (C7 spinous process tip, level with the C7/T1 disc) is 0.856 of stature with a spread of under 1% (ANSUR
+	// II, Gordon et al. 2014: 0.859 men, 0.853 women): 12.3 mm mean, 25 mm max; (2) depth — a third of the neck's
+	// depth from the back at that height, not half: the cervical vertebral bodies lie behind the airway and the
+	// oesophagus (PAPER-NOTES: the midpoint is ~21 mm too far forward on every body).
+	double h_c7 = kCervicaleHeight * H;
+	c[4] = at(back_at(h_c7) + (front_at(h_c7) - back_at(h_c7)) / 3, h_c7);
+	c[5] = skullbase;
+	// Strictly ascending control points, or the curve folds.
+	for (int i = 1; i < 6; ++i)
+		if (!(dot(c[i] - c[i - 1], f.up) > 0.005 * H)) return false;
+	out.control_count = 6;
+	for (int i = 0; i < 6; ++i) out.control[i] = c[i];
+	CatmullRom cr;
+	if (!catmull_rom_build(arena, c, 6, 1.0, cr)) return false;
+	double t[26];
+	bool fixed[26] = {};
+	static const int fixed_ids[5] = {SKELFIT_JOINT_SACROILIAC, SKELFIT_JOINT_VL3, SKELFIT_JOINT_VT6, SKELFIT_JOINT_VC7,
+	                                 SKELFIT_JOINT_SKULLBASE};
+	for (int k = 0; k < 5; ++k) {
+		int i = fixed_ids[k] - SKELFIT_JOINT_SACROILIAC;
+		fixed[i] = true;
+		t[i] = cr.knots[size_t(k + 1)];
+	}
+	if (!place_by_equal_spacing(arena, t, fixed, 26)) return false;
+	for (int i = 0; i < 26; ++i) {
+		if (i > 0 && !(t[i] > t[i - 1])) return false;
+		out.joints[i] = cr.evaluate(t[i]);
+	}
+	return true;
 }
 
 } // namespace skelfit
@@ -2065,6 +2666,17 @@ static bool up_from_rough(const skelfit_input_joint* rough, size_t count, Vec3& 
 	return true;
 }
 
+// Swaps every l_ joint with its r_ counterpart.
+static void mirror_sides(Skeleton& sk) {
+	static const int pairs[][2] = {{SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_R_HIP}, {SKELFIT_JOINT_L_STERNOCLAVICULAR, SKELFIT_JOINT_R_STERNOCLAVICULAR}};
+	for (const auto& p : pairs)
+		for (int k = 0; k < (p[0] == SKELFIT_JOINT_L_HIP ? 4 : 5); ++k) {
+			std::swap(sk.p[p[0] + k], sk.p[p[1] + k]);
+			std::swap(sk.flags[p[0] + k], sk.flags[p[1] + k]);
+			std::swap(sk.confidence[p[0] + k], sk.confidence[p[1] + k]);
+		}
+}
+
 static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joint_count, const uint32_t* indices,
                    size_t index_count, const float* positions, size_t vertex_count, size_t stride,
                    const skelfit_input_joint* rough, size_t rough_count, const skelfit_options* options,
@@ -2161,14 +2773,87 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 		if (known < 13) warnings |= SKELFIT_WARNING_ROUGH_INCOMPLETE;
 	}
 	if (report) {
-		report_frame(pa.frame, report->frame);
 		for (int j = 0; j < SKELFIT_JOINT_COUNT; ++j)
 			if (pa.seeds.valid(j)) {
 				store(report->prealign[j], pa.seeds.p[j]);
 				report->prealign_mask |= uint64_t(1) << j;
 			}
 		report->sweep_slices = pa.sweep_slices;
+		report_frame(pa.frame, report->frame);
 		report->stages_done |= 1u << SKELFIT_STAGE_PREALIGN;
+	}
+
+	// Body frame and head (§3.1). Up stays the prealign's (hint, rough skeleton's legs, or the loop structure).
+	AxisIndex index(arena);
+	if (!index.build(mesh, pa.frame.up)) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_FRAME, report, nullptr);
+	HeadResult head(arena);
+	if (!extract_head(arena, mesh, index, pa.frame, head)) {
+		if (arena.failed) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_FRAME, report, nullptr);
+		return fail(SKELFIT_ERROR_FRAME, SKELFIT_STAGE_FRAME, report, "no head found at the top of the body");
+	}
+	FrameResult fr;
+	frame_from_head(head, pa.frame, has_front ? &front_hint : nullptr, fr);
+	const Frame& frame = fr.frame;
+	// The head may overrule the feet on the front's sign: then left and right swap.
+	if (dot(frame.front, pa.frame.front) < 0 && !rough_count) mirror_sides(sk);
+	if (fr.frame.front_cue != SKELFIT_CUE_HINT && fr.face_vote * fr.feet_vote < 0) warnings |= SKELFIT_WARNING_FRONT_GUESSED;
+	if (report) {
+		report_frame(frame, report->frame);
+		report->head_slice_count = uint32_t(head.slices.size());
+		report->head_stop_reason = head.stop_reason;
+		report->head_max_diameter = float(head.max_diameter);
+		Vec3 major = fr.major;
+		double s = dot(major, frame.front) >= 0 ? 1.0 : -1.0;
+		report->front_votes[0] = float(s * fr.face_vote);
+		report->front_votes[1] = float(s * fr.feet_vote);
+		report->front_votes[2] = float(s * fr.neck_vote);
+		report->stages_done |= 1u << SKELFIT_STAGE_FRAME;
+	}
+	SkullResult skull;
+	if (!fit_skull(arena, head, frame, skull)) return fail(SKELFIT_ERROR_STAGE_FAILED, SKELFIT_STAGE_HEAD, report, "skull base");
+	sk.set(SKELFIT_JOINT_SKULLBASE, skull.joint, SKELFIT_JOINT_FLAG_FEATURE, skull.circle_ok ? 0.9f : 0.5f);
+	sk.set(SKELFIT_JOINT_SKULL_TIP, skull.tip, SKELFIT_JOINT_FLAG_FEATURE, 0.8f);
+	if (report) {
+		store(report->points[SKELFIT_POINT_HEAD_CENTROID].position, skull.centroid);
+		report->points[SKELFIT_POINT_HEAD_CENTROID].valid = 1;
+		store(report->points[SKELFIT_POINT_HEAD_TOP].position, skull.tip);
+		report->points[SKELFIT_POINT_HEAD_TOP].valid = 1;
+		if (skull.circle_ok) {
+			store(report->points[SKELFIT_POINT_OCCIPITAL_CENTER].position, skull.occipital_center);
+			report->points[SKELFIT_POINT_OCCIPITAL_CENTER].valid = 1;
+		}
+		report->stages_done |= 1u << SKELFIT_STAGE_HEAD;
+	}
+
+	// Torso silhouette and spine (§3.2), in the median plane through the torso's centre.
+	double lateral = 0.25 * dot(sk.p[SKELFIT_JOINT_L_HIP] + sk.p[SKELFIT_JOINT_R_HIP] + sk.p[SKELFIT_JOINT_L_SHOULDER] +
+	                                sk.p[SKELFIT_JOINT_R_SHOULDER], frame.left);
+	SpineResult spine;
+	if (fit_spine(arena, mesh, frame, lateral, sk.p[SKELFIT_JOINT_SKULLBASE], spine)) {
+		for (int i = 0; i < 25; ++i) {
+			int id = SKELFIT_JOINT_SACROILIAC + i;
+			bool control = id == SKELFIT_JOINT_SACROILIAC || id == SKELFIT_JOINT_VL3 || id == SKELFIT_JOINT_VT6 ||
+			               id == SKELFIT_JOINT_VC7;
+			sk.set(id, spine.joints[i], control ? SKELFIT_JOINT_FLAG_FEATURE : SKELFIT_JOINT_FLAG_DERIVED, control ? 0.8f : 0.7f);
+		}
+		if (report) {
+			static const int map[6] = {SKELFIT_POINT_NECK, SKELFIT_POINT_BACK, SKELFIT_POINT_LUMBAR,
+			                           SKELFIT_POINT_SACROILIAC, SKELFIT_POINT_THROAT, SKELFIT_POINT_CROTCH};
+			for (int i = 0; i < 6; ++i) {
+				store(report->points[map[i]].position, spine.point3[i]);
+				report->points[map[i]].valid = 1;
+			}
+			for (int i = 0; i < spine.control_count; ++i) store(report->spine_control[i], spine.control[i]);
+			report->spine_control_count = uint32_t(spine.control_count);
+			report->stages_done |= (1u << SKELFIT_STAGE_TORSO) | (1u << SKELFIT_STAGE_SPINE);
+		}
+	} else {
+		if (arena.failed) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_SPINE, report, nullptr);
+		// The pre-aligned centre line stays, marked as a fallback.
+		for (int id = SKELFIT_JOINT_SACROILIAC; id <= SKELFIT_JOINT_VC1; ++id) {
+			sk.flags[id] |= SKELFIT_JOINT_FLAG_FALLBACK;
+			sk.confidence[id] = 0.1f;
+		}
 	}
 
 	// Output: every joint, id order.

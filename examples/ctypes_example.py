@@ -132,12 +132,20 @@ def built_in_figure():
 def main(argv):
 	lib_path = argv[1] if len(argv) > 1 else os.path.join(ROOT, "build", "libskelfit.so")
 	mesh_path = argv[2] if len(argv) > 2 else os.path.join(ROOT, "build", "demo_human.obj")
-	lib = load_library(lib_path)
-	if len(argv) > 2 or os.path.isfile(mesh_path):
-		positions, indices = read_obj(mesh_path)
-	else:
-		mesh_path = "built-in figure"
-		positions, indices = built_in_figure()
+	try:
+		lib = load_library(lib_path)
+	except OSError as error:
+		sys.stderr.write("ctypes_example: %s (`make shared` builds it)\n" % error)
+		return 1
+	try:
+		if len(argv) > 2 or os.path.isfile(mesh_path):
+			positions, indices = read_obj(mesh_path)
+		else:
+			mesh_path = "built-in figure"
+			positions, indices = built_in_figure()
+	except (OSError, ValueError) as error:
+		sys.stderr.write("ctypes_example: %s: %s\n" % (mesh_path, error))
+		return 1
 
 	# Caller-owned inputs and outputs: flat float xyz (stride 12 bytes), uint32 triangles, a joint array.
 	position_array = (ctypes.c_float * len(positions))(*positions)

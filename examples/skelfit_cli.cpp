@@ -3,7 +3,9 @@
 // exit status of 2 (usage), 3 (input/output) or 4 (the fit failed).
 //
 // Copyright (c) 2026 the skelfit authors. MIT License, see README.md.
+#include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -131,6 +133,18 @@ bool parse_arguments(int argc, char** argv, Arguments& args, std::string& error)
 	}
 	if (args.mesh.empty()) {
 		error = "no mesh given (usage: skelfit MESH.obj [options], see --help)";
+		return false;
+	}
+	// Up and front must span a plane (an unset hint is the zero vector and passes).
+	const float* u = args.up;
+	const float* f = args.front;
+	double cross[3] = {double(u[1]) * f[2] - double(u[2]) * f[1], double(u[2]) * f[0] - double(u[0]) * f[2],
+	                   double(u[0]) * f[1] - double(u[1]) * f[0]};
+	double up_length = std::sqrt(double(u[0]) * u[0] + double(u[1]) * u[1] + double(u[2]) * u[2]);
+	double front_length = std::sqrt(double(f[0]) * f[0] + double(f[1]) * f[1] + double(f[2]) * f[2]);
+	double sine = std::sqrt(cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2]);
+	if (up_length > 0 && front_length > 0 && sine <= 1e-6 * up_length * front_length) {
+		error = "--up and --front are parallel";
 		return false;
 	}
 	return true;

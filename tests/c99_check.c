@@ -126,7 +126,8 @@ C99_CHECK_LAYOUT(skelfit_report, points, 844);
 C99_CHECK_LAYOUT(skelfit_report, spine_control, 1100);
 C99_CHECK_LAYOUT(skelfit_report, spine_control_count, 1196);
 C99_CHECK_LAYOUT(skelfit_report, limbs, 1200);
-C99_CHECK_LAYOUT(skelfit_report, reserved, 1264);
+C99_CHECK_LAYOUT(skelfit_report, front_votes, 1264);
+C99_CHECK_LAYOUT(skelfit_report, reserved, 1280);
 
 /* The structs holding pointers have these layouts on the 64-bit ABIs (LP64) that CI runs. */
 #if defined(__x86_64__) || defined(__aarch64__)

@@ -74,7 +74,8 @@ class Report(ctypes.Structure):
 		("points", Point * POINT_COUNT), ("spine_control", (c_float * 3) * MAX_SPINE_CONTROL_POINTS),
 		("spine_control_count", c_uint32),
 		("limbs", LimbReport * 4),
-		("reserved", c_uint32 * 64),
+		("front_votes", c_float * 4),
+		("reserved", c_uint32 * 60),
 	]
 
 
@@ -97,7 +98,7 @@ LAYOUT = {
 		"bbox_min": 176, "bbox_max": 188, "frame": 200, "prealign": 264, "prealign_mask": 816,
 		"sweep_slices": 824, "reserved0": 828, "head_slice_count": 832, "head_stop_reason": 836,
 		"head_max_diameter": 840, "points": 844, "spine_control": 1100, "spine_control_count": 1196,
-		"limbs": 1200, "reserved": 1264}),
+		"limbs": 1200, "front_votes": 1264, "reserved": 1280}),
 }
 LAYOUT_64 = {
 	"skelfit_allocator": (24, {"allocate": 0, "deallocate": 8, "user_data": 16}),
@@ -311,12 +312,24 @@ def read_obj(path):
 	return positions, indices
 
 
-def demo_obj():
-	"""The synthetic human that `make run` writes next to the library, or skip."""
+def demo_obj_path():
+	"""The synthetic human that `make run` writes next to the library, or None."""
 	path = os.path.join(os.path.dirname(os.path.abspath(lib_path)), "demo_human.obj")
-	if not os.path.isfile(path):
-		raise Skip("%s not found (make run writes it)" % path)
-	return path
+	return path if os.path.isfile(path) else None
+
+
+def load_example():
+	sys.dont_write_bytecode = True  # no __pycache__ left in examples/
+	spec = importlib.util.spec_from_file_location("ctypes_example", EXAMPLE)
+	example = importlib.util.module_from_spec(spec)
+	spec.loader.exec_module(example)
+	return example
+
+
+def demo_mesh():
+	"""(positions, indices) of build/demo_human.obj, else of the example's built-in figure of closed tubes."""
+	path = demo_obj_path()
+	return read_obj(path) if path else load_example().built_in_figure()
 
 
 # [SECTION] Layout cases.
@@ -497,10 +510,10 @@ def _():
 	check(calls["allocate"] >= 1, "the allocator was asked for memory")
 
 
-# [SECTION] Success through ctypes on the synthetic human of `make run`.
+# [SECTION] Success through ctypes on the synthetic human of `make run` (or the example's built-in figure).
 @case("fit: the demo human fits with all joints in id order, valid and inside the padded bounding box")
 def _():
-	positions, indices = read_obj(demo_obj())
+	positions, indices = demo_mesh()
 	status, joints, count, report = fit(positions=positions, indices=indices)
 	check_eq(status, 0, "status (%s)" % report.message.decode(errors="replace"))
 	check_eq(count.value, JOINT_COUNT, "*joint_count")
@@ -521,7 +534,6 @@ def _():
 
 @case("fit: a counting allocator gets back every allocation it made for the demo human")
 def _():
-	path = demo_obj()
 	libc = ctypes.CDLL(None)
 	libc.malloc.restype, libc.malloc.argtypes = ctypes.c_void_p, [ctypes.c_size_t]
 	libc.free.restype, libc.free.argtypes = None, [ctypes.c_void_p]
@@ -539,25 +551,25 @@ def _():
 
 	callbacks = (ALLOCATE(allocate), DEALLOCATE(deallocate))
 	options = Options(struct_size=ctypes.sizeof(Options), allocator=Allocator(callbacks[0], callbacks[1], None))
-	positions, indices = read_obj(path)
+	positions, indices = demo_mesh()
 	status = fit(positions=positions, indices=indices, options=options)[0]
 	check_eq(status, 0, "status")
 	check_eq(len(live), 0, "allocations still live after the call")
 
 
-@case("example: examples/ctypes_example.py mirrors the structs with the same sizes and prints the demo's joints")
+@case("example: examples/ctypes_example.py mirrors the structs with the same sizes and prints all joints")
 def _():
-	spec = importlib.util.spec_from_file_location("ctypes_example", EXAMPLE)
-	example = importlib.util.module_from_spec(spec)
-	spec.loader.exec_module(example)
+	example = load_example()
 	for name in ("Joint", "Options", "Report"):
 		check_eq(ctypes.sizeof(getattr(example, name)), ctypes.sizeof(globals()[name]), "sizeof example." + name)
-	path = demo_obj()
-	run = subprocess.run([sys.executable, EXAMPLE, os.path.abspath(lib_path), path], stdout=subprocess.PIPE,
-	                     stderr=subprocess.PIPE, universal_newlines=True, timeout=300)
+	mesh = demo_obj_path()
+	command = [sys.executable, EXAMPLE, os.path.abspath(lib_path)] + ([mesh] if mesh else [])
+	run = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True,
+	                     timeout=300)
 	check_eq(run.returncode, 0, "example exit status (stderr: %s)" % run.stderr.strip())
 	names = [line.split()[0] for line in run.stdout.splitlines() if line and not line.startswith("#")]
-	check_eq(names, [lib.skelfit_joint_name(i).decode() for i in range(JOINT_COUNT)], "joint lines of the example")
+	check_eq(names, [need_library().skelfit_joint_name(i).decode() for i in range(JOINT_COUNT)],
+	         "joint lines of the example")
 
 
 if __name__ == "__main__":

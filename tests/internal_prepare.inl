@@ -1,0 +1,285 @@
+// Mesh preparation: welding, degenerate triangles, components, body parts, open edges, out of memory.
+
+namespace skelfit_itest {
+
+using namespace skelfit;
+
+TEST_CASE("prepare: a cube of six separate quads (24 vertices) welds to 8 vertices, closed, one component") {
+	Arena arena(nullptr);
+	Soup s = box_quads(Vec3(-1, 0, 2), Vec3(3, 0.5, 4));
+	REQUIRE(s.vertex_count() == 24);
+	Mesh m;
+	PrepareStats st;
+	REQUIRE(prepare(arena, s, m, st) == SKELFIT_OK);
+	CHECK(st.welded_vertices == 8);
+	CHECK(m.vertices.size() == 8);
+	CHECK(st.degenerate_triangles == 0);
+	CHECK(st.component_count == 1);
+	CHECK(st.body_component_count == 1);
+	CHECK(st.body_triangles == 12);
+	CHECK(st.open_edges == 0);
+	CHECK_FALSE(st.parts_dropped);
+	CHECK(distance(m.bbox_min, Vec3(-1, 0, 2)) == 0);
+	CHECK(distance(m.bbox_max, Vec3(3, 0.5, 4)) == 0);
+	CHECK(m.diagonal == doctest::Approx(sqrt(16 + 0.25 + 4)).epsilon(1e-15));
+	// Every welded index is in range and each triangle has three distinct corners.
+	bool ok = true;
+	for (size_t t = 0; t < m.triangle_count(); ++t)
+		for (int k = 0; k < 3; ++k) {
+			uint32_t a = m.triangles[t * 3 + size_t(k)], b = m.triangles[t * 3 + size_t((k + 1) % 3)];
+			ok = ok && a < 8 && a != b;
+		}
+	CHECK(ok);
+}
+
+TEST_CASE("prepare: a UV sphere with duplicated seam and pole vertices welds to the seamless sphere") {
+	Arena arena(nullptr);
+	const int slices = 32, stacks = 16;
+	Soup seamed = uv_sphere(1.5, slices, stacks, Vec3(0.5, 1, -2), true);
+	Soup plain = uv_sphere(1.5, slices, stacks, Vec3(0.5, 1, -2), false);
+	CHECK(seamed.vertex_count() == uint32_t((slices + 1) * (stacks - 1) + 2 * slices));
+	Mesh a, b;
+	PrepareStats sa, sb;
+	REQUIRE(prepare(arena, seamed, a, sa) == SKELFIT_OK);
+	REQUIRE(prepare(arena, plain, b, sb) == SKELFIT_OK);
+	const uint32_t expected = uint32_t(slices * (stacks - 1) + 2);
+	CHECK(sa.welded_vertices == expected);
+	CHECK(sb.welded_vertices == expected);
+	CHECK(sa.open_edges == 0); // without welding, the seam would be 2 * stacks open edges
+	CHECK(sb.open_edges == 0);
+	CHECK(sa.body_triangles == uint32_t(slices * (2 * stacks - 2)));
+	CHECK(sa.component_count == 1);
+	CHECK(sa.degenerate_triangles == 0);
+	// Same welded geometry regardless of the layout: identical sorted vertex lists.
+	bool same = a.vertices.size() == b.vertices.size();
+	for (size_t i = 0; same && i < a.vertices.size(); ++i) same = distance(a.vertices[i], b.vertices[i]) == 0;
+	CHECK(same);
+	CHECK(a.bbox_min.z == doctest::Approx(-3.5).epsilon(1e-7));
+	CHECK(a.bbox_max.x == doctest::Approx(2.0).epsilon(1e-7));
+}
+
+TEST_CASE("prepare: degenerate triangles are counted and dropped (repeated, welded-together and collinear corners)") {
+	Arena arena(nullptr);
+	Soup s;
+	// A tetrahedron: 4 good triangles.
+	uint32_t v0 = s.add_vertex(0, 0, 0), v1 = s.add_vertex(1, 0, 0), v2 = s.add_vertex(0, 1, 0), v3 = s.add_vertex(0, 0, 1);
+	s.add_triangle(v0, v2, v1);
+	s.add_triangle(v0, v1, v3);
+	s.add_triangle(v1, v2, v3);
+	s.add_triangle(v0, v3, v2);
+	// Repeated index.
+	s.add_triangle(v1, v1, v2);
+	// Distinct indices, equal positions: repeated after welding.
+	uint32_t v1b = s.add_vertex(1, 0, 0);
+	s.add_triangle(v1b, v1, v3);
+	// Three distinct collinear corners.
+	uint32_t c0 = s.add_vertex(0, 0, 0.25), c1 = s.add_vertex(0, 0, 0.5), c2 = s.add_vertex(0, 0, 0.75);
+	s.add_triangle(c0, c1, c2);
+	// A sliver far below the area threshold (|n| = 1e-16 < 1e-14 diagonal^2) and one above it (|n| = 1e-6).
+	uint32_t s0 = s.add_vertex(0.5, 1e-16, 0), s1 = s.add_vertex(0.5, 1e-6, 0);
+	s.add_triangle(v0, v1, s0);
+	s.add_triangle(v0, v1, s1);
+	Mesh m;
+	PrepareStats st;
+	REQUIRE(prepare(arena, s, m, st) == SKELFIT_OK);
+	CHECK(st.degenerate_triangles == 4);
+	CHECK(st.body_triangles == 5);
+	CHECK(st.component_count == 1);
+	CHECK(st.welded_vertices == 4 + 3 + 2);
+	// The kept sliver shares edge v0-v1 with a tetrahedron face: that edge is used three times (not open), the
+	// sliver's two other edges are open.
+	CHECK(st.open_edges == 2);
+}
+
+TEST_CASE("prepare: empty and degenerate-only meshes give SKELFIT_ERROR_EMPTY_MESH") {
+	Arena arena(nullptr);
+	Mesh m;
+	PrepareStats st;
+	Soup rep;
+	uint32_t a = rep.add_vertex(0, 0, 0), b = rep.add_vertex(1, 2, 3);
+	rep.add_triangle(a, a, b);
+	rep.add_triangle(b, b, b);
+	CHECK(prepare(arena, rep, m, st) == SKELFIT_ERROR_EMPTY_MESH);
+	CHECK(st.degenerate_triangles == 2);
+	Mesh m2;
+	PrepareStats st2;
+	Soup point;
+	for (int i = 0; i < 3; ++i) point.add_vertex(4, 4, 4);
+	point.add_triangle(0, 1, 2);
+	CHECK(prepare(arena, point, m2, st2) == SKELFIT_ERROR_EMPTY_MESH);
+	Mesh m3;
+	PrepareStats st3;
+	Soup line;
+	for (int i = 0; i < 6; ++i) line.add_vertex(i, 2 * i, 0);
+	line.add_triangle(0, 1, 2);
+	line.add_triangle(3, 4, 5);
+	CHECK(prepare(arena, line, m3, st3) == SKELFIT_ERROR_EMPTY_MESH);
+	CHECK(st3.degenerate_triangles == 2);
+	CHECK_FALSE(arena.failed);
+}
+
+TEST_CASE("prepare: two disjoint equal spheres are two components, both kept") {
+	Arena arena(nullptr);
+	Soup s = uv_sphere(1, 24, 12, Vec3(-3, 0, 0));
+	s.append(uv_sphere(1, 24, 12, Vec3(3, 0, 0)));
+	Mesh m;
+	PrepareStats st;
+	REQUIRE(prepare(arena, s, m, st) == SKELFIT_OK);
+	CHECK(st.component_count == 2);
+	CHECK(st.body_component_count == 2);
+	CHECK(st.body_triangles == uint32_t(2 * 24 * 22));
+	CHECK_FALSE(st.parts_dropped);
+	CHECK(m.bbox_min.x == doctest::Approx(-4).epsilon(1e-7));
+	CHECK(m.bbox_max.x == doctest::Approx(4).epsilon(1e-7));
+}
+
+TEST_CASE("prepare: a small sphere inside a large one is dropped as an enclosed part") {
+	Arena arena(nullptr);
+	Soup big = uv_sphere(1, 32, 16);
+	// Radius 0.12: 1.4% of the total area, below the 2% body-part threshold, above the 0.05% tiny-part one.
+	Soup s = big;
+	s.append(uv_sphere(0.12, 16, 8, Vec3(0.3, -0.2, 0.1)));
+	Mesh m;
+	PrepareStats st;
+	REQUIRE(prepare(arena, s, m, st) == SKELFIT_OK);
+	CHECK(st.component_count == 2);
+	CHECK(st.body_component_count == 1);
+	CHECK(st.parts_dropped);
+	CHECK(st.body_triangles == uint32_t(big.idx.size() / 3));
+	CHECK(st.open_edges == 0);
+	// The body is the big sphere alone: every body triangle's corners lie on the unit sphere.
+	double worst = 0;
+	for (size_t t = 0; t < m.triangles.size(); ++t) worst = std::max(worst, fabs(length(m.vertices[m.triangles[t]]) - 1));
+	CHECK(worst < 1e-6);
+}
+
+TEST_CASE("prepare: small debris far from the body is dropped; a small part touching the body from outside is kept") {
+	Arena arena(nullptr);
+	Soup big = uv_sphere(1, 32, 16);
+	Soup far = big;
+	far.append(uv_sphere(0.12, 16, 8, Vec3(10, 0, 0)));
+	Mesh m;
+	PrepareStats st;
+	REQUIRE(prepare(arena, far, m, st) == SKELFIT_OK);
+	CHECK(st.component_count == 2);
+	CHECK(st.body_component_count == 1);
+	CHECK(st.parts_dropped);
+	CHECK(st.body_triangles == uint32_t(big.idx.size() / 3));
+	CHECK(m.bbox_max.x == doctest::Approx(1).epsilon(1e-6));
+
+	// A "hand" modelled apart: outside the big sphere but within its bounding box margin.
+	Soup hand = big;
+	hand.append(uv_sphere(0.12, 16, 8, Vec3(1.1, 0, 0)));
+	Mesh m2;
+	PrepareStats st2;
+	REQUIRE(prepare(arena, hand, m2, st2) == SKELFIT_OK);
+	CHECK(st2.component_count == 2);
+	CHECK(st2.body_component_count == 2);
+	CHECK_FALSE(st2.parts_dropped);
+	CHECK(st2.body_triangles == uint32_t(hand.idx.size() / 3));
+	CHECK(m2.bbox_max.x == doctest::Approx(1.22).epsilon(1e-6));
+
+	// A tiny part (< 0.05% of the area) is dropped without the enclosure test, even when it touches the body.
+	Soup tiny = big;
+	tiny.append(uv_sphere(0.01, 8, 4, Vec3(1.005, 0, 0)));
+	Mesh m3;
+	PrepareStats st3;
+	REQUIRE(prepare(arena, tiny, m3, st3) == SKELFIT_OK);
+	CHECK(st3.body_component_count == 1);
+	CHECK(st3.parts_dropped);
+}
+
+TEST_CASE("prepare: open edges of a sphere with holes and of an open disc") {
+	Arena arena(nullptr);
+	const int slices = 32, stacks = 16;
+	Soup sphere = uv_sphere(1, slices, stacks);
+	Mesh m1;
+	PrepareStats s1;
+	REQUIRE(prepare(arena, without_triangles(sphere, uv_band_triangle(stacks, 5, 7), 1), m1, s1) == SKELFIT_OK);
+	CHECK(s1.open_edges == 3);
+	Mesh m2;
+	PrepareStats s2;
+	REQUIRE(prepare(arena, without_triangles(sphere, uv_band_triangle(stacks, 5, 7), 2), m2, s2) == SKELFIT_OK);
+	CHECK(s2.open_edges == 4); // one quad missing: its four sides
+	CHECK(s2.body_triangles == uint32_t(sphere.idx.size() / 3 - 2));
+	// The whole northern cap (the fan around the pole) removed: a hole bounded by the first ring.
+	Soup capless = sphere;
+	capless.idx.clear();
+	for (size_t t = 0; t < sphere.idx.size() / 3; ++t)
+		if (t % size_t(2 * stacks - 2) != 0)
+			for (int k = 0; k < 3; ++k) capless.idx.push_back(sphere.idx[t * 3 + size_t(k)]);
+	Mesh m3;
+	PrepareStats s3;
+	REQUIRE(prepare(arena, capless, m3, s3) == SKELFIT_OK);
+	CHECK(s3.open_edges == uint32_t(slices));
+	CHECK(s3.component_count == 1);
+	// A cylinder without caps: two boundary rings.
+	Mesh m4;
+	PrepareStats s4;
+	REQUIRE(prepare(arena, cylinder(0.5, 0, 2, 20, 4, Vec3(), false), m4, s4) == SKELFIT_OK);
+	CHECK(s4.open_edges == 40);
+}
+
+TEST_CASE("prepare: vertex stride and unused vertices do not change the body") {
+	Arena arena(nullptr);
+	Soup s = uv_sphere(2, 16, 8, Vec3(1, 2, 3));
+	// Interleaved xyz + 2 floats of padding (stride 20 bytes).
+	std::vector<float> wide;
+	for (uint32_t i = 0; i < s.vertex_count(); ++i) {
+		for (int k = 0; k < 3; ++k) wide.push_back(s.pos[i * 3 + uint32_t(k)]);
+		wide.push_back(-1e6f);
+		wide.push_back(1e6f);
+	}
+	Mesh a, b;
+	PrepareStats sa, sb;
+	REQUIRE(prepare(arena, s, a, sa) == SKELFIT_OK);
+	REQUIRE(prepare_mesh(arena, s.idx.data(), s.idx.size(), wide.data(), s.vertex_count(), 20, b, sb) == SKELFIT_OK);
+	CHECK(sa.welded_vertices == sb.welded_vertices);
+	CHECK(sa.body_triangles == sb.body_triangles);
+	CHECK(distance(a.bbox_min, b.bbox_min) == 0);
+	CHECK(distance(a.bbox_max, b.bbox_max) == 0);
+	// A vertex no triangle uses, far away: the bounding box is the body's.
+	Soup extra = s;
+	extra.add_vertex(500, -500, 500);
+	Mesh c;
+	PrepareStats sc;
+	REQUIRE(prepare(arena, extra, c, sc) == SKELFIT_OK);
+	CHECK(distance(c.bbox_min, a.bbox_min) == 0);
+	CHECK(distance(c.bbox_max, a.bbox_max) == 0);
+	CHECK(c.diagonal == a.diagonal);
+	CHECK(sc.body_triangles == sa.body_triangles);
+	CHECK(sc.component_count == 1);
+}
+
+TEST_CASE("prepare: every allocation failure point gives SKELFIT_ERROR_OUT_OF_MEMORY and frees every block") {
+	Soup s = uv_sphere(1, 16, 8);
+	s.append(uv_sphere(0.1, 8, 4, Vec3(0.2, 0, 0))); // an enclosed part: exercises the ray test's buffers
+	int oom = 0, ok_at = -1;
+	bool all_freed = true, known_status = true;
+	for (long fail_from = 0; fail_from < 200 && ok_at < 0; ++fail_from) {
+		CountingAllocator counter;
+		counter.fail_from = fail_from;
+		skelfit_allocator cb = counter.callbacks();
+		int32_t status;
+		{
+			Arena arena(&cb);
+			Mesh m;
+			PrepareStats st;
+			status = prepare(arena, s, m, st);
+			if (status == SKELFIT_OK) {
+				ok_at = int(fail_from);
+				CHECK_FALSE(arena.failed);
+				CHECK(st.body_component_count == 1);
+			}
+		}
+		if (status == SKELFIT_ERROR_OUT_OF_MEMORY) ++oom;
+		else if (status != SKELFIT_OK) known_status = false;
+		all_freed = all_freed && counter.allocations == counter.deallocations && counter.live_bytes == 0;
+	}
+	CHECK(ok_at > 5);
+	CHECK(oom == ok_at);
+	CHECK(known_status);
+	CHECK(all_freed);
+}
+
+} // namespace skelfit_itest

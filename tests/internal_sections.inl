@@ -1,0 +1,501 @@
+// Sections: mesh-plane and mesh-sphere loops, loop measures, blobs, and the slicing index.
+
+namespace skelfit_itest {
+
+using namespace skelfit;
+
+// A prepared mesh built from a soup, with its arena.
+struct Prepared {
+	Arena arena;
+	Mesh mesh;
+	PrepareStats stats;
+	int32_t status;
+	explicit Prepared(const Soup& s) : arena(nullptr) { status = prepare(arena, s, mesh, stats); }
+};
+
+// Max | |p - c| - R | over the points of a section.
+inline double max_sphere_error(const Section& s, Vec3 c, double R) {
+	double worst = 0;
+	for (size_t i = 0; i < s.points.size(); ++i) worst = std::max(worst, fabs(distance(s.points[i], c) - R));
+	return worst;
+}
+
+TEST_CASE("sections: a plane through a 64x32 UV sphere gives one closed circle of radius sqrt(r^2 - d^2)") {
+	const double r = 2.0;
+	Prepared p(uv_sphere(r, 64, 32, Vec3(0.5, -1, 3)));
+	REQUIRE(p.status == SKELFIT_OK);
+	for (double d : {0.0123, 0.3, -0.77, 1.21, -1.5}) {
+		Section s(p.arena);
+		REQUIRE(plane_section(p.arena, p.mesh, Vec3(0, 0, 1), 3 + d, s));
+		REQUIRE(s.loops.size() == 1);
+		const Loop& l = s.loops[0];
+		double rr = sqrt(r * r - d * d);
+		CHECK(l.closed);
+		CHECK(s.blob_count == 1);
+		// Tessellation error of a 64x32 UV sphere: the section polygon is inscribed, within 1% of the circle.
+		CHECK(l.perimeter == doctest::Approx(2 * kPi * rr).epsilon(0.01));
+		CHECK(l.perimeter < 2 * kPi * rr);
+		CHECK(l.diameter[0] == doctest::Approx(2 * rr).epsilon(0.01));
+		CHECK(l.diameter[1] == doctest::Approx(2 * rr).epsilon(0.01));
+		CHECK(l.area == doctest::Approx(kPi * rr * rr).epsilon(0.02));
+		CHECK(length(reject(l.centroid - Vec3(0.5, -1, 3), Vec3(0, 0, 1))) < 1e-3 * r);
+		CHECK(l.centroid.z == doctest::Approx(3 + d).epsilon(1e-12));
+		CHECK(fabs(l.axis[2].z) == doctest::Approx(1).epsilon(1e-9));
+		// Every point lies on the plane and inside the ball (on chords of the sphere).
+		double off = 0, outside = 0;
+		for (size_t i = 0; i < s.points.size(); ++i) {
+			off = std::max(off, fabs(s.points[i].z - (3 + d)));
+			outside = std::max(outside, distance(s.points[i], Vec3(0.5, -1, 3)) - r);
+		}
+		CHECK(off < 1e-12);
+		CHECK(outside < 1e-6);
+	}
+}
+
+TEST_CASE("sections: a plane exactly through a ring of sphere vertices still gives one closed loop") {
+	const double r = 1.0;
+	const int slices = 64, stacks = 32;
+	Prepared p(uv_sphere(r, slices, stacks));
+	REQUIRE(p.status == SKELFIT_OK);
+	for (int ring : {4, 11, 16, 20, 29}) {
+		double z = uv_ring_z(r, stacks, ring);
+		Section s(p.arena);
+		REQUIRE(plane_section(p.arena, p.mesh, Vec3(0, 0, 1), z, s));
+		REQUIRE(s.loops.size() == 1);
+		CHECK(s.loops[0].closed);
+		// The loop is the ring polygon itself: its perimeter is the inscribed 64-gon's (float vertices: 1e-6).
+		double rr = r * sin(kPi * ring / stacks);
+		CHECK(s.loops[0].perimeter == doctest::Approx(ngon_perimeter(rr, slices)).epsilon(1e-6));
+		CHECK(s.loops[0].area == doctest::Approx(0.5 * slices * rr * rr * sin(2 * kPi / slices)).epsilon(1e-6));
+		double off = 0;
+		for (size_t i = 0; i < s.points.size(); ++i) off = std::max(off, fabs(s.points[i].z - z));
+		CHECK(off < 1e-15); // lerp(a, b, 1) rounds to within an ulp of b
+	}
+}
+
+TEST_CASE("sections: two disjoint spheres give two loops and two blobs") {
+	Soup s = uv_sphere(1, 48, 24, Vec3(-2.5, 0, 0));
+	s.append(uv_sphere(0.5, 48, 24, Vec3(2.5, 1, 0.2)));
+	Prepared p(s);
+	REQUIRE(p.status == SKELFIT_OK);
+	Section sec(p.arena);
+	REQUIRE(plane_section(p.arena, p.mesh, Vec3(0, 0, 1), 0.1, sec));
+	REQUIRE(sec.loops.size() == 2);
+	CHECK(sec.blob_count == 2);
+	CHECK(sec.loops[0].blob != sec.loops[1].blob);
+	double total = sec.loops[0].perimeter + sec.loops[1].perimeter;
+	CHECK(total == doctest::Approx(2 * kPi * (sqrt(1 - 0.01) + sqrt(0.25 - 0.01))).epsilon(0.01));
+	int big = sec.loops[0].perimeter > sec.loops[1].perimeter ? 0 : 1;
+	CHECK(sec.loops[size_t(big)].centroid.x == doctest::Approx(-2.5).epsilon(1e-3));
+	CHECK(sec.loops[size_t(1 - big)].centroid.y == doctest::Approx(1).epsilon(1e-3));
+	Blob blobs[2];
+	blobs_of(sec, blobs, 2);
+	CHECK(blobs[0].loops == 1);
+	CHECK(blobs[1].loops == 1);
+	CHECK(blobs[0].perimeter + blobs[1].perimeter == doctest::Approx(total).epsilon(1e-15));
+}
+
+TEST_CASE("sections: a plane through a hole of the mesh gives one open chain") {
+	const int slices = 64, stacks = 32;
+	Soup sphere = uv_sphere(1, slices, stacks);
+	// Remove one quad of band 12 (between rings 12 and 13) and cut between those rings.
+	Prepared p(without_triangles(sphere, uv_band_triangle(stacks, 12, 5), 2));
+	REQUIRE(p.status == SKELFIT_OK);
+	REQUIRE(p.stats.open_edges == 4);
+	double z = 0.5 * (uv_ring_z(1, stacks, 12) + uv_ring_z(1, stacks, 13));
+	Section s(p.arena);
+	REQUIRE(plane_section(p.arena, p.mesh, Vec3(0, 0, 1), z, s));
+	REQUIRE(s.loops.size() == 1);
+	const Loop& l = s.loops[0];
+	CHECK_FALSE(l.closed);
+	// The chain misses one of 64 sides: its length is 63/64 of the (inscribed) loop, within 1%.
+	double rr = sqrt(1 - z * z);
+	CHECK(l.perimeter == doctest::Approx(2 * kPi * rr * 63 / 64).epsilon(0.01));
+	// Its two ends lie on the two meridian edges bounding the hole, one 64th of the circle apart.
+	Vec3 a = s.points[l.first], b = s.points[l.first + l.count - 1];
+	CHECK(distance(a, b) == doctest::Approx(2 * rr * sin(kPi / slices)).epsilon(0.01));
+	// Elsewhere the sphere is closed.
+	Section t(p.arena);
+	REQUIRE(plane_section(p.arena, p.mesh, Vec3(0, 0, 1), -0.4, t));
+	REQUIRE(t.loops.size() == 1);
+	CHECK(t.loops[0].closed);
+}
+
+TEST_CASE("sections: a cylinder cut perpendicular to its axis gives its inscribed polygon, tilted cuts an ellipse") {
+	const double r = 0.5;
+	const int slices = 48;
+	Prepared p(cylinder(r, 0, 4, slices, 8, Vec3(1, 2, -1)));
+	REQUIRE(p.status == SKELFIT_OK);
+	for (double z : {0.01, 1.3, 2.0, 3.77}) { // 2.0 is a ring of vertices
+		Section s(p.arena);
+		REQUIRE(plane_section(p.arena, p.mesh, Vec3(0, 0, 1), -1 + z, s));
+		REQUIRE(s.loops.size() == 1);
+		const Loop& l = s.loops[0];
+		CHECK(l.closed);
+		// Crossings on the vertical edges are on the circle, those on diagonals on the chords between them.
+		CHECK(l.perimeter == doctest::Approx(ngon_perimeter(r, slices)).epsilon(1e-6));
+		CHECK(length(reject(l.centroid - Vec3(1, 2, -1), Vec3(0, 0, 1))) < 1e-6);
+		double lo = DBL_MAX, hi = 0;
+		for (size_t i = l.first; i < l.first + l.count; ++i) {
+			double rho = length(reject(s.points[i] - Vec3(1, 2, -1), Vec3(0, 0, 1)));
+			lo = std::min(lo, rho);
+			hi = std::max(hi, rho);
+		}
+		CHECK(hi == doctest::Approx(r).epsilon(1e-6));
+		CHECK(lo >= r * cos(kPi / slices) - 1e-6);
+	}
+	// Tilted by 30 degrees about x: an ellipse with semi-axes r / cos 30 and r.
+	double a = 30 * kPi / 180;
+	Vec3 n(0, sin(a), cos(a));
+	Section e(p.arena);
+	REQUIRE(plane_section(p.arena, p.mesh, n, dot(n, Vec3(1, 2, -1 + 2)), e));
+	REQUIRE(e.loops.size() == 1);
+	CHECK(e.loops[0].closed);
+	CHECK(e.loops[0].diameter[0] == doctest::Approx(2 * r / cos(a)).epsilon(0.005));
+	CHECK(e.loops[0].diameter[1] == doctest::Approx(2 * r).epsilon(0.005));
+	CHECK(fabs(dot(e.loops[0].axis[2], n)) == doctest::Approx(1).epsilon(1e-9));
+	CHECK(fabs(e.loops[0].axis[0].x) < 1e-6);
+	CHECK(e.loops[0].area == doctest::Approx(kPi * r * r / cos(a)).epsilon(0.005));
+}
+
+TEST_CASE("sections: a sphere around a long cylinder's axis cuts two circles of the cylinder's radius") {
+	const double r = 0.5, R = 1.2;
+	const int slices = 48;
+	Prepared p(cylinder(r, -3, 3, slices, 24));
+	REQUIRE(p.status == SKELFIT_OK);
+	for (double cz : {0.0, 0.1, -0.333}) {
+		Vec3 c(0, 0, cz);
+		SphereCut cut{c, R};
+		Section s(p.arena);
+		REQUIRE(section_mesh(p.arena, p.mesh, nullptr, 0, cut, s));
+		REQUIRE(s.loops.size() == 2);
+		// Exact intersection points: every point is on the sphere.
+		CHECK(max_sphere_error(s, c, R) < 1e-9);
+		double h = sqrt(R * R - r * r);
+		double seen_above = 0, seen_below = 0;
+		for (size_t k = 0; k < 2; ++k) {
+			const Loop& l = s.loops[k];
+			CHECK(l.closed);
+			CHECK(l.perimeter == doctest::Approx(2 * kPi * r).epsilon(0.01));
+			// Points on chords are nearer the axis (>= r cos(pi / 48)), so a little further along it.
+			double axial = l.centroid.z - cz;
+			CHECK(fabs(axial) == doctest::Approx(h).epsilon(1e-3));
+			(axial > 0 ? seen_above : seen_below) += 1;
+			double lo = DBL_MAX, hi = 0;
+			for (size_t i = l.first; i < l.first + l.count; ++i) {
+				double rho = length(reject(s.points[i], Vec3(0, 0, 1)));
+				lo = std::min(lo, rho);
+				hi = std::max(hi, rho);
+			}
+			CHECK(hi == doctest::Approx(r).epsilon(1e-6));
+			CHECK(lo >= r * cos(kPi / slices) - 1e-6);
+		}
+		CHECK(seen_above == 1);
+		CHECK(seen_below == 1);
+	}
+	// A sphere smaller than the cylinder's radius, centred on the axis, meets nothing.
+	Section none(p.arena);
+	REQUIRE(section_mesh(p.arena, p.mesh, nullptr, 0, SphereCut{Vec3(), 0.3}, none));
+	CHECK(none.loops.size() == 0);
+}
+
+TEST_CASE("sections: a sphere centred on the pole of a sphere mesh cuts a circle at the expected height") {
+	const int slices = 64, stacks = 32;
+	Prepared p(uv_sphere(1, slices, stacks));
+	REQUIRE(p.status == SKELFIT_OK);
+	Vec3 pole(0, 0, 1);
+	for (double rho : {0.35, 0.8, 1.3}) {
+		Section s(p.arena);
+		REQUIRE(section_mesh(p.arena, p.mesh, nullptr, 0, SphereCut{pole, rho}, s));
+		REQUIRE(s.loops.size() == 1);
+		CHECK(s.loops[0].closed);
+		CHECK(max_sphere_error(s, pole, rho) < 1e-9);
+		// On the unit sphere, |p - pole| = rho means z = 1 - rho^2 / 2; the circle's radius rho sqrt(1 - rho^2/4).
+		double z = 1 - rho * rho / 2, rc = rho * sqrt(1 - rho * rho / 4);
+		CHECK(s.loops[0].centroid.z == doctest::Approx(z).epsilon(0.005));
+		CHECK(s.loops[0].perimeter == doctest::Approx(2 * kPi * rc).epsilon(0.01));
+		CHECK(fabs(s.loops[0].axis[2].z) == doctest::Approx(1).epsilon(1e-6));
+	}
+}
+
+TEST_CASE("sections: overlapping pieces cut through their overlap form one blob of two loops") {
+	Soup s = uv_sphere(1, 48, 24, Vec3(-0.4, 0, 0));
+	s.append(uv_sphere(1, 48, 24, Vec3(0.4, 0, 0)));
+	Prepared p(s);
+	REQUIRE(p.status == SKELFIT_OK);
+	REQUIRE(p.stats.body_component_count == 2);
+	for (double z : {-0.6, 0.0, 0.2, 0.45}) {
+		Section sec(p.arena);
+		REQUIRE(plane_section(p.arena, p.mesh, Vec3(0, 0, 1), z, sec));
+		REQUIRE(sec.loops.size() == 2);
+		CHECK(sec.blob_count == 1);
+		CHECK(sec.loops[0].blob == 0);
+		CHECK(sec.loops[1].blob == 0);
+		Blob b[1];
+		blobs_of(sec, b, 1);
+		double rr = sqrt(1 - z * z);
+		CHECK(b[0].loops == 2);
+		CHECK(b[0].perimeter == doctest::Approx(2 * 2 * kPi * rr).epsilon(0.01));
+		CHECK(b[0].area == doctest::Approx(kPi * rr * rr).epsilon(0.02));
+		CHECK(fabs(b[0].centroid.x) < 1e-3);
+		CHECK(b[0].lo.x == doctest::Approx(-0.4 - rr).epsilon(0.01));
+		CHECK(b[0].hi.x == doctest::Approx(0.4 + rr).epsilon(0.01));
+	}
+}
+
+TEST_CASE("sections: nested loops form one blob; blob ids are dense in order of the first loop") {
+	Soup s = uv_sphere(1, 48, 24);
+	s.append(uv_sphere(0.6, 48, 24, Vec3(0.1, 0, 0))); // 36% of the outer area: a body part, not dropped
+	s.append(uv_sphere(0.5, 48, 24, Vec3(4, 0, 0)));   // separate
+	Prepared p(s);
+	REQUIRE(p.status == SKELFIT_OK);
+	REQUIRE(p.stats.body_component_count == 3);
+	Section sec(p.arena);
+	REQUIRE(plane_section(p.arena, p.mesh, Vec3(0, 0, 1), 0.15, sec));
+	REQUIRE(sec.loops.size() == 3);
+	CHECK(sec.blob_count == 2);
+	CHECK(sec.loops[0].blob == 0);
+	uint32_t max_id = 0;
+	for (size_t i = 0; i < 3; ++i) max_id = std::max(max_id, sec.loops[i].blob);
+	CHECK(max_id == 1);
+	Blob b[2];
+	blobs_of(sec, b, 2);
+	CHECK(b[0].loops + b[1].loops == 3);
+	int nested = b[0].loops == 2 ? 0 : 1;
+	CHECK(b[nested].loops == 2);
+	// The blob's area is the outer outline's, not the sum.
+	double ro = sqrt(1 - 0.15 * 0.15);
+	CHECK(b[nested].area == doctest::Approx(kPi * ro * ro).epsilon(0.02));
+	CHECK(b[1 - nested].centroid.x == doctest::Approx(4).epsilon(1e-3));
+	// A capacity of one keeps the first blob only.
+	Blob one[1];
+	blobs_of(sec, one, 1);
+	CHECK(one[0].loops == b[0].loops);
+}
+
+TEST_CASE("sections: loops that cross but lie on the plane up to rounding still form one blob" * doctest::may_fail()) {
+	// Two crossing squares in the plane z = 0.1, the second one's points a rounding error (1 ulp) above it,
+	// as crossing points lerp'ed along different edges come out. cluster_loops first rejects pairs whose 3D
+	// bounding boxes do not overlap, and along the plane normal the boxes are only one ulp thick.
+	Arena arena(nullptr);
+	Section s(arena);
+	double z0 = 0.1, z1 = nextafter(0.1, 1.0);
+	Vec3 a[4] = {Vec3(0, 0, z0), Vec3(2, 0, z0), Vec3(2, 2, z0), Vec3(0, 2, z0)};
+	Vec3 b[4] = {Vec3(1, 1, z1), Vec3(3, 1, z1), Vec3(3, 3, z1), Vec3(1, 3, z1)};
+	for (int k = 0; k < 2; ++k) {
+		Loop l;
+		l.first = uint32_t(s.points.size());
+		l.count = 4;
+		l.closed = true;
+		for (int i = 0; i < 4; ++i) s.points.push_back(k == 0 ? a[i] : b[i]);
+		measure_loop(s.points.data + l.first, l);
+		s.loops.push_back(l);
+	}
+	cluster_loops(arena, s, Vec3(0, 0, 1));
+	CHECK(s.blob_count == 1);
+}
+
+TEST_CASE("sections: two crossing boxes (separate pieces) cut through their overlap form one blob at every height" *
+          doctest::may_fail()) {
+	// Box A spans z in [0, 1], box B z in [-0.35, 0.95]: crossing points on A's vertical edges come out at exactly h,
+	// B's at h +- 1 ulp (z0 + 1.3 ((h - z0) / 1.3) rounds), so the loops' bounding boxes are disjoint along z.
+	Soup s = box_quads(Vec3(0, 0, 0), Vec3(2, 2, 1));
+	s.append(box_quads(Vec3(1, 1, -0.35), Vec3(3, 3, 0.95)));
+	Prepared p(s);
+	REQUIRE(p.status == SKELFIT_OK);
+	REQUIRE(p.stats.body_component_count == 2);
+	int two_loops = 0, one_blob = 0;
+	for (int k = 0; k < 100; ++k) {
+		double h = 0.01 + 0.0093 * k;
+		Section sec(p.arena);
+		REQUIRE(plane_section(p.arena, p.mesh, Vec3(0, 0, 1), h, sec));
+		if (sec.loops.size() != 2) continue;
+		++two_loops;
+		// The squares [0, 2]^2 and [1, 3]^2 cross at (2, 1) and (1, 2).
+		if (sec.blob_count == 1) ++one_blob;
+	}
+	CHECK(two_loops == 100);
+	CHECK(one_blob == 100);
+}
+
+TEST_CASE("sections: loops that cross only on a closing segment form one blob" * doctest::may_fail()) {
+	// Square A = [0, 2]^2 (its closing segment is the edge x = 0) and rectangle B = [-1, 1] x [0.5, 1.5] cross
+	// twice, both times on A's closing segment (0, 2) -> (0, 0); neither first point lies inside the other loop.
+	Arena arena(nullptr);
+	Section s(arena);
+	Vec3 a[4] = {Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(2, 2, 0), Vec3(0, 2, 0)};
+	Vec3 b[4] = {Vec3(-1, 0.5, 0), Vec3(1, 0.5, 0), Vec3(1, 1.5, 0), Vec3(-1, 1.5, 0)};
+	for (int k = 0; k < 2; ++k) {
+		Loop l;
+		l.first = uint32_t(s.points.size());
+		l.count = 4;
+		l.closed = true;
+		for (int i = 0; i < 4; ++i) s.points.push_back(k == 0 ? a[i] : b[i]);
+		measure_loop(s.points.data + l.first, l);
+		s.loops.push_back(l);
+	}
+	cluster_loops(arena, s, Vec3(0, 0, 1));
+	CHECK(s.blob_count == 1);
+}
+
+TEST_CASE("sections: measure_loop of an exact square and of an open chain") {
+	Vec3 sq[4] = {Vec3(0, 0, 5), Vec3(2, 0, 5), Vec3(2, 2, 5), Vec3(0, 2, 5)};
+	Loop l;
+	l.count = 4;
+	l.closed = true;
+	measure_loop(sq, l);
+	CHECK(l.perimeter == 8);
+	CHECK(length(l.centroid - Vec3(1, 1, 5)) < 1e-15);
+	CHECK(l.area == doctest::Approx(4).epsilon(1e-15));
+	CHECK(fabs(l.axis[2].z) == doctest::Approx(1).epsilon(1e-15));
+	// A square's wire has equal second moments in the plane: both diameters are the side or the diagonal.
+	CHECK(l.diameter[0] >= 2 - 1e-12);
+	CHECK(l.diameter[0] <= 2 * sqrt(2.0) + 1e-12);
+	CHECK(length(l.lo - Vec3(0, 0, 5)) == 0);
+	CHECK(length(l.hi - Vec3(2, 2, 5)) == 0);
+	Loop open;
+	open.count = 3;
+	open.closed = false;
+	Vec3 chain[3] = {Vec3(0, 0, 0), Vec3(3, 0, 0), Vec3(3, 4, 0)};
+	measure_loop(chain, open);
+	CHECK(open.perimeter == 7);
+	CHECK(open.area == 0);
+	// Length-weighted centroid: (3 * (1.5, 0) + 4 * (3, 2)) / 7.
+	CHECK(length(open.centroid - Vec3(16.5 / 7, 8.0 / 7, 0)) < 1e-15);
+	CHECK(open.diameter[0] > 0);
+	Loop dot1;
+	dot1.count = 1;
+	Vec3 single(1, 2, 3);
+	measure_loop(&single, dot1);
+	CHECK(dot1.perimeter == 0);
+	CHECK(length(dot1.centroid - single) == 0);
+}
+
+// Compares index.section with the full pass at `heights`: same loops (count, closedness, points) and perimeters.
+inline void check_index_matches(Arena& arena, const Mesh& m, Vec3 axis, const std::vector<double>& heights) {
+	AxisIndex index(arena);
+	REQUIRE(index.build(m, axis));
+	CHECK(index.buckets >= 16);
+	CHECK(index.buckets <= 4096);
+	CHECK(index.items.size() >= m.triangle_count());
+	int mismatched = 0, loops = 0;
+	double worst = 0;
+	for (double h : heights) {
+		Section a(arena), b(arena);
+		REQUIRE(index.section(arena, m, h, a));
+		REQUIRE(plane_section(arena, m, axis, h, b));
+		if (a.loops.size() != b.loops.size() || a.blob_count != b.blob_count || a.points.size() != b.points.size()) {
+			++mismatched;
+			continue;
+		}
+		for (size_t k = 0; k < a.loops.size(); ++k) {
+			++loops;
+			if (a.loops[k].closed != b.loops[k].closed || a.loops[k].count != b.loops[k].count) ++mismatched;
+			worst = std::max(worst, fabs(a.loops[k].perimeter - b.loops[k].perimeter));
+		}
+	}
+	CHECK(mismatched == 0);
+	CHECK(loops >= int(heights.size()) / 2);
+	CHECK(worst < 1e-12);
+}
+
+TEST_CASE("index: sections through the slicing index equal full-pass sections (sphere, cylinder, two spheres)") {
+	Soup sphere = uv_sphere(1, 64, 32);
+	Prepared ps(sphere);
+	REQUIRE(ps.status == SKELFIT_OK);
+	std::vector<double> hs;
+	for (int i = 0; i < 50; ++i) hs.push_back(-0.99 + 1.98 * i / 49);
+	// Include heights exactly at rings of vertices.
+	hs[10] = uv_ring_z(1, 32, 8);
+	hs[25] = uv_ring_z(1, 32, 16);
+	check_index_matches(ps.arena, ps.mesh, Vec3(0, 0, 1), hs);
+	// Along a tilted axis too.
+	check_index_matches(ps.arena, ps.mesh, normalize(Vec3(0.3, -0.5, 0.8)), hs);
+
+	Prepared pc(cylinder(0.4, -2, 3, 40, 10));
+	REQUIRE(pc.status == SKELFIT_OK);
+	std::vector<double> hc;
+	for (int i = 0; i < 50; ++i) hc.push_back(-1.999 + 4.998 * i / 49);
+	hc[20] = 0.5; // a ring of vertices
+	check_index_matches(pc.arena, pc.mesh, Vec3(0, 0, 1), hc);
+
+	Soup two = uv_sphere(1, 32, 16, Vec3(0, 0, -1.5));
+	two.append(uv_sphere(0.7, 32, 16, Vec3(0.3, 0, 0.8)));
+	Prepared pt(two);
+	REQUIRE(pt.status == SKELFIT_OK);
+	std::vector<double> ht;
+	for (int i = 0; i < 50; ++i) ht.push_back(-2.45 + 3.9 * i / 49);
+	check_index_matches(pt.arena, pt.mesh, Vec3(0, 0, 1), ht);
+	// Heights outside the mesh give empty sections.
+	AxisIndex index(pt.arena);
+	REQUIRE(index.build(pt.mesh, Vec3(0, 0, 1)));
+	Section below(pt.arena), above(pt.arena);
+	REQUIRE(index.section(pt.arena, pt.mesh, -10, below));
+	REQUIRE(index.section(pt.arena, pt.mesh, 10, above));
+	CHECK(below.loops.size() == 0);
+	CHECK(above.loops.size() == 0);
+}
+
+TEST_CASE("index: every triangle crossing a height is in that height's bucket") {
+	Prepared p(uv_sphere(1, 40, 20, Vec3(0, 0, 2)));
+	REQUIRE(p.status == SKELFIT_OK);
+	AxisIndex index(p.arena);
+	REQUIRE(index.build(p.mesh, Vec3(0, 0, 1)));
+	CHECK(index.buckets == uint32_t(std::max<size_t>(16, p.mesh.triangle_count() / 8)));
+	CHECK(index.lo == doctest::Approx(1).epsilon(1e-7));
+	CHECK(index.hi == doctest::Approx(3).epsilon(1e-7));
+	CHECK(index.start[0] == 0);
+	CHECK(index.start[index.buckets] == index.items.size());
+	int missing = 0;
+	Rng rng(31);
+	for (int k = 0; k < 200; ++k) {
+		double h = rng.uniform(0.9, 3.1);
+		uint32_t b = index.bucket_of(h);
+		CHECK(b < index.buckets);
+		std::vector<uint8_t> in(p.mesh.triangle_count(), 0);
+		for (uint32_t i = index.start[b]; i < index.start[b + 1]; ++i) in[index.items[i]] = 1;
+		for (size_t t = 0; t < p.mesh.triangle_count(); ++t) {
+			double lo = DBL_MAX, hi = -DBL_MAX;
+			for (int c = 0; c < 3; ++c) {
+				lo = std::min(lo, p.mesh.corner(t, c).z);
+				hi = std::max(hi, p.mesh.corner(t, c).z);
+			}
+			if (lo < h && h <= hi && !in[t]) ++missing;
+		}
+	}
+	CHECK(missing == 0);
+}
+
+TEST_CASE("sections: section_mesh and cluster_loops fail cleanly when the allocator runs out") {
+	Soup s = uv_sphere(1, 32, 16);
+	s.append(uv_sphere(1, 32, 16, Vec3(0.5, 0, 0)));
+	int failures = 0, successes = 0;
+	bool all_freed = true;
+	for (long extra = 0; extra < 40; ++extra) {
+		CountingAllocator counter;
+		skelfit_allocator cb = counter.callbacks();
+		{
+			Arena arena(&cb);
+			Mesh m;
+			PrepareStats st;
+			REQUIRE(prepare(arena, s, m, st) == SKELFIT_OK);
+			counter.fail_from = counter.calls + extra;
+			Section sec(arena);
+			bool ok = plane_section(arena, m, Vec3(0, 0, 1), 0.3, sec);
+			if (ok) {
+				++successes;
+				CHECK(sec.loops.size() == 2);
+				CHECK(sec.blob_count == 1);
+			} else {
+				++failures;
+				CHECK(arena.failed);
+			}
+		}
+		all_freed = all_freed && counter.allocations == counter.deallocations;
+	}
+	CHECK(failures >= 3);
+	CHECK(successes >= 1);
+	CHECK(all_freed);
+}
+
+} // namespace skelfit_itest
