@@ -44,23 +44,23 @@ extern "C" {
 /* [SECTION] Status codes. Values are stable; new codes are only appended. */
 enum skelfit_status_code {
 	SKELFIT_OK = 0,
-	SKELFIT_ERROR_NULL_ARGUMENT = 1,        /* a required pointer is NULL */
-	SKELFIT_ERROR_INVALID_STRIDE = 2,       /* vertex stride < 12 bytes or not a multiple of 4 */
-	SKELFIT_ERROR_INVALID_INDEX_COUNT = 3,  /* index_count is 0 or not a multiple of 3 */
-	SKELFIT_ERROR_INDEX_OUT_OF_RANGE = 4,   /* an index >= vertex_count */
-	SKELFIT_ERROR_NON_FINITE = 5,           /* a NaN or infinite coordinate (mesh, rough skeleton, hints) */
-	SKELFIT_ERROR_COORDINATE_RANGE = 6,     /* |coordinate| > SKELFIT_MAX_COORDINATE */
-	SKELFIT_ERROR_EMPTY_MESH = 7,           /* no non-degenerate triangle, or the body has no extent */
-	SKELFIT_ERROR_MESH_TOO_LARGE = 8,       /* more than SKELFIT_MAX_VERTICES vertices or SKELFIT_MAX_TRIANGLES */
-	SKELFIT_ERROR_CAPACITY = 9,             /* joint_capacity < SKELFIT_JOINT_COUNT */
-	SKELFIT_ERROR_OUT_OF_MEMORY = 10,       /* the allocator returned NULL */
-	SKELFIT_ERROR_STRUCT_SIZE = 11,         /* struct_size is neither 0 nor a size this library knows */
-	SKELFIT_ERROR_INVALID_OPTIONS = 12,     /* a hint is too short to normalise, or up is parallel to front */
-	SKELFIT_ERROR_INVALID_SKELETON = 13,    /* rough skeleton: bad parent index, cycle, unknown or repeated id */
-	SKELFIT_ERROR_NOT_HUMAN = 14,           /* the mesh does not show the structure of a standing human */
-	SKELFIT_ERROR_FRAME = 15,               /* the body frame could not be determined (give up/front hints) */
-	SKELFIT_ERROR_STAGE_FAILED = 16,        /* a fitting stage failed; report.failed_stage says which */
-	SKELFIT_ERROR_INVALID_ARGUMENT = 17     /* another argument out of its documented range */
+	SKELFIT_ERROR_NULL_ARGUMENT = 1,       /* a required pointer is NULL */
+	SKELFIT_ERROR_INVALID_STRIDE = 2,      /* vertex stride < 12 bytes or not a multiple of 4 */
+	SKELFIT_ERROR_INVALID_INDEX_COUNT = 3, /* index_count is 0 or not a multiple of 3 */
+	SKELFIT_ERROR_INDEX_OUT_OF_RANGE = 4,  /* an index >= vertex_count */
+	SKELFIT_ERROR_NON_FINITE = 5,          /* a NaN or infinite coordinate (mesh, rough skeleton, hints) */
+	SKELFIT_ERROR_COORDINATE_RANGE = 6,    /* |coordinate| > SKELFIT_MAX_COORDINATE */
+	SKELFIT_ERROR_EMPTY_MESH = 7,          /* no non-degenerate triangle, or the body has no extent */
+	SKELFIT_ERROR_MESH_TOO_LARGE = 8,      /* more than SKELFIT_MAX_VERTICES vertices or SKELFIT_MAX_TRIANGLES */
+	SKELFIT_ERROR_CAPACITY = 9,            /* joint_capacity < SKELFIT_JOINT_COUNT */
+	SKELFIT_ERROR_OUT_OF_MEMORY = 10,      /* the allocator returned NULL */
+	SKELFIT_ERROR_STRUCT_SIZE = 11,        /* struct_size is neither 0 nor a size this library knows */
+	SKELFIT_ERROR_INVALID_OPTIONS = 12,    /* a hint is too short to normalise, or up is parallel to front */
+	SKELFIT_ERROR_INVALID_SKELETON = 13,   /* rough skeleton: bad parent index, cycle, unknown or repeated id */
+	SKELFIT_ERROR_NOT_HUMAN = 14,          /* the mesh does not show the structure of a standing human */
+	SKELFIT_ERROR_FRAME = 15,              /* the body frame could not be determined (give up/front hints) */
+	SKELFIT_ERROR_STAGE_FAILED = 16,       /* a fitting stage failed; report.failed_stage says which */
+	SKELFIT_ERROR_INVALID_ARGUMENT = 17    /* another argument out of its documented range */
 };
 
 /* Limits checked at the boundary. Coordinates are in the mesh's own unit. */
@@ -123,21 +123,21 @@ enum skelfit_joint_id {
 };
 
 /* Flags of an output joint. */
-#define SKELFIT_JOINT_FLAG_VALID 1u      /* the position is meaningful */
-#define SKELFIT_JOINT_FLAG_FEATURE 2u    /* placed by the anatomical feature its stage looks for */
-#define SKELFIT_JOINT_FLAG_FALLBACK 4u   /* the feature was not found; a documented fallback placed it */
-#define SKELFIT_JOINT_FLAG_PREALIGNED 8u /* position from the rough pre-alignment only (no refining stage yet) */
+#define SKELFIT_JOINT_FLAG_VALID 1u       /* the position is meaningful */
+#define SKELFIT_JOINT_FLAG_FEATURE 2u     /* placed by the anatomical feature its stage looks for */
+#define SKELFIT_JOINT_FLAG_FALLBACK 4u    /* the feature was not found; a documented fallback placed it */
+#define SKELFIT_JOINT_FLAG_PREALIGNED 8u  /* position from the rough pre-alignment only (no refining stage yet) */
 #define SKELFIT_JOINT_FLAG_FROM_ROUGH 16u /* position taken from the caller's rough skeleton */
-#define SKELFIT_JOINT_FLAG_DERIVED 32u   /* interpolated from other joints (e.g. spine curve, root) */
+#define SKELFIT_JOINT_FLAG_DERIVED 32u    /* interpolated from other joints (e.g. spine curve, root) */
 
 /* One joint of the fitted skeleton. joints[i].id == i for the skelfit_fit output. */
 typedef struct skelfit_joint {
-	int32_t id;         /* skelfit_joint_id */
-	int32_t parent;     /* skelfit_joint_id of the parent, SKELFIT_JOINT_UNKNOWN for the root */
-	float position[3];  /* in the mesh's units and frame */
-	float confidence;   /* 0 (guess) .. 1 (found by its feature, all checks passed) */
-	uint32_t flags;     /* SKELFIT_JOINT_FLAG_* */
-	uint32_t reserved;  /* zero */
+	int32_t id;        /* skelfit_joint_id */
+	int32_t parent;    /* skelfit_joint_id of the parent, SKELFIT_JOINT_UNKNOWN for the root */
+	float position[3]; /* in the mesh's units and frame */
+	float confidence;  /* 0 (guess) .. 1 (found by its feature, all checks passed) */
+	uint32_t flags;    /* SKELFIT_JOINT_FLAG_* */
+	uint32_t reserved; /* zero */
 } skelfit_joint;
 
 /* One joint of an optional rough skeleton (e.g. a game rig or a BVH skeleton already near the mesh). */
@@ -156,10 +156,10 @@ typedef struct skelfit_allocator {
 } skelfit_allocator;
 
 typedef struct skelfit_options {
-	uint32_t struct_size; /* sizeof(skelfit_options) or 0 */
-	uint32_t flags;       /* reserved, 0 */
-	float up[3];          /* body up axis hint (towards the head); (0,0,0) = detect */
-	float front[3];       /* direction the body faces; (0,0,0) = detect. Made orthogonal to up. */
+	uint32_t struct_size;        /* sizeof(skelfit_options) or 0 */
+	uint32_t flags;              /* reserved, 0 */
+	float up[3];                 /* body up axis hint (towards the head); (0,0,0) = detect */
+	float front[3];              /* direction the body faces; (0,0,0) = detect. Made orthogonal to up. */
 	skelfit_allocator allocator; /* both callbacks NULL = malloc/free */
 } skelfit_options;
 
@@ -183,24 +183,24 @@ enum skelfit_stage {
 /* How an axis of the body frame was decided. */
 enum skelfit_cue {
 	SKELFIT_CUE_NONE = 0,
-	SKELFIT_CUE_HINT = 1,             /* the caller's up/front hint */
-	SKELFIT_CUE_ROUGH_SKELETON = 2,   /* ankle->hip vectors of the rough skeleton (paper §3.1) */
-	SKELFIT_CUE_LOOP_STRUCTURE = 3,   /* principal axes + section loop counts: two legs low, one head high */
-	SKELFIT_CUE_FACE = 4,             /* the face's forward protrusion (nose) on the head slices */
-	SKELFIT_CUE_FEET = 5,             /* the feet point forward from the ankles */
-	SKELFIT_CUE_ARMS = 6,             /* bent elbows/hands in front of the body */
-	SKELFIT_CUE_PCA = 7               /* principal axes alone (weakest) */
+	SKELFIT_CUE_HINT = 1,           /* the caller's up/front hint */
+	SKELFIT_CUE_ROUGH_SKELETON = 2, /* ankle->hip vectors of the rough skeleton (paper §3.1) */
+	SKELFIT_CUE_LOOP_STRUCTURE = 3, /* principal axes + section loop counts: two legs low, one head high */
+	SKELFIT_CUE_FACE = 4,           /* the face's forward protrusion (nose) on the head slices */
+	SKELFIT_CUE_FEET = 5,           /* the feet point forward from the ankles */
+	SKELFIT_CUE_ARMS = 6,           /* bent elbows/hands in front of the body */
+	SKELFIT_CUE_PCA = 7             /* principal axes alone (weakest) */
 };
 
 /* Warning bits: the fit succeeded but something was guessed. */
-#define SKELFIT_WARNING_UP_GUESSED 1u          /* no up hint and weak evidence for the detected one */
-#define SKELFIT_WARNING_FRONT_GUESSED 2u       /* no front hint and the front cues disagreed */
-#define SKELFIT_WARNING_OPEN_SECTIONS 4u       /* the mesh has holes: some section curves stayed open */
-#define SKELFIT_WARNING_PARTS_DROPPED 8u       /* small or enclosed parts (eyes, teeth, debris) were left out */
-#define SKELFIT_WARNING_FALLBACK_USED 16u      /* at least one joint has SKELFIT_JOINT_FLAG_FALLBACK */
-#define SKELFIT_WARNING_ROUGH_INCOMPLETE 32u   /* the rough skeleton lacked roles; the pre-alignment filled in */
-#define SKELFIT_WARNING_ASYMMETRIC 64u         /* left and right limbs differ more than expected */
-#define SKELFIT_WARNING_LOW_RESOLUTION 128u    /* fewer triangles than the sections need for full accuracy */
+#define SKELFIT_WARNING_UP_GUESSED 1u        /* no up hint and weak evidence for the detected one */
+#define SKELFIT_WARNING_FRONT_GUESSED 2u     /* no front hint and the front cues disagreed */
+#define SKELFIT_WARNING_OPEN_SECTIONS 4u     /* the mesh has holes: some section curves stayed open */
+#define SKELFIT_WARNING_PARTS_DROPPED 8u     /* small or enclosed parts (eyes, teeth, debris) were left out */
+#define SKELFIT_WARNING_FALLBACK_USED 16u    /* at least one joint has SKELFIT_JOINT_FLAG_FALLBACK */
+#define SKELFIT_WARNING_ROUGH_INCOMPLETE 32u /* the rough skeleton lacked roles; the pre-alignment filled in */
+#define SKELFIT_WARNING_ASYMMETRIC 64u       /* left and right limbs differ more than expected */
+#define SKELFIT_WARNING_LOW_RESOLUTION 128u  /* fewer triangles than the sections need for full accuracy */
 
 /* Characteristic points of the torso silhouette and the limbs (paper §3.2, §3.3). */
 enum skelfit_point_id {
@@ -224,33 +224,33 @@ typedef struct skelfit_point {
 } skelfit_point;
 
 typedef struct skelfit_frame {
-	float origin[3];   /* on the sagittal plane, at the lowest point of the body along up */
-	float up[3];       /* normal of the transverse plane, towards the head */
-	float front[3];    /* normal of the frontal plane, the direction the body faces */
-	float left[3];     /* normal of the sagittal plane, towards the person's left = up x front */
-	float height;      /* extent of the body along up, in mesh units */
-	uint32_t up_cue;   /* skelfit_cue */
+	float origin[3]; /* on the sagittal plane, at the lowest point of the body along up */
+	float up[3];     /* normal of the transverse plane, towards the head */
+	float front[3];  /* normal of the frontal plane, the direction the body faces */
+	float left[3];   /* normal of the sagittal plane, towards the person's left = up x front */
+	float height;    /* extent of the body along up, in mesh units */
+	uint32_t up_cue; /* skelfit_cue */
 	uint32_t front_cue;
 	uint32_t reserved;
 } skelfit_frame;
 
 /* Per limb (0 = left leg, 1 = right leg, 2 = left arm, 3 = right arm). */
 typedef struct skelfit_limb_report {
-	uint32_t slice_count;     /* Plumber sphere slices taken */
-	float length;             /* arc length of the centroid curve */
+	uint32_t slice_count;              /* Plumber sphere slices taken */
+	float length;                      /* arc length of the centroid curve */
 	float knee_or_elbow_angle_degrees; /* smallest angle found on the middle part; 180 = straight */
-	uint32_t flags;           /* reserved */
+	uint32_t flags;                    /* reserved */
 } skelfit_limb_report;
 
 #define SKELFIT_MAX_SPINE_CONTROL_POINTS 8
 
 typedef struct skelfit_report {
-	uint32_t struct_size;   /* sizeof(skelfit_report) or 0; filled by the library */
-	int32_t status;         /* same as the return value */
-	int32_t failed_stage;   /* skelfit_stage that failed, SKELFIT_STAGE_NONE on success */
-	uint32_t warnings;      /* SKELFIT_WARNING_* */
-	uint32_t stages_done;   /* bit (1 << stage) for every stage that completed */
-	char message[124];      /* a one-line description of the failure or of the main warning */
+	uint32_t struct_size; /* sizeof(skelfit_report) or 0; filled by the library */
+	int32_t status;       /* same as the return value */
+	int32_t failed_stage; /* skelfit_stage that failed, SKELFIT_STAGE_NONE on success */
+	uint32_t warnings;    /* SKELFIT_WARNING_* */
+	uint32_t stages_done; /* bit (1 << stage) for every stage that completed */
+	char message[124];    /* a one-line description of the failure or of the main warning */
 
 	/* prepare */
 	uint32_t input_vertices;
@@ -269,12 +269,12 @@ typedef struct skelfit_report {
 	/* prealign: the seeds, in joint order; valid bits in prealign_mask (bit i = joint i) */
 	float prealign[SKELFIT_JOINT_COUNT][3];
 	uint64_t prealign_mask;
-	uint32_t sweep_slices;        /* transverse sections of the pre-alignment sweep */
+	uint32_t sweep_slices; /* transverse sections of the pre-alignment sweep */
 	uint32_t reserved0;
 
 	/* head (§3.1) */
 	uint32_t head_slice_count;
-	uint32_t head_stop_reason;    /* 0 none, 1 chin->throat diameter shrink, 2 axes turned, 3 sweep limit */
+	uint32_t head_stop_reason; /* 0 none, 1 chin->throat diameter shrink, 2 axes turned, 3 sweep limit */
 	float head_max_diameter;
 
 	/* torso and spine (§3.2) */

@@ -53,8 +53,12 @@ static const double kHipHeight = 0.530;      // sole -> hip (greater trochanter 
 // [SECTION] arena
 namespace skelfit {
 
-static void* default_allocate(void*, size_t size) { return malloc(size); }
-static void default_deallocate(void*, void* p) { free(p); }
+static void* default_allocate(void*, size_t size) {
+	return malloc(size);
+}
+static void default_deallocate(void*, void* p) {
+	free(p);
+}
 
 // Every allocation of one fit, freed together when the arena goes out of scope. A failed allocation sets
 // `failed`; stages check it and return SKELFIT_ERROR_OUT_OF_MEMORY.
@@ -154,6 +158,10 @@ struct Buf {
 		if (n <= capacity) return true;
 		if (!arena) return false;
 		size_t cap = std::max(n, capacity * 2 + 8);
+		if (cap > SIZE_MAX / sizeof(T)) {
+			arena->failed = true;
+			return false;
+		}
 		T* p = static_cast<T*>(arena->allocate(cap * sizeof(T)));
 		if (!p) return false;
 		if (count) memcpy(static_cast<void*>(p), static_cast<const void*>(data), count * sizeof(T));
@@ -173,16 +181,36 @@ struct Buf {
 		data[count++] = v;
 		return true;
 	}
-	void clear() { count = 0; }
-	size_t size() const { return count; }
-	bool empty() const { return count == 0; }
-	T& operator[](size_t i) { return data[i]; }
-	const T& operator[](size_t i) const { return data[i]; }
-	T* begin() { return data; }
-	T* end() { return data + count; }
-	const T* begin() const { return data; }
-	const T* end() const { return data + count; }
-	T& back() { return data[count - 1]; }
+	void clear() {
+		count = 0;
+	}
+	size_t size() const {
+		return count;
+	}
+	bool empty() const {
+		return count == 0;
+	}
+	T& operator[](size_t i) {
+		return data[i];
+	}
+	const T& operator[](size_t i) const {
+		return data[i];
+	}
+	T* begin() {
+		return data;
+	}
+	T* end() {
+		return data + count;
+	}
+	const T* begin() const {
+		return data;
+	}
+	const T* end() const {
+		return data + count;
+	}
+	T& back() {
+		return data[count - 1];
+	}
 };
 
 } // namespace skelfit
@@ -195,43 +223,81 @@ struct Vec2 {
 	Vec2() = default;
 	Vec2(double x_, double y_) : x(x_), y(y_) {}
 };
-inline Vec2 operator+(Vec2 a, Vec2 b) { return Vec2(a.x + b.x, a.y + b.y); }
-inline Vec2 operator-(Vec2 a, Vec2 b) { return Vec2(a.x - b.x, a.y - b.y); }
-inline Vec2 operator*(Vec2 a, double s) { return Vec2(a.x * s, a.y * s); }
-inline Vec2 lerp2(Vec2 a, Vec2 b, double t) { return a + (b - a) * t; }
-inline double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
-inline double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
-inline double length(Vec2 a) { return sqrt(dot(a, a)); }
+inline Vec2 operator+(Vec2 a, Vec2 b) {
+	return Vec2(a.x + b.x, a.y + b.y);
+}
+inline Vec2 operator-(Vec2 a, Vec2 b) {
+	return Vec2(a.x - b.x, a.y - b.y);
+}
+inline Vec2 operator*(Vec2 a, double s) {
+	return Vec2(a.x * s, a.y * s);
+}
+inline Vec2 lerp2(Vec2 a, Vec2 b, double t) {
+	return a + (b - a) * t;
+}
+inline double dot(Vec2 a, Vec2 b) {
+	return a.x * b.x + a.y * b.y;
+}
+inline double cross(Vec2 a, Vec2 b) {
+	return a.x * b.y - a.y * b.x;
+}
+inline double length(Vec2 a) {
+	return sqrt(dot(a, a));
+}
 
 struct Vec3 {
 	double x = 0, y = 0, z = 0;
 	Vec3() = default;
 	Vec3(double x_, double y_, double z_) : x(x_), y(y_), z(z_) {}
-	double operator[](int i) const { return i == 0 ? x : (i == 1 ? y : z); }
-	double& operator[](int i) { return i == 0 ? x : (i == 1 ? y : z); }
+	double operator[](int i) const {
+		return i == 0 ? x : (i == 1 ? y : z);
+	}
+	double& operator[](int i) {
+		return i == 0 ? x : (i == 1 ? y : z);
+	}
 };
-inline Vec3 operator+(Vec3 a, Vec3 b) { return Vec3(a.x + b.x, a.y + b.y, a.z + b.z); }
-inline Vec3 operator-(Vec3 a, Vec3 b) { return Vec3(a.x - b.x, a.y - b.y, a.z - b.z); }
-inline Vec3 operator-(Vec3 a) { return Vec3(-a.x, -a.y, -a.z); }
-inline Vec3 operator*(Vec3 a, double s) { return Vec3(a.x * s, a.y * s, a.z * s); }
-inline Vec3 operator*(double s, Vec3 a) { return Vec3(a.x * s, a.y * s, a.z * s); }
+inline Vec3 operator+(Vec3 a, Vec3 b) {
+	return Vec3(a.x + b.x, a.y + b.y, a.z + b.z);
+}
+inline Vec3 operator-(Vec3 a, Vec3 b) {
+	return Vec3(a.x - b.x, a.y - b.y, a.z - b.z);
+}
+inline Vec3 operator-(Vec3 a) {
+	return Vec3(-a.x, -a.y, -a.z);
+}
+inline Vec3 operator*(Vec3 a, double s) {
+	return Vec3(a.x * s, a.y * s, a.z * s);
+}
+inline Vec3 operator*(double s, Vec3 a) {
+	return Vec3(a.x * s, a.y * s, a.z * s);
+}
 inline Vec3& operator+=(Vec3& a, Vec3 b) {
 	a = a + b;
 	return a;
 }
-inline double dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline double dot(Vec3 a, Vec3 b) {
+	return a.x * b.x + a.y * b.y + a.z * b.z;
+}
 inline Vec3 cross(Vec3 a, Vec3 b) {
 	return Vec3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
 }
-inline double length(Vec3 a) { return sqrt(dot(a, a)); }
-inline double distance(Vec3 a, Vec3 b) { return length(a - b); }
+inline double length(Vec3 a) {
+	return sqrt(dot(a, a));
+}
+inline double distance(Vec3 a, Vec3 b) {
+	return length(a - b);
+}
 inline Vec3 normalize(Vec3 a) {
 	double l = length(a);
 	return l > 0 ? a * (1.0 / l) : Vec3(0, 0, 0);
 }
-inline Vec3 lerp(Vec3 a, Vec3 b, double t) { return a + (b - a) * t; }
+inline Vec3 lerp(Vec3 a, Vec3 b, double t) {
+	return a + (b - a) * t;
+}
 // Component of v orthogonal to the unit vector n.
-inline Vec3 reject(Vec3 v, Vec3 n) { return v - n * dot(v, n); }
+inline Vec3 reject(Vec3 v, Vec3 n) {
+	return v - n * dot(v, n);
+}
 // Any unit vector orthogonal to the unit vector n (deterministic).
 inline Vec3 any_orthogonal(Vec3 n) {
 	Vec3 a = fabs(n.x) < 0.6 ? Vec3(1, 0, 0) : (fabs(n.y) < 0.6 ? Vec3(0, 1, 0) : Vec3(0, 0, 1));
@@ -246,10 +312,13 @@ struct Mat3 {
 		r.m[0][0] = r.m[1][1] = r.m[2][2] = 1;
 		return r;
 	}
-	Vec3 col(int j) const { return Vec3(m[0][j], m[1][j], m[2][j]); }
+	Vec3 col(int j) const {
+		return Vec3(m[0][j], m[1][j], m[2][j]);
+	}
 };
 inline Vec3 operator*(const Mat3& a, Vec3 v) {
-	return Vec3(a.m[0][0] * v.x + a.m[0][1] * v.y + a.m[0][2] * v.z, a.m[1][0] * v.x + a.m[1][1] * v.y + a.m[1][2] * v.z,
+	return Vec3(a.m[0][0] * v.x + a.m[0][1] * v.y + a.m[0][2] * v.z,
+	            a.m[1][0] * v.x + a.m[1][1] * v.y + a.m[1][2] * v.z,
 	            a.m[2][0] * v.x + a.m[2][1] * v.y + a.m[2][2] * v.z);
 }
 
@@ -410,7 +479,8 @@ static bool solve_banded(double* band, int n, int kl, int ku, double* b) {
 
 // Builds band storage for solve_banded: W = 2 kl + ku + 1 doubles per row, zeroed.
 static bool band_alloc(Buf<double>& band, int n, int kl, int ku) {
-	return band.resize(size_t(n) * size_t(2 * kl + ku + 1)) && (memset(band.data, 0, band.size() * sizeof(double)), true);
+	return band.resize(size_t(n) * size_t(2 * kl + ku + 1)) &&
+	       (memset(band.data, 0, band.size() * sizeof(double)), true);
 }
 inline double& band_at(Buf<double>& band, int kl, int ku, int i, int j) {
 	return band[size_t(i) * size_t(2 * kl + ku + 1) + size_t(j - i + kl)];
@@ -418,12 +488,12 @@ inline double& band_at(Buf<double>& band, int kl, int ku, int i, int j) {
 
 // Solves the cyclic tridiagonal system  sub[i] x[i-1] + diag[i] x[i] + sup[i] x[i+1] = rhs[i]  (indices mod n)
 // with the Sherman-Morrison formula on top of solve_banded. rhs becomes x. n >= 3.
-static bool solve_cyclic_tridiagonal(Arena& arena, const double* sub, const double* diag, const double* sup, double* rhs,
-                                     int n) {
+static bool solve_cyclic_tridiagonal(Arena& arena, const double* sub, const double* diag, const double* sup,
+                                     double* rhs, int n) {
 	Buf<double> band(arena), u(arena);
 	if (!band_alloc(band, n, 1, 1) || !u.resize(n)) return false;
 	// A = T + u v^T with u = (gamma, 0..0, sup[n-1]) and v = (1, 0..0, sub[0] / gamma).
-	double gamma = -diag[0];
+	double gamma = diag[0] != 0 ? -diag[0] : -1.0; // any nonzero gamma works; -diag[0] keeps T well scaled
 	for (int i = 0; i < n; ++i) {
 		double d = diag[i];
 		if (i == 0) d -= gamma;
@@ -459,8 +529,12 @@ struct BSpline {
 	Buf<Vec3> control;
 	bool closed = false;
 
-	size_t size() const { return control.size(); }
-	double max_parameter() const { return closed ? double(control.size()) : double(control.size()) - 1; }
+	size_t size() const {
+		return control.size();
+	}
+	double max_parameter() const {
+		return closed ? double(control.size()) : double(control.size()) - 1;
+	}
 
 	Vec3 ctrl(long i) const {
 		long n = long(control.size());
@@ -559,8 +633,12 @@ struct CatmullRom {
 	Buf<Vec3> points;
 	Buf<double> knots; // knots[i] = parameter of points[i]
 
-	double t_begin() const { return knots.empty() ? 0 : knots[0]; }
-	double t_end() const { return knots.empty() ? 0 : knots[knots.size() - 1]; }
+	double t_begin() const {
+		return knots.empty() ? 0 : knots[0];
+	}
+	double t_end() const {
+		return knots.empty() ? 0 : knots[knots.size() - 1];
+	}
 
 	// Position, first or second derivative with respect to the knot parameter t.
 	Vec3 evaluate(double t, int order = 0) const {
@@ -687,7 +765,8 @@ inline bool fit_circle(const Vec2* p, size_t n, Circle2& out) {
 			}
 		}
 		// Solve the 3x3 system a * delta = -g by Cramer's rule.
-		double d0 = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+		double d0 = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
+		            a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
 		            a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
 		if (fabs(d0) < 1e-300) break;
 		double delta[3];
@@ -695,9 +774,10 @@ inline bool fit_circle(const Vec2* p, size_t n, Circle2& out) {
 			double b[3][3];
 			for (int u = 0; u < 3; ++u)
 				for (int v = 0; v < 3; ++v) b[u][v] = v == k ? -g[u] : a[u][v];
-			delta[k] = (b[0][0] * (b[1][1] * b[2][2] - b[1][2] * b[2][1]) - b[0][1] * (b[1][0] * b[2][2] - b[1][2] * b[2][0]) +
-			            b[0][2] * (b[1][0] * b[2][1] - b[1][1] * b[2][0])) /
-			           d0;
+			delta[k] =
+			    (b[0][0] * (b[1][1] * b[2][2] - b[1][2] * b[2][1]) - b[0][1] * (b[1][0] * b[2][2] - b[1][2] * b[2][0]) +
+			     b[0][2] * (b[1][0] * b[2][1] - b[1][1] * b[2][0])) /
+			    d0;
 		}
 		c = c + Vec2(delta[0], delta[1]);
 		r += delta[2];
@@ -719,8 +799,12 @@ struct Mesh {
 	Buf<uint32_t> triangles; // 3 indices per triangle
 	Vec3 bbox_min, bbox_max;
 	double diagonal = 0;
-	size_t triangle_count() const { return triangles.size() / 3; }
-	Vec3 corner(size_t t, int k) const { return vertices[triangles[t * 3 + size_t(k)]]; }
+	size_t triangle_count() const {
+		return triangles.size() / 3;
+	}
+	Vec3 corner(size_t t, int k) const {
+		return vertices[triangles[t * 3 + size_t(k)]];
+	}
 };
 
 struct PrepareStats {
@@ -948,7 +1032,8 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 		// Probes: the box centre and eight of the part's vertices, each moved a quarter of the way to the
 		// centre (just under its surface); a probe is inside when two of three rays say so.
 		Vec3 centre = (c.lo + c.hi) * 0.5;
-		static const double dirs[3][3] = {{0.5773, 0.5774, 0.5775}, {-0.6011, 0.4987, -0.6245}, {0.3121, -0.8123, 0.4925}};
+		static const double dirs[3][3] = {
+		    {0.5773, 0.5774, 0.5775}, {-0.6011, 0.4987, -0.6245}, {0.3121, -0.8123, 0.4925}};
 		int inside = 0, probes = 0;
 		uint32_t step = std::max<uint32_t>(1, c.triangles / 8);
 		for (uint32_t k = 0; k <= c.triangles && probes < 9; k += step) {
@@ -1022,13 +1107,13 @@ namespace skelfit {
 struct Loop {
 	uint32_t first = 0, count = 0;
 	bool closed = false;
-	Vec3 centroid;      // length-weighted barycentre of the curve
+	Vec3 centroid; // length-weighted barycentre of the curve
 	double perimeter = 0;
-	Vec3 axis[3];       // principal axes of the curve, major first; axis[2] ~ the curve's plane normal
+	Vec3 axis[3];                // principal axes of the curve, major first; axis[2] ~ the curve's plane normal
 	double diameter[2] = {0, 0}; // extent along axis[0] and axis[1]
-	double area = 0;    // enclosed area (closed curves, projected on axis[2] or the section plane)
-	Vec3 lo, hi;        // bounding box
-	uint32_t blob = 0;  // cluster id of overlapping loops (plane sections)
+	double area = 0;             // enclosed area (closed curves, projected on axis[2] or the section plane)
+	Vec3 lo, hi;                 // bounding box
+	uint32_t blob = 0;           // cluster id of overlapping loops (plane sections)
 };
 
 struct Section {
@@ -1049,8 +1134,12 @@ struct Section {
 struct PlaneCut {
 	Vec3 normal;
 	double offset; // plane: dot(normal, p) = offset
-	double value(Vec3 p) const { return dot(normal, p) - offset; }
-	Vec3 crossing(Vec3 a, double fa, Vec3 b, double fb) const { return lerp(a, b, fa / (fa - fb)); }
+	double value(Vec3 p) const {
+		return dot(normal, p) - offset;
+	}
+	Vec3 crossing(Vec3 a, double fa, Vec3 b, double fb) const {
+		return lerp(a, b, fa / (fa - fb));
+	}
 };
 struct SphereCut {
 	Vec3 center;
@@ -1082,7 +1171,9 @@ struct CutSegment {
 struct KeyRef {
 	uint64_t key;
 	uint32_t ref; // segment * 2 + end
-	bool operator<(const KeyRef& o) const { return key != o.key ? key < o.key : ref < o.ref; }
+	bool operator<(const KeyRef& o) const {
+		return key != o.key ? key < o.key : ref < o.ref;
+	}
 };
 
 static void measure_loop(const Vec3* q, Loop& loop) {
@@ -1236,7 +1327,9 @@ static bool section_mesh(Arena& arena, const Mesh& mesh, const uint32_t* tris, s
 }
 
 // 2D coordinates of a point in the plane with orthonormal basis (u, w).
-inline Vec2 plane_coords(Vec3 p, Vec3 u, Vec3 w) { return Vec2(dot(p, u), dot(p, w)); }
+inline Vec2 plane_coords(Vec3 p, Vec3 u, Vec3 w) {
+	return Vec2(dot(p, u), dot(p, w));
+}
 
 static bool point_in_loop(const Section& s, const Loop& l, Vec2 p, Vec3 u, Vec3 w) {
 	bool inside = false;
@@ -1265,22 +1358,33 @@ static void cluster_loops(Arena& arena, Section& s, Vec3 n) {
 	if (nl == 0) return;
 	Vec3 u = any_orthogonal(n), w = cross(n, u);
 	UnionFind uf(arena);
-	if (!uf.init(nl)) return;
+	Buf<Vec2> lo(arena), hi(arena);
+	if (!uf.init(nl) || !lo.resize(nl) || !hi.resize(nl)) return;
+	// In-plane bounding boxes: along the normal every loop is flat, so 3D boxes would compare rounding noise.
+	for (size_t i = 0; i < nl; ++i) {
+		const Loop& l = s.loops[i];
+		lo[i] = Vec2(DBL_MAX, DBL_MAX);
+		hi[i] = Vec2(-DBL_MAX, -DBL_MAX);
+		for (uint32_t q = 0; q < l.count; ++q) {
+			Vec2 c = plane_coords(s.points[l.first + q], u, w);
+			lo[i] = Vec2(std::min(lo[i].x, c.x), std::min(lo[i].y, c.y));
+			hi[i] = Vec2(std::max(hi[i].x, c.x), std::max(hi[i].y, c.y));
+		}
+	}
 	for (size_t i = 0; i < nl; ++i)
 		for (size_t j = i + 1; j < nl; ++j) {
 			const Loop &a = s.loops[i], &b = s.loops[j];
-			bool overlap = true;
-			for (int ax = 0; ax < 3; ++ax)
-				if (a.lo[ax] > b.hi[ax] || b.lo[ax] > a.hi[ax]) overlap = false;
-			if (!overlap) continue;
+			if (lo[i].x > hi[j].x || lo[j].x > hi[i].x || lo[i].y > hi[j].y || lo[j].y > hi[i].y) continue;
 			bool joined = (b.closed && point_in_loop(s, b, plane_coords(s.points[a.first], u, w), u, w)) ||
 			              (a.closed && point_in_loop(s, a, plane_coords(s.points[b.first], u, w), u, w));
-			for (uint32_t p = 0; p + 1 < a.count && !joined; ++p)
-				for (uint32_t q = 0; q + 1 < b.count && !joined; ++q)
+			// Every edge, the closing one of closed loops included.
+			uint32_t na = a.closed ? a.count : a.count - 1, nb = b.closed ? b.count : b.count - 1;
+			for (uint32_t p = 0; p < na && !joined; ++p)
+				for (uint32_t q = 0; q < nb && !joined; ++q)
 					joined = segments_cross(plane_coords(s.points[a.first + p], u, w),
-					                        plane_coords(s.points[a.first + p + 1], u, w),
+					                        plane_coords(s.points[a.first + (p + 1) % a.count], u, w),
 					                        plane_coords(s.points[b.first + q], u, w),
-					                        plane_coords(s.points[b.first + q + 1], u, w));
+					                        plane_coords(s.points[b.first + (q + 1) % b.count], u, w));
 			if (joined) uf.unite(uint32_t(i), uint32_t(j));
 		}
 	Buf<uint32_t> id(arena);
@@ -1401,7 +1505,9 @@ struct Frame {
 	Vec3 up, front, left;
 	double h_min = 0, h_max = 0, height = 0;
 	uint32_t up_cue = SKELFIT_CUE_NONE, front_cue = SKELFIT_CUE_NONE;
-	Vec3 at(double lateral, double frontal, double h) const { return left * lateral + front * frontal + up * (h_min + h); }
+	Vec3 at(double lateral, double frontal, double h) const {
+		return left * lateral + front * frontal + up * (h_min + h);
+	}
 };
 
 // Joint positions with a validity mask, indexed by skelfit_joint_id.
@@ -1414,7 +1520,9 @@ struct Skeleton {
 		flags[j] = f | SKELFIT_JOINT_FLAG_VALID;
 		confidence[j] = c;
 	}
-	bool valid(int j) const { return (flags[j] & SKELFIT_JOINT_FLAG_VALID) != 0; }
+	bool valid(int j) const {
+		return (flags[j] & SKELFIT_JOINT_FLAG_VALID) != 0;
+	}
 };
 
 // Area-weighted PCA of the surface (triangle centroids weighted by area): tessellation independent.
@@ -1501,6 +1609,38 @@ static bool detect_up(Arena& arena, const Mesh& m, Vec3& up, uint32_t& warnings)
 	if (best_score < 8) warnings |= SKELFIT_WARNING_UP_GUESSED;
 	up = best;
 	return true;
+}
+
+// The principal axes tilt the up axis by about a degree within the sagittal plane (the body is not symmetric
+// front to back). A standing human's soles are flat on the ground: the normal of a plane fitted to the
+// triangles within 0.4% of H of the lowest point (area-weighted) is the vertical. Used when the soles cover
+// at least a few cm^2 and their normal is within 8 degrees of the principal-axis estimate (feet on tiptoe
+// or in heeled shoes keep that estimate). Two refinements: the second one with the band of the first.
+static void refine_up_by_soles(Arena& arena, const Mesh& m, Vec3& up) {
+	for (int iter = 0; iter < 2; ++iter) {
+		double lo, hi;
+		extent_along(m, up, lo, hi);
+		double band = 0.004 * (hi - lo);
+		Buf<Vec3> c(arena);
+		Buf<double> w(arena);
+		double area = 0;
+		for (size_t t = 0; t < m.triangle_count(); ++t) {
+			Vec3 a = m.corner(t, 0), b = m.corner(t, 1), d = m.corner(t, 2);
+			if (dot(a, up) > lo + band || dot(b, up) > lo + band || dot(d, up) > lo + band) continue;
+			double ar = 0.5 * length(cross(b - a, d - a));
+			c.push_back((a + b + d) * (1.0 / 3));
+			w.push_back(ar);
+			area += ar;
+		}
+		if (arena.failed || c.size() < 6 || area < 2e-4 * (hi - lo) * (hi - lo)) return;
+		Pca3 p = pca3(c.data, w.data, c.size());
+		// A plane needs two clear in-plane directions (both feet, heel to toe).
+		if (!(p.eigen.values[1] > 25 * std::max(p.eigen.values[2], 0.0))) return;
+		Vec3 n = p.eigen.vectors[2];
+		if (dot(n, up) < 0) n = -n;
+		if (dot(n, up) < cos(8 * kPi / 180)) return;
+		up = n;
+	}
 }
 
 // One level of the transverse sweep: its blobs (at most kMaxBlobs, the largest by perimeter).
@@ -1772,6 +1912,7 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 			return SKELFIT_ERROR_NOT_HUMAN;
 		}
 		f.up_cue = SKELFIT_CUE_LOOP_STRUCTURE;
+		refine_up_by_soles(arena, m, f.up);
 	}
 	extent_along(m, f.up, f.h_min, f.h_max);
 	f.height = f.h_max - f.h_min;
@@ -1823,15 +1964,22 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 		// Ankle: in-plane position from the shin just above the foot, height anthropometric.
 		Vec3 shin = leg_centroid(sw, lt, side, sw.level_at(0.075 * H, H));
 		sk.set(hip + 2, reject(shin, f.up) + f.up * (f.h_min + kAnkleHeight * H), pre, 0.3f);
-		// Ball of the foot: 70% of the way from the heel to the toe tip along front, just above the sole.
+		// Ball of the foot: 72% of the way from the heel to the toe tip along front, just above the sole.
 		const Level& sole = sw.levels[size_t(lt.first)];
 		const Blob& fb = sole.blobs[lt.blob[side][lt.first]];
 		double fmin = DBL_MAX, fmax = -DBL_MAX;
-		for (int c = 0; c < 8; ++c) {
-			Vec3 corner((c & 1) ? fb.hi.x : fb.lo.x, (c & 2) ? fb.hi.y : fb.lo.y, (c & 4) ? fb.hi.z : fb.lo.z);
-			fmin = std::min(fmin, dot(corner, f.front));
-			fmax = std::max(fmax, dot(corner, f.front));
+		Section ss(arena);
+		if (!index.section(arena, m, f.h_min + sole.h, ss)) return SKELFIT_ERROR_OUT_OF_MEMORY;
+		for (size_t i = 0; i < ss.loops.size(); ++i) {
+			const Loop& l = ss.loops[i];
+			if (length(reject(l.centroid - fb.centroid, f.up)) > 0.08 * H) continue;
+			for (uint32_t q = 0; q < l.count; ++q) {
+				double e = dot(ss.points[l.first + q], f.front);
+				fmin = std::min(fmin, e);
+				fmax = std::max(fmax, e);
+			}
 		}
+		if (!(fmax > fmin)) fmin = fmax = dot(fb.centroid, f.front);
 		Vec3 ball = reject(fb.centroid, f.front) + f.front * (fmin + 0.72 * (fmax - fmin));
 		sk.set(hip + 3, reject(ball, f.up) + f.up * (f.h_min + 0.02 * H), pre, 0.2f);
 	}
@@ -1919,7 +2067,8 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 	}
 	// Clavicles from the shoulders: sternoclavicular at the top of the sternum (torso centre, 1.7% of H above
 	// the shoulder joints), acromioclavicular above the shoulder joint, 45% of the way in from it.
-	double h_sh = 0.5 * (dot(sk.p[SKELFIT_JOINT_L_SHOULDER], f.up) + dot(sk.p[SKELFIT_JOINT_R_SHOULDER], f.up)) - f.h_min;
+	double h_sh =
+	    0.5 * (dot(sk.p[SKELFIT_JOINT_L_SHOULDER], f.up) + dot(sk.p[SKELFIT_JOINT_R_SHOULDER], f.up)) - f.h_min;
 	int sl = sw.level_at(h_sh + 0.017 * H, H);
 	int tb = nearest_blob(sw.levels[size_t(sl)], pc, f.up, 0.15 * H);
 	Vec3 sternum = tb >= 0 ? sw.levels[size_t(sl)].blobs[tb].centroid : pc;
@@ -1946,24 +2095,24 @@ namespace skelfit {
 
 // One transverse head slice (§3.1): the loops of the head at one height, measured in the transverse plane.
 struct HeadSlice {
-	double h = 0;       // height above h_min
-	Vec3 centroid;      // perimeter-weighted centroid of the slice's loops
+	double h = 0;  // height above h_min
+	Vec3 centroid; // perimeter-weighted centroid of the slice's loops
 	double perimeter = 0;
-	Vec2 axis;          // major axis in the transverse basis (u, w)
-	double diameter = 0; // extent along the major axis
-	double elongation = 1; // ratio of the principal second moments (major / minor)
+	Vec2 axis;                                 // major axis in the transverse basis (u, w)
+	double diameter = 0;                       // extent along the major axis
+	double elongation = 1;                     // ratio of the principal second moments (major / minor)
 	uint32_t first_point = 0, point_count = 0; // into HeadResult::points (2D, transverse basis)
 };
 
 struct HeadResult {
 	Buf<HeadSlice> slices;
-	Buf<Vec2> points;   // slice outlines in the transverse basis, slice after slice
+	Buf<Vec2> points;         // slice outlines in the transverse basis, slice after slice
 	Buf<uint32_t> loop_start; // per loop: index into points (closed loops), terminated by points.size()
-	Vec3 u, w;          // transverse basis used for `points`
+	Vec3 u, w;                // transverse basis used for `points`
 	uint32_t max_slice = 0;
 	uint32_t stop_reason = 0; // 1 diameter shrink (chin -> throat), 2 axes turned (head -> torso), 3 limit
 	double max_diameter = 0;
-	Vec3 neck_centroid;  // centroid of the first slice below the head (the throat), for the front cue
+	Vec3 neck_centroid; // centroid of the first slice below the head (the throat), for the front cue
 	bool has_neck = false;
 	explicit HeadResult(Arena& a) : slices(a), points(a), loop_start(a) {}
 };
@@ -2034,7 +2183,8 @@ static bool extract_head(Arena& arena, const Mesh& m, const AxisIndex& index, co
 			if (l.blob != s.loops[seed].blob && distance(l.centroid, s.loops[seed].centroid) > 0.05 * H) continue;
 			if (l.count < 3) continue;
 			out.loop_start.push_back(uint32_t(out.points.size()));
-			for (uint32_t q = 0; q < l.count; ++q) out.points.push_back(plane_coords(s.points[l.first + q], out.u, out.w));
+			for (uint32_t q = 0; q < l.count; ++q)
+				out.points.push_back(plane_coords(s.points[l.first + q], out.u, out.w));
 			c += l.centroid * l.perimeter;
 			per += l.perimeter;
 		}
@@ -2107,10 +2257,10 @@ static double chord_width(const HeadResult& hr, const HeadSlice& hs, Vec2 a, Vec
 // The body frame from the head (§3.1) and the cue that fixed the front's sign.
 struct FrameResult {
 	Frame frame;
-	double face_vote = 0;   // > 0: the sharp protrusion (nose) lies on +major axis
-	double neck_vote = 0;   // > 0: the neck lies behind the head centroid along -major axis
-	double feet_vote = 0;   // dot of the prealign's feet direction with +major axis
-	Vec3 major;             // the head's major axis (unsigned front axis)
+	double face_vote = 0; // > 0: the sharp protrusion (nose) lies on +major axis
+	double neck_vote = 0; // > 0: the neck lies behind the head centroid along -major axis
+	double feet_vote = 0; // dot of the prealign's feet direction with +major axis
+	Vec3 major;           // the head's major axis (unsigned front axis)
 };
 
 // Sagittal and frontal normals (§3.1): principal axes of all head-slice outline points projected into one
@@ -2140,7 +2290,8 @@ static void frame_from_head(const HeadResult& hr, const Frame& pre, const Vec3* 
 			if (wdt > 0) narrow[side] = std::min(narrow[side], wdt / hs.diameter);
 		}
 	}
-	if (narrow[0] < DBL_MAX && narrow[1] < DBL_MAX) out.face_vote = (narrow[1] - narrow[0]) / std::max(narrow[0], narrow[1]);
+	if (narrow[0] < DBL_MAX && narrow[1] < DBL_MAX)
+		out.face_vote = (narrow[1] - narrow[0]) / std::max(narrow[0], narrow[1]);
 	// Neck: the slice below the head lies behind the head centroid.
 	Vec3 head_c;
 	double wsum = 0;
@@ -2255,7 +2406,7 @@ struct Silhouette {
 
 struct TorsoPoints {
 	double h[6] = {0, 0, 0, 0, 0, 0}, d[6] = {0, 0, 0, 0, 0, 0}; // neck, back, lumbar, sacroiliac, throat, crotch
-	bool found[6] = {false, false, false, false, false, false};    // a true local extremum (not a window end)
+	bool found[6] = {false, false, false, false, false, false};  // a true local extremum (not a window end)
 	enum { NECK = 0, BACK = 1, LUMBAR = 2, SACROILIAC = 3, THROAT = 4, CROTCH = 5 };
 };
 
@@ -2348,7 +2499,8 @@ static bool torso_silhouette(Arena& arena, const Mesh& m, const Frame& f, double
 
 // Extremum of an envelope over heights [ha, hb]: sign +1 maximum, -1 minimum. Sets `interior` when it is a
 // true local extremum (not at a window end).
-static int envelope_extremum(const Silhouette& s, const Buf<double>& env, double ha, double hb, int sign, bool& interior) {
+static int envelope_extremum(const Silhouette& s, const Buf<double>& env, double ha, double hb, int sign,
+                             bool& interior) {
 	int k0 = std::max(0, int(ceil((ha - s.h0) / s.dh))), k1 = std::min(s.count - 1, int(floor((hb - s.h0) / s.dh)));
 	if (k1 < k0) {
 		interior = false;
@@ -2455,7 +2607,7 @@ struct SpineResult {
 	int control_count = 0;
 	Vec3 joints[26]; // sacroiliac (index 0) .. skullbase (index 25), i.e. joint id - 1
 	TorsoPoints points;
-	Vec3 point3[6];  // the characteristic points in 3D (on the median plane)
+	Vec3 point3[6]; // the characteristic points in 3D (on the median plane)
 };
 
 // The spine (§3.2). Control points: the lower end (between the heights of the sacroiliac point and the crotch),
@@ -2600,7 +2752,9 @@ static const JointInfo kJoints[SKELFIT_JOINT_COUNT] = {
     {"r_radiocarpal", SKELFIT_JOINT_R_ELBOW},
 };
 
-static bool finite3(const float* p) { return isfinite(p[0]) && isfinite(p[1]) && isfinite(p[2]); }
+static bool finite3(const float* p) {
+	return isfinite(p[0]) && isfinite(p[1]) && isfinite(p[2]);
+}
 static bool in_range3(const float* p) {
 	return fabsf(p[0]) <= SKELFIT_MAX_COORDINATE && fabsf(p[1]) <= SKELFIT_MAX_COORDINATE &&
 	       fabsf(p[2]) <= SKELFIT_MAX_COORDINATE;
@@ -2668,7 +2822,8 @@ static bool up_from_rough(const skelfit_input_joint* rough, size_t count, Vec3& 
 
 // Swaps every l_ joint with its r_ counterpart.
 static void mirror_sides(Skeleton& sk) {
-	static const int pairs[][2] = {{SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_R_HIP}, {SKELFIT_JOINT_L_STERNOCLAVICULAR, SKELFIT_JOINT_R_STERNOCLAVICULAR}};
+	static const int pairs[][2] = {{SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_R_HIP},
+	                               {SKELFIT_JOINT_L_STERNOCLAVICULAR, SKELFIT_JOINT_R_STERNOCLAVICULAR}};
 	for (const auto& p : pairs)
 		for (int k = 0; k < (p[0] == SKELFIT_JOINT_L_HIP ? 4 : 5); ++k) {
 			std::swap(sk.p[p[0] + k], sk.p[p[1] + k]);
@@ -2796,7 +2951,8 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 	const Frame& frame = fr.frame;
 	// The head may overrule the feet on the front's sign: then left and right swap.
 	if (dot(frame.front, pa.frame.front) < 0 && !rough_count) mirror_sides(sk);
-	if (fr.frame.front_cue != SKELFIT_CUE_HINT && fr.face_vote * fr.feet_vote < 0) warnings |= SKELFIT_WARNING_FRONT_GUESSED;
+	if (fr.frame.front_cue != SKELFIT_CUE_HINT && fr.face_vote * fr.feet_vote < 0)
+		warnings |= SKELFIT_WARNING_FRONT_GUESSED;
 	if (report) {
 		report_frame(frame, report->frame);
 		report->head_slice_count = uint32_t(head.slices.size());
@@ -2810,7 +2966,8 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 		report->stages_done |= 1u << SKELFIT_STAGE_FRAME;
 	}
 	SkullResult skull;
-	if (!fit_skull(arena, head, frame, skull)) return fail(SKELFIT_ERROR_STAGE_FAILED, SKELFIT_STAGE_HEAD, report, "skull base");
+	if (!fit_skull(arena, head, frame, skull))
+		return fail(SKELFIT_ERROR_STAGE_FAILED, SKELFIT_STAGE_HEAD, report, "skull base");
 	sk.set(SKELFIT_JOINT_SKULLBASE, skull.joint, SKELFIT_JOINT_FLAG_FEATURE, skull.circle_ok ? 0.9f : 0.5f);
 	sk.set(SKELFIT_JOINT_SKULL_TIP, skull.tip, SKELFIT_JOINT_FLAG_FEATURE, 0.8f);
 	if (report) {
@@ -2827,17 +2984,19 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 
 	// Torso silhouette and spine (§3.2), in the median plane through the torso's centre.
 	double lateral = 0.25 * dot(sk.p[SKELFIT_JOINT_L_HIP] + sk.p[SKELFIT_JOINT_R_HIP] + sk.p[SKELFIT_JOINT_L_SHOULDER] +
-	                                sk.p[SKELFIT_JOINT_R_SHOULDER], frame.left);
+	                                sk.p[SKELFIT_JOINT_R_SHOULDER],
+	                            frame.left);
 	SpineResult spine;
 	if (fit_spine(arena, mesh, frame, lateral, sk.p[SKELFIT_JOINT_SKULLBASE], spine)) {
 		for (int i = 0; i < 25; ++i) {
 			int id = SKELFIT_JOINT_SACROILIAC + i;
 			bool control = id == SKELFIT_JOINT_SACROILIAC || id == SKELFIT_JOINT_VL3 || id == SKELFIT_JOINT_VT6 ||
 			               id == SKELFIT_JOINT_VC7;
-			sk.set(id, spine.joints[i], control ? SKELFIT_JOINT_FLAG_FEATURE : SKELFIT_JOINT_FLAG_DERIVED, control ? 0.8f : 0.7f);
+			sk.set(id, spine.joints[i], control ? SKELFIT_JOINT_FLAG_FEATURE : SKELFIT_JOINT_FLAG_DERIVED,
+			       control ? 0.8f : 0.7f);
 		}
 		if (report) {
-			static const int map[6] = {SKELFIT_POINT_NECK, SKELFIT_POINT_BACK, SKELFIT_POINT_LUMBAR,
+			static const int map[6] = {SKELFIT_POINT_NECK,       SKELFIT_POINT_BACK,   SKELFIT_POINT_LUMBAR,
 			                           SKELFIT_POINT_SACROILIAC, SKELFIT_POINT_THROAT, SKELFIT_POINT_CROTCH};
 			for (int i = 0; i < 6; ++i) {
 				store(report->points[map[i]].position, spine.point3[i]);
@@ -2858,7 +3017,8 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 
 	// Output: every joint, id order.
 	for (int j = 0; j < SKELFIT_JOINT_COUNT; ++j) {
-		if (!sk.valid(j)) return fail(SKELFIT_ERROR_STAGE_FAILED, SKELFIT_STAGE_JOINTS, report, "a joint was not placed");
+		if (!sk.valid(j))
+			return fail(SKELFIT_ERROR_STAGE_FAILED, SKELFIT_STAGE_JOINTS, report, "a joint was not placed");
 		Vec3 p = sk.p[j];
 		if (!(isfinite(p.x) && isfinite(p.y) && isfinite(p.z)))
 			return fail(SKELFIT_ERROR_STAGE_FAILED, SKELFIT_STAGE_JOINTS, report, "a joint position is not finite");
@@ -2894,29 +3054,50 @@ extern "C" {
 
 SKELFIT_API const char* skelfit_status_string(int32_t status) {
 	switch (status) {
-	case SKELFIT_OK: return "success";
-	case SKELFIT_ERROR_NULL_ARGUMENT: return "a required pointer argument is NULL";
-	case SKELFIT_ERROR_INVALID_STRIDE: return "vertex stride must be at least 12 bytes and a multiple of 4";
-	case SKELFIT_ERROR_INVALID_INDEX_COUNT: return "index count must be a positive multiple of 3";
-	case SKELFIT_ERROR_INDEX_OUT_OF_RANGE: return "a triangle index is out of range of the vertex count";
-	case SKELFIT_ERROR_NON_FINITE: return "a coordinate is NaN or infinite";
-	case SKELFIT_ERROR_COORDINATE_RANGE: return "a coordinate exceeds the supported magnitude (1e7)";
-	case SKELFIT_ERROR_EMPTY_MESH: return "the mesh has no non-degenerate triangle or no extent";
-	case SKELFIT_ERROR_MESH_TOO_LARGE: return "the mesh exceeds the supported vertex or triangle count";
-	case SKELFIT_ERROR_CAPACITY: return "the joint output array is smaller than SKELFIT_JOINT_COUNT";
-	case SKELFIT_ERROR_OUT_OF_MEMORY: return "out of memory";
-	case SKELFIT_ERROR_STRUCT_SIZE: return "struct_size does not match this library's structure";
-	case SKELFIT_ERROR_INVALID_OPTIONS: return "invalid options (a hint is degenerate, or up is parallel to front)";
-	case SKELFIT_ERROR_INVALID_SKELETON: return "invalid rough skeleton (bad id, parent order or repeated role)";
-	case SKELFIT_ERROR_NOT_HUMAN: return "the mesh does not show the structure of a standing human";
-	case SKELFIT_ERROR_FRAME: return "the body frame could not be determined";
-	case SKELFIT_ERROR_STAGE_FAILED: return "a fitting stage failed";
-	case SKELFIT_ERROR_INVALID_ARGUMENT: return "an argument is out of its documented range";
-	default: return "unknown status";
+	case SKELFIT_OK:
+		return "success";
+	case SKELFIT_ERROR_NULL_ARGUMENT:
+		return "a required pointer argument is NULL";
+	case SKELFIT_ERROR_INVALID_STRIDE:
+		return "vertex stride must be at least 12 bytes and a multiple of 4";
+	case SKELFIT_ERROR_INVALID_INDEX_COUNT:
+		return "index count must be a positive multiple of 3";
+	case SKELFIT_ERROR_INDEX_OUT_OF_RANGE:
+		return "a triangle index is out of range of the vertex count";
+	case SKELFIT_ERROR_NON_FINITE:
+		return "a coordinate is NaN or infinite";
+	case SKELFIT_ERROR_COORDINATE_RANGE:
+		return "a coordinate exceeds the supported magnitude (1e7)";
+	case SKELFIT_ERROR_EMPTY_MESH:
+		return "the mesh has no non-degenerate triangle or no extent";
+	case SKELFIT_ERROR_MESH_TOO_LARGE:
+		return "the mesh exceeds the supported vertex or triangle count";
+	case SKELFIT_ERROR_CAPACITY:
+		return "the joint output array is smaller than SKELFIT_JOINT_COUNT";
+	case SKELFIT_ERROR_OUT_OF_MEMORY:
+		return "out of memory";
+	case SKELFIT_ERROR_STRUCT_SIZE:
+		return "struct_size does not match this library's structure";
+	case SKELFIT_ERROR_INVALID_OPTIONS:
+		return "invalid options (a hint is degenerate, or up is parallel to front)";
+	case SKELFIT_ERROR_INVALID_SKELETON:
+		return "invalid rough skeleton (bad id, parent order or repeated role)";
+	case SKELFIT_ERROR_NOT_HUMAN:
+		return "the mesh does not show the structure of a standing human";
+	case SKELFIT_ERROR_FRAME:
+		return "the body frame could not be determined";
+	case SKELFIT_ERROR_STAGE_FAILED:
+		return "a fitting stage failed";
+	case SKELFIT_ERROR_INVALID_ARGUMENT:
+		return "an argument is out of its documented range";
+	default:
+		return "unknown status";
 	}
 }
 
-SKELFIT_API uint32_t skelfit_version(void) { return SKELFIT_VERSION; }
+SKELFIT_API uint32_t skelfit_version(void) {
+	return SKELFIT_VERSION;
+}
 
 SKELFIT_API const char* skelfit_joint_name(int32_t id) {
 	if (id < 0 || id >= SKELFIT_JOINT_COUNT) return nullptr;

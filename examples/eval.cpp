@@ -65,8 +65,12 @@ struct Run {
 	std::string message; // skelfit_status_string and the report's message on failure
 	skelfit_joint joints[SKELFIT_JOINT_COUNT] = {};
 	double milliseconds = 0;
-	bool ok() const { return status == SKELFIT_OK; }
-	bool valid(int32_t j) const { return ok() && (joints[j].flags & SKELFIT_JOINT_FLAG_VALID); }
+	bool ok() const {
+		return status == SKELFIT_OK;
+	}
+	bool valid(int32_t j) const {
+		return ok() && (joints[j].flags & SKELFIT_JOINT_FLAG_VALID);
+	}
 };
 
 // A mesh with its ground truth and both fits.
@@ -91,9 +95,9 @@ Run fit(const skelfit_io::ObjMesh& mesh, bool hints) {
 	report.struct_size = sizeof(report);
 	uint32_t count = 0;
 	auto start = std::chrono::steady_clock::now();
-	r.status = skelfit_fit(r.joints, SKELFIT_JOINT_COUNT, &count, mesh.indices.data(), mesh.indices.size(),
-	                       mesh.positions.data(), mesh.positions.size() / 3, 3 * sizeof(float), nullptr, 0, &options,
-	                       &report);
+	r.status =
+	    skelfit_fit(r.joints, SKELFIT_JOINT_COUNT, &count, mesh.indices.data(), mesh.indices.size(),
+	                mesh.positions.data(), mesh.positions.size() / 3, 3 * sizeof(float), nullptr, 0, &options, &report);
 	r.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 	if (!r.ok()) {
 		r.message = skelfit_status_string(r.status);
@@ -122,7 +126,9 @@ struct Stat {
 		max = std::max(max, v);
 		n++;
 	}
-	double mean() const { return n ? sum / double(n) : 0; }
+	double mean() const {
+		return n ? sum / double(n) : 0;
+	}
 };
 
 // "  12.3  45.6" or the same width of dashes when there is nothing.
@@ -317,8 +323,8 @@ int main(int argc, char** argv) {
 			ok += c.run[m].ok();
 			time.add(c.run[m].milliseconds);
 		}
-		printf("  %s: fits ok %zu/%zu; joint error mean %.1f mm, max %.1f mm over %zu joint positions\n",
-		       mode_names[m], ok, fitted, overall[m].mean(), overall[m].max, overall[m].n);
+		printf("  %s: fits ok %zu/%zu; joint error mean %.1f mm, max %.1f mm over %zu joint positions\n", mode_names[m],
+		       ok, fitted, overall[m].mean(), overall[m].max, overall[m].n);
 		printf("    time per fit %.1f ms (max %.1f ms)\n", time.mean(), time.max);
 	}
 

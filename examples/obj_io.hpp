@@ -23,9 +23,9 @@ namespace skelfit_io {
 
 // A triangle mesh as skelfit_fit wants it: xyz per vertex, three indices per triangle.
 struct ObjMesh {
-	std::vector<float> positions; // 3 per vertex
+	std::vector<float> positions;  // 3 per vertex
 	std::vector<uint32_t> indices; // 3 per triangle, 0-based
-	size_t polygons = 0;          // `f` lines read (before fanning into triangles)
+	size_t polygons = 0;           // `f` lines read (before fanning into triangles)
 };
 
 // One line of a `.joints` file. `parent` is empty for a joint without a parent.
@@ -39,7 +39,9 @@ struct NamedJoint {
 
 namespace detail {
 
-inline bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+inline bool is_space(char c) {
+	return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+}
 
 inline const char* skip_space(const char* p, const char* end) {
 	while (p < end && is_space(*p)) p++;
@@ -304,8 +306,8 @@ inline bool parse_obj(const char* text, size_t size, const char* name, ObjMesh& 
 	uint64_t vertex_count = out.positions.size() / 3;
 	if (max_index > vertex_count) {
 		error = located(name, max_index_line,
-		                "vertex index " + std::to_string(max_index) + " out of range (" +
-		                    std::to_string(vertex_count) + " vertices)");
+		                "vertex index " + std::to_string(max_index) + " out of range (" + std::to_string(vertex_count) +
+		                    " vertices)");
 		return false;
 	}
 	return true;

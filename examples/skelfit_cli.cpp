@@ -187,9 +187,8 @@ bool to_input_joints(const std::vector<skelfit_io::NamedJoint>& named, const std
 // [SECTION] --report
 
 const char* stage_name(int32_t stage) {
-	static const char* const names[SKELFIT_STAGE_COUNT] = {"none",  "validate", "prepare", "prealign",
-	                                                       "frame", "head",     "torso",   "spine",
-	                                                       "hips",  "limbs",    "joints",  "map"};
+	static const char* const names[SKELFIT_STAGE_COUNT] = {"none",  "validate", "prepare", "prealign", "frame",  "head",
+	                                                       "torso", "spine",    "hips",    "limbs",    "joints", "map"};
 	return stage >= 0 && stage < SKELFIT_STAGE_COUNT ? names[stage] : "?";
 }
 
@@ -200,8 +199,8 @@ const char* cue_name(uint32_t cue) {
 }
 
 std::string warning_names(uint32_t warnings) {
-	static const char* const names[] = {"up guessed",        "front guessed",     "open sections", "parts dropped",
-	                                    "fallback used",     "rough incomplete",  "asymmetric",    "low resolution"};
+	static const char* const names[] = {"up guessed",    "front guessed",    "open sections", "parts dropped",
+	                                    "fallback used", "rough incomplete", "asymmetric",    "low resolution"};
 	std::string s;
 	for (uint32_t bit = 0; bit < 32; bit++) {
 		if (!(warnings & (1u << bit))) continue;
@@ -249,7 +248,7 @@ void print_report(FILE* f, const skelfit_report& r, double milliseconds) {
 	static const char* const head_stops[] = {"none", "diameter shrink", "axes turned", "sweep limit"};
 	fprintf(f, "head: %u slices, stopped by %s, max diameter %.4f\n", r.head_slice_count,
 	        r.head_stop_reason < 4 ? head_stops[r.head_stop_reason] : "?", double(r.head_max_diameter));
-	static const char* const point_names[] = {"head centroid", "head top", "occipital", "neck",   "back",    "lumbar",
+	static const char* const point_names[] = {"head centroid", "head top", "occipital", "neck",     "back",    "lumbar",
 	                                          "sacroiliac",    "throat",   "crotch",    "l armpit", "r armpit"};
 	fprintf(f, "characteristic points:\n");
 	for (size_t i = 0; i < sizeof(point_names) / sizeof(point_names[0]); i++)
@@ -300,10 +299,10 @@ int main(int argc, char** argv) {
 	std::vector<skelfit_joint> joints(SKELFIT_JOINT_COUNT);
 	uint32_t joint_count = 0;
 	auto start = std::chrono::steady_clock::now();
-	int32_t status = skelfit_fit(joints.data(), uint32_t(joints.size()), &joint_count, mesh.indices.data(),
-	                             mesh.indices.size(), mesh.positions.data(), mesh.positions.size() / 3,
-	                             3 * sizeof(float), rough.empty() ? nullptr : rough.data(), rough.size(), &options,
-	                             &report);
+	int32_t status =
+	    skelfit_fit(joints.data(), uint32_t(joints.size()), &joint_count, mesh.indices.data(), mesh.indices.size(),
+	                mesh.positions.data(), mesh.positions.size() / 3, 3 * sizeof(float),
+	                rough.empty() ? nullptr : rough.data(), rough.size(), &options, &report);
 	double milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 	if (args.report) print_report(stderr, report, milliseconds);
 	if (status != SKELFIT_OK) {

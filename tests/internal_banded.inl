@@ -105,7 +105,8 @@ TEST_CASE("banded: solve_banded pivots when the diagonal is tiny") {
 				REQUIRE(solve_banded(band.data(), n, kl, ku, x.data()));
 				++solved;
 				double scale = std::max(1.0, max_abs(x_dense));
-				for (int i = 0; i < n; ++i) worst_diff = std::max(worst_diff, fabs(x[size_t(i)] - x_dense[size_t(i)]) / scale);
+				for (int i = 0; i < n; ++i)
+					worst_diff = std::max(worst_diff, fabs(x[size_t(i)] - x_dense[size_t(i)]) / scale);
 				worst_res = std::max(worst_res, residual(s, x) / scale);
 			}
 	CHECK(solved >= 38); // of 45 draws
@@ -194,8 +195,7 @@ TEST_CASE("banded: solve_cyclic_tridiagonal matches dense elimination") {
 	CHECK_FALSE(arena.failed);
 }
 
-TEST_CASE("banded: solve_cyclic_tridiagonal solves a non-singular system whose first diagonal entry is zero" *
-          doctest::may_fail()) {
+TEST_CASE("banded: solve_cyclic_tridiagonal solves a non-singular system whose first diagonal entry is zero") {
 	// [[0, 1, 1], [1, 2, 0], [1, 0, 3]] (sub/sup wrap around) is non-singular (det = -5); the Sherman-Morrison
 	// split with gamma = -diag[0] divides by zero.
 	Arena arena(nullptr);

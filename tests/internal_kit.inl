@@ -401,4 +401,20 @@ TEST_CASE("kit: pca3 finds the direction of points on a line and the normal of p
 	CHECK(length(zp.mean) == 0);
 }
 
+TEST_CASE("kit: Buf refuses element counts whose byte size overflows size_t") {
+	// (2^61 + 1) doubles are 2^64 + 8 bytes: the product wraps to 8 and must not be taken as a small request.
+	CountingAllocator counter;
+	skelfit_allocator cb = counter.callbacks();
+	{
+		Arena arena(&cb);
+		Buf<double> b(arena);
+		size_t n = (size_t(1) << 61) + 1;
+		bool ok = b.resize(n);
+		CHECK_FALSE(ok);
+		CHECK(b.size() == 0);
+		CHECK(arena.failed);
+	}
+	CHECK(counter.allocations == counter.deallocations);
+}
+
 } // namespace skelfit_itest

@@ -21,8 +21,12 @@ struct Rng {
 		z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
 		return z ^ (z >> 31);
 	}
-	double uniform(double lo = 0, double hi = 1) { return lo + (hi - lo) * double(next() >> 11) * (1.0 / 9007199254740992.0); }
-	int integer(int lo, int hi) { return lo + int(next() % uint64_t(hi - lo + 1)); }
+	double uniform(double lo = 0, double hi = 1) {
+		return lo + (hi - lo) * double(next() >> 11) * (1.0 / 9007199254740992.0);
+	}
+	int integer(int lo, int hi) {
+		return lo + int(next() % uint64_t(hi - lo + 1));
+	}
 	// Standard normal by Box-Muller.
 	double normal() {
 		double u = uniform(1e-300, 1), v = uniform();
@@ -34,7 +38,9 @@ struct Rng {
 struct Soup {
 	std::vector<float> pos;
 	std::vector<uint32_t> idx;
-	uint32_t vertex_count() const { return uint32_t(pos.size() / 3); }
+	uint32_t vertex_count() const {
+		return uint32_t(pos.size() / 3);
+	}
 	uint32_t add_vertex(double x, double y, double z) {
 		pos.push_back(float(x));
 		pos.push_back(float(y));
@@ -51,7 +57,9 @@ struct Soup {
 		pos.insert(pos.end(), o.pos.begin(), o.pos.end());
 		for (uint32_t i : o.idx) idx.push_back(base + i);
 	}
-	Vec3 vertex(uint32_t i) const { return Vec3(pos[i * 3], pos[i * 3 + 1], pos[i * 3 + 2]); }
+	Vec3 vertex(uint32_t i) const {
+		return Vec3(pos[i * 3], pos[i * 3 + 1], pos[i * 3 + 2]);
+	}
 };
 
 // UV sphere around the z axis: `stacks` bands of latitude, `slices` of longitude, poles on the z axis.
@@ -147,7 +155,9 @@ inline Soup without_triangles(const Soup& s, size_t first, size_t count) {
 }
 
 // Index of the first triangle of band i (1 .. stacks-2, between rings i and i+1) in column j of uv_sphere.
-inline size_t uv_band_triangle(int stacks, int i, int j) { return size_t(j) * size_t(2 * stacks - 2) + 1 + size_t(2 * (i - 1)); }
+inline size_t uv_band_triangle(int stacks, int i, int j) {
+	return size_t(j) * size_t(2 * stacks - 2) + 1 + size_t(2 * (i - 1));
+}
 
 // An allocator that counts its calls and can refuse every call from the N-th on.
 struct CountingAllocator {
@@ -202,7 +212,9 @@ inline bool plane_section(skelfit::Arena& arena, const skelfit::Mesh& m, Vec3 n,
 }
 
 // Perimeter of the regular n-gon inscribed in a circle of radius r.
-inline double ngon_perimeter(double r, int n) { return 2 * n * r * sin(skelfit::kPi / n); }
+inline double ngon_perimeter(double r, int n) {
+	return 2 * n * r * sin(skelfit::kPi / n);
+}
 
 inline double max_abs(const std::vector<double>& v) {
 	double m = 0;

@@ -62,7 +62,8 @@ TEST_CASE("prepare: degenerate triangles are counted and dropped (repeated, weld
 	Arena arena(nullptr);
 	Soup s;
 	// A tetrahedron: 4 good triangles.
-	uint32_t v0 = s.add_vertex(0, 0, 0), v1 = s.add_vertex(1, 0, 0), v2 = s.add_vertex(0, 1, 0), v3 = s.add_vertex(0, 0, 1);
+	uint32_t v0 = s.add_vertex(0, 0, 0), v1 = s.add_vertex(1, 0, 0), v2 = s.add_vertex(0, 1, 0),
+	         v3 = s.add_vertex(0, 0, 1);
 	s.add_triangle(v0, v2, v1);
 	s.add_triangle(v0, v1, v3);
 	s.add_triangle(v1, v2, v3);
@@ -149,7 +150,8 @@ TEST_CASE("prepare: a small sphere inside a large one is dropped as an enclosed 
 	CHECK(st.open_edges == 0);
 	// The body is the big sphere alone: every body triangle's corners lie on the unit sphere.
 	double worst = 0;
-	for (size_t t = 0; t < m.triangles.size(); ++t) worst = std::max(worst, fabs(length(m.vertices[m.triangles[t]]) - 1));
+	for (size_t t = 0; t < m.triangles.size(); ++t)
+		worst = std::max(worst, fabs(length(m.vertices[m.triangles[t]]) - 1));
 	CHECK(worst < 1e-6);
 }
 
@@ -280,6 +282,36 @@ TEST_CASE("prepare: every allocation failure point gives SKELFIT_ERROR_OUT_OF_ME
 	CHECK(oom == ok_at);
 	CHECK(known_status);
 	CHECK(all_freed);
+}
+
+TEST_CASE("prepare: the welded mesh does not depend on the order of the input vertices") {
+	Arena arena(nullptr);
+	Soup s = uv_sphere(1, 20, 10, Vec3(0.25, 0, 0), true);
+	s.append(box_quads(Vec3(-0.5, -0.5, 0.9), Vec3(0.5, 0.5, 1.4)));
+	// The same soup with its vertices in reversed order.
+	Soup r;
+	uint32_t n = s.vertex_count();
+	for (uint32_t i = 0; i < n; ++i) {
+		Vec3 v = s.vertex(n - 1 - i);
+		r.add_vertex(v.x, v.y, v.z);
+	}
+	for (uint32_t i : s.idx) r.idx.push_back(n - 1 - i);
+	Mesh a, b;
+	PrepareStats sa, sb;
+	REQUIRE(prepare(arena, s, a, sa) == SKELFIT_OK);
+	REQUIRE(prepare(arena, r, b, sb) == SKELFIT_OK);
+	CHECK(sa.welded_vertices == sb.welded_vertices);
+	CHECK(sa.component_count == sb.component_count);
+	CHECK(sa.body_triangles == sb.body_triangles);
+	CHECK(sa.open_edges == sb.open_edges);
+	CHECK(sa.welded_vertices == uint32_t(20 * 9 + 2 + 8));
+	bool same = a.vertices.size() == b.vertices.size();
+	for (size_t i = 0; same && i < a.vertices.size(); ++i) same = distance(a.vertices[i], b.vertices[i]) == 0;
+	CHECK(same);
+	// Triangles map to the same welded corners.
+	bool tris = a.triangles.size() == b.triangles.size();
+	for (size_t i = 0; tris && i < a.triangles.size(); ++i) tris = a.triangles[i] == b.triangles[i];
+	CHECK(tris);
 }
 
 } // namespace skelfit_itest

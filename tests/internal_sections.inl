@@ -10,7 +10,9 @@ struct Prepared {
 	Mesh mesh;
 	PrepareStats stats;
 	int32_t status;
-	explicit Prepared(const Soup& s) : arena(nullptr) { status = prepare(arena, s, mesh, stats); }
+	explicit Prepared(const Soup& s) : arena(nullptr) {
+		status = prepare(arena, s, mesh, stats);
+	}
 };
 
 // Max | |p - c| - R | over the points of a section.
@@ -273,7 +275,7 @@ TEST_CASE("sections: nested loops form one blob; blob ids are dense in order of 
 	CHECK(one[0].loops == b[0].loops);
 }
 
-TEST_CASE("sections: loops that cross but lie on the plane up to rounding still form one blob" * doctest::may_fail()) {
+TEST_CASE("sections: loops that cross but lie on the plane up to rounding still form one blob") {
 	// Two crossing squares in the plane z = 0.1, the second one's points a rounding error (1 ulp) above it,
 	// as crossing points lerp'ed along different edges come out. cluster_loops first rejects pairs whose 3D
 	// bounding boxes do not overlap, and along the plane normal the boxes are only one ulp thick.
@@ -295,8 +297,7 @@ TEST_CASE("sections: loops that cross but lie on the plane up to rounding still 
 	CHECK(s.blob_count == 1);
 }
 
-TEST_CASE("sections: two crossing boxes (separate pieces) cut through their overlap form one blob at every height" *
-          doctest::may_fail()) {
+TEST_CASE("sections: two crossing boxes (separate pieces) cut through their overlap form one blob at every height") {
 	// Box A spans z in [0, 1], box B z in [-0.35, 0.95]: crossing points on A's vertical edges come out at exactly h,
 	// B's at h +- 1 ulp (z0 + 1.3 ((h - z0) / 1.3) rounds), so the loops' bounding boxes are disjoint along z.
 	Soup s = box_quads(Vec3(0, 0, 0), Vec3(2, 2, 1));
@@ -318,7 +319,7 @@ TEST_CASE("sections: two crossing boxes (separate pieces) cut through their over
 	CHECK(one_blob == 100);
 }
 
-TEST_CASE("sections: loops that cross only on a closing segment form one blob" * doctest::may_fail()) {
+TEST_CASE("sections: loops that cross only on a closing segment form one blob") {
 	// Square A = [0, 2]^2 (its closing segment is the edge x = 0) and rectangle B = [-1, 1] x [0.5, 1.5] cross
 	// twice, both times on A's closing segment (0, 2) -> (0, 0); neither first point lies inside the other loop.
 	Arena arena(nullptr);
@@ -496,6 +497,42 @@ TEST_CASE("sections: section_mesh and cluster_loops fail cleanly when the alloca
 	CHECK(failures >= 3);
 	CHECK(successes >= 1);
 	CHECK(all_freed);
+}
+
+TEST_CASE("sections: loop measures are invariant under translation and scale of the mesh") {
+	const double k = 3.5;
+	Vec3 t(100, -40, 7);
+	Soup a = cylinder(0.5, 0, 2, 32, 4);
+	a.append(uv_sphere(0.4, 32, 16, Vec3(1.2, 0, 1)));
+	Soup b = a;
+	for (size_t i = 0; i < b.pos.size(); i += 3) {
+		// p -> 3.5 p + t, rounded to float again.
+		b.pos[i] = float(double(a.pos[i]) * k + t.x);
+		b.pos[i + 1] = float(double(a.pos[i + 1]) * k + t.y);
+		b.pos[i + 2] = float(double(a.pos[i + 2]) * k + t.z);
+	}
+	Prepared pa(a), pb(b);
+	REQUIRE(pa.status == SKELFIT_OK);
+	REQUIRE(pb.status == SKELFIT_OK);
+	for (double h : {0.3, 0.95, 1.25}) {
+		Section sa(pa.arena), sb(pb.arena);
+		REQUIRE(plane_section(pa.arena, pa.mesh, Vec3(0, 0, 1), h, sa));
+		REQUIRE(plane_section(pb.arena, pb.mesh, Vec3(0, 0, 1), h * k + t.z, sb));
+		REQUIRE(sa.loops.size() == sb.loops.size());
+		CHECK(sa.blob_count == sb.blob_count);
+		for (size_t i = 0; i < sa.loops.size(); ++i) {
+			// Float positions of the scaled mesh are rounded: relative 1e-6.
+			CHECK(sb.loops[i].perimeter == doctest::Approx(k * sa.loops[i].perimeter).epsilon(1e-6));
+			CHECK(sb.loops[i].area == doctest::Approx(k * k * sa.loops[i].area).epsilon(1e-6));
+			CHECK(distance(sb.loops[i].centroid, sa.loops[i].centroid * k + t) < 1e-5);
+		}
+	}
+	// The same section twice gives the same bits.
+	Section s1(pa.arena), s2(pa.arena);
+	REQUIRE(plane_section(pa.arena, pa.mesh, Vec3(0, 0, 1), 0.95, s1));
+	REQUIRE(plane_section(pa.arena, pa.mesh, Vec3(0, 0, 1), 0.95, s2));
+	REQUIRE(s1.points.size() == s2.points.size());
+	CHECK(memcmp(s1.points.data, s2.points.data, s1.points.size() * sizeof(Vec3)) == 0);
 }
 
 } // namespace skelfit_itest

@@ -13,3 +13,4 @@
 #include "internal_curves.inl"
 #include "internal_prepare.inl"
 #include "internal_sections.inl"
+#include "internal_prealign.inl"

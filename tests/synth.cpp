@@ -28,19 +28,37 @@ namespace detail {
 struct V3 {
 	double x, y, z;
 };
-inline V3 operator+(V3 a, V3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-inline V3 operator-(V3 a, V3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-inline V3 operator*(V3 a, double s) { return {a.x * s, a.y * s, a.z * s}; }
-inline V3 operator*(double s, V3 a) { return {a.x * s, a.y * s, a.z * s}; }
-inline double dot(V3 a, V3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-inline V3 cross(V3 a, V3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
-inline double len(V3 a) { return std::sqrt(dot(a, a)); }
+inline V3 operator+(V3 a, V3 b) {
+	return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+inline V3 operator-(V3 a, V3 b) {
+	return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+inline V3 operator*(V3 a, double s) {
+	return {a.x * s, a.y * s, a.z * s};
+}
+inline V3 operator*(double s, V3 a) {
+	return {a.x * s, a.y * s, a.z * s};
+}
+inline double dot(V3 a, V3 b) {
+	return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+inline V3 cross(V3 a, V3 b) {
+	return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+inline double len(V3 a) {
+	return std::sqrt(dot(a, a));
+}
 inline V3 normalized(V3 a) {
 	double l = len(a);
 	return l > 0 ? a * (1.0 / l) : V3{0, 0, 0};
 }
-inline V3 mirror_x(V3 a) { return {-a.x, a.y, a.z}; }
-inline double clampd(double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); }
+inline V3 mirror_x(V3 a) {
+	return {-a.x, a.y, a.z};
+}
+inline double clampd(double v, double lo, double hi) {
+	return v < lo ? lo : (v > hi ? hi : v);
+}
 inline double smoothstep(double e0, double e1, double v) {
 	double t = clampd((v - e0) / (e1 - e0), 0.0, 1.0);
 	return t * t * (3 - 2 * t);
@@ -57,7 +75,9 @@ inline double smin(double a, double b, double k) {
 	h /= k;
 	return m - h * h * k * 0.25;
 }
-inline double smax(double a, double b, double k) { return -smin(-a, -b, k); }
+inline double smax(double a, double b, double k) {
+	return -smin(-a, -b, k);
+}
 
 // [SECTION] primitives
 // A tapered elliptic capsule from a (t = 0) to a + len * ax (t = 1); section radii ru (along eu) and rv (along
@@ -181,16 +201,15 @@ inline double pchip(const double (*k)[2], int n, double x) {
 	double h = k[i + 1][0] - k[i][0], t = (x - k[i][0]) / h;
 	double m0 = slope(i) * h, m1 = slope(i + 1) * h;
 	double t2 = t * t, t3 = t2 * t;
-	return (2 * t3 - 3 * t2 + 1) * k[i][1] + (t3 - 2 * t2 + t) * m0 + (-2 * t3 + 3 * t2) * k[i + 1][1] +
-	       (t3 - t2) * m1;
+	return (2 * t3 - 3 * t2 + 1) * k[i][1] + (t3 - 2 * t2 + t) * m0 + (-2 * t3 + 3 * t2) * k[i + 1][1] + (t3 - t2) * m1;
 }
 
 // [SECTION] spine
 // The 25 spine joints from skullbase down to vl5 (L5/S1), in that order, and the vertebra between each pair:
 // C1..C7, T1..T12, L1..L5. Heights in mm for a 1.75 m adult (vertebral body + one disc; the atlas has no
 // body, its entry is the occiput-C1-C2 distance); only their ratios are used.
-const char* const kSpineNames[25] = {"skullbase", "vc1", "vc2", "vc3", "vc4", "vc5",  "vc6",  "vc7", "vt1",
-                                     "vt2",       "vt3", "vt4", "vt5", "vt6", "vt7",  "vt8",  "vt9", "vt10",
+const char* const kSpineNames[25] = {"skullbase", "vc1",  "vc2", "vc3", "vc4", "vc5", "vc6", "vc7", "vt1",
+                                     "vt2",       "vt3",  "vt4", "vt5", "vt6", "vt7", "vt8", "vt9", "vt10",
                                      "vt11",      "vt12", "vl1", "vl2", "vl3", "vl4", "vl5"};
 const double kVertebraMm[24] = {12, 20, 16, 16, 16, 16, 17, 19, 20, 20, 21, 21,
                                 22, 22, 23, 23, 24, 25, 26, 33, 35, 36, 36, 35};
@@ -201,7 +220,7 @@ const double kVertebraMm[24] = {12, 20, 16, 16, 16, 16, 17, 19, 20, 20, 21, 21,
 // Units: fractions of the upper-body scale; y is solved so that the curve spans exactly y_top - y_bottom.
 struct Spine {
 	double sigma[25];
-	double y[25], z[25];       // joint positions (fractions, y absolute fraction of H)
+	double y[25], z[25];        // joint positions (fractions, y absolute fraction of H)
 	std::vector<double> sy, sz; // dense samples top -> bottom, y descending
 
 	double z_at(double yq) const { // z on the curve at height yq (clamped to the ends)
@@ -235,9 +254,9 @@ inline Spine build_spine(double y_top, double y_bottom) {
 		double h = ks[i + 1] - ks[i], t = (sg - ks[i]) / h, t2 = t * t, t3 = t2 * t;
 		double m0 = km[i] * h, m1 = km[i + 1] * h;
 		*dz = ((6 * t2 - 6 * t) * kz[i] + (3 * t2 - 4 * t + 1) * m0 + (-6 * t2 + 6 * t) * kz[i + 1] +
-		       (3 * t2 - 2 * t) * m1) / h;
-		return (2 * t3 - 3 * t2 + 1) * kz[i] + (t3 - 2 * t2 + t) * m0 + (-2 * t3 + 3 * t2) * kz[i + 1] +
-		       (t3 - t2) * m1;
+		       (3 * t2 - 2 * t) * m1) /
+		      h;
+		return (2 * t3 - 3 * t2 + 1) * kz[i] + (t3 - 2 * t2 + t) * m0 + (-2 * t3 + 3 * t2) * kz[i + 1] + (t3 - t2) * m1;
 	};
 	// Arc length L such that the vertical extent matches: V(L) = int sqrt(L^2 - z'^2) dsigma.
 	const int m = 4000;
@@ -313,11 +332,17 @@ struct Body {
 
 struct BodyBuilder {
 	Body& body;
-	void add(const Prim& q) { body.prims.push_back(q); }
-	void joint(const char* name, V3 p, const char* parent) { body.joints.push_back({name, {p.x, p.y, p.z}, parent}); }
+	void add(const Prim& q) {
+		body.prims.push_back(q);
+	}
+	void joint(const char* name, V3 p, const char* parent) {
+		body.joints.push_back({name, {p.x, p.y, p.z}, parent});
+	}
 };
 
-inline V3 rot_z(V3 v, double c, double s) { return {c * v.x - s * v.y, s * v.x + c * v.y, v.z}; }
+inline V3 rot_z(V3 v, double c, double s) {
+	return {c * v.x - s * v.y, s * v.x + c * v.y, v.z};
+}
 
 inline void build_body(const Params& P, Body& B) {
 	const double deg = kPi / 180;
@@ -348,7 +373,7 @@ inline void build_body(const Params& P, Body& B) {
 	                                   {0.60, 0.056},  {0.64, 0.053}, {0.68, 0.056}, {0.72, 0.066},
 	                                   {0.76, 0.062},  {0.80, 0.050}, {0.83, 0.036}, {0.86, 0.024}};
 	const double f_bot = 0.465, f_top = 0.862, f_pad = 0.02; // flat ends (crotch, inside the neck), table margin
-	const double back_depth = 0.040 * (0.4 + 0.6 * g); // spine to back skin at T6/T7 and L3/L4
+	const double back_depth = 0.040 * (0.4 + 0.6 * g);       // spine to back skin at T6/T7 and L3/L4
 	const double butt = 0.033 * g, f_butt = 0.505;
 	auto back_z = [&](double f) { // back skin z (fraction) at height fraction f
 		if (f >= f_vl3) return sp.z_at(f) - back_depth;
@@ -394,11 +419,11 @@ inline void build_body(const Params& P, Body& B) {
 	V3 sc{0.018 * Hu * sw, Y(0.822), 0.022 * Hu};
 	V3 ac{0.112 * Hu * sw, Y(0.828), -0.006 * Hu};
 	V3 gh{0.108 * Hu * sw, Y(0.812), 0.0};
-	bb.add(make_seg(c7 + V3{0, -0.015 * Hu, 0.012 * Hu}, sb + V3{0, 0, 0.012 * Hu}, ex, 0.033 * Hu * g,
-	                0.035 * Hu * g, 0.033 * Hu * g, 0.035 * Hu * g, kTorso));
-	Prim trap = make_seg(V3{0.022 * Hu, c7.y + 0.004 * Hu, c7.z - 0.004 * Hu},
-	                     ac + V3{-0.004 * Hu, 0.002 * Hu, -0.004 * Hu}, ey, 0.022 * Hu * g, 0.032 * Hu * g,
-	                     0.018 * Hu * g, 0.026 * Hu * g, kTorso);
+	bb.add(make_seg(c7 + V3{0, -0.015 * Hu, 0.012 * Hu}, sb + V3{0, 0, 0.012 * Hu}, ex, 0.033 * Hu * g, 0.035 * Hu * g,
+	                0.033 * Hu * g, 0.035 * Hu * g, kTorso));
+	Prim trap =
+	    make_seg(V3{0.022 * Hu, c7.y + 0.004 * Hu, c7.z - 0.004 * Hu}, ac + V3{-0.004 * Hu, 0.002 * Hu, -0.004 * Hu},
+	             ey, 0.022 * Hu * g, 0.032 * Hu * g, 0.018 * Hu * g, 0.026 * Hu * g, kTorso);
 	Prim clav = make_seg(sc, ac, ey, 0.012 * Hu, 0.012 * Hu, 0.011 * Hu, 0.011 * Hu, kTorso);
 	Prim cap = make_ellipsoid(ac + V3{0.006 * Hu, -0.004 * Hu, 0.004 * Hu}, ey, ex, 0.026 * Hu * g, 0.026 * Hu * g,
 	                          0.026 * Hu * g, kTorso);
@@ -406,8 +431,8 @@ inline void build_body(const Params& P, Body& B) {
 
 	// Head (not scaled by girth): cranium, mid-face, mandible to the chin (0.870 H), nose, ears.
 	double zs = sb.z, ys = sb.y;
-	bb.add(make_ellipsoid(V3{0, B.top - 0.064 * Hu, zs + 0.006 * Hu}, ey, ex, 0.064 * Hu, 0.047 * Hu, 0.055 * Hu,
-	                      kHead));
+	bb.add(
+	    make_ellipsoid(V3{0, B.top - 0.064 * Hu, zs + 0.006 * Hu}, ey, ex, 0.064 * Hu, 0.047 * Hu, 0.055 * Hu, kHead));
 	bb.add(make_ellipsoid(V3{0, ys + 0.007 * Hu, zs + 0.024 * Hu}, ey, ex, 0.036 * Hu, 0.042 * Hu, 0.034 * Hu, kHead));
 	bb.add(make_seg(V3{0, ys - 0.007 * Hu, zs + 0.004 * Hu}, V3{0, ys - 0.023 * Hu, zs + 0.044 * Hu}, ex, 0.036 * Hu,
 	                0.016 * Hu, 0.017 * Hu, 0.012 * Hu, kHead));
@@ -428,8 +453,8 @@ inline void build_body(const Params& P, Body& B) {
 	bb.add(make_ellipsoid(gh + du * (0.022 * Hu) + no * (0.006 * Hu), du, no, 0.056 * Hu, 0.034 * Hu * g,
 	                      0.037 * Hu * g, kArmL));
 	bb.add(make_seg(gh, el, ez, 0.031 * Hu * g, 0.030 * Hu * g, 0.025 * Hu * g, 0.024 * Hu * g, kArmL));
-	bb.add(make_ellipsoid(gh + du * (0.105 * Hu) + ez * (0.008 * Hu), du, ez, 0.06 * Hu, 0.024 * Hu * g,
-	                      0.022 * Hu * g, kArmL));
+	bb.add(make_ellipsoid(gh + du * (0.105 * Hu) + ez * (0.008 * Hu), du, ez, 0.06 * Hu, 0.024 * Hu * g, 0.022 * Hu * g,
+	                      kArmL));
 	bb.add(make_ellipsoid(el - ez * (0.004 * Hu), du, ez, 0.024 * Hu * g, 0.024 * Hu * g, 0.024 * Hu * g, kArmL));
 	bb.add(make_seg(el, wr, wd, 0.026 * Hu * g, 0.023 * Hu * g, 0.0175 * Hu * sg, 0.0115 * Hu * sg, kArmL));
 	bb.add(make_ellipsoid(el + fd * (0.04 * Hu) + wd * (0.002 * Hu), fd, wd, 0.055 * Hu, 0.0265 * Hu * g,
@@ -470,9 +495,9 @@ inline void build_body(const Params& P, Body& B) {
 	bb.add(make_ellipsoid(V3{fx, 0.022 * Hs, fz - 0.016 * Hs}, ez, ex, 0.022 * Hs, 0.021 * Hs, 0.022 * Hs, kLegL));
 	bb.add(make_seg(V3{fx, 0.012 * Hs, fz - 0.016 * Hs}, V3{fx + 0.004 * Hs, 0.012 * Hs, fz + 0.071 * Hs}, ex,
 	                0.021 * Hs, 0.012 * Hs, 0.0275 * Hs, 0.012 * Hs, kLegL));
-	Prim toes = make_seg(V3{fx + 0.004 * Hs, 0.009 * Hs, fz + 0.071 * Hs},
-	                     V3{fx + 0.004 * Hs, 0.009 * Hs, fz + 0.105 * Hs}, ex, 0.026 * Hs, 0.009 * Hs, 0.021 * Hs,
-	                     0.008 * Hs, kLegL);
+	Prim toes =
+	    make_seg(V3{fx + 0.004 * Hs, 0.009 * Hs, fz + 0.071 * Hs}, V3{fx + 0.004 * Hs, 0.009 * Hs, fz + 0.105 * Hs}, ex,
+	             0.026 * Hs, 0.009 * Hs, 0.021 * Hs, 0.008 * Hs, kLegL);
 	toes.rc1 = 0.009 * Hs;
 	bb.add(toes);
 	bb.add(make_seg(an + V3{0, -0.004 * Hs, 0}, V3{fx + 0.002 * Hs, 0.018 * Hs, fz + 0.055 * Hs}, ex, 0.022 * Hs,
@@ -596,20 +621,22 @@ struct Table {
 // opposite directions, so the result is a closed, consistently oriented 2-manifold.
 const int kBias = 1 << 18;
 inline uint64_t pack(int i, int j, int k) {
-	return (uint64_t(uint32_t(i + kBias)) << 38) | (uint64_t(uint32_t(j + kBias)) << 19) | uint64_t(uint32_t(k + kBias));
+	return (uint64_t(uint32_t(i + kBias)) << 38) | (uint64_t(uint32_t(j + kBias)) << 19) |
+	       uint64_t(uint32_t(k + kBias));
 }
 
 struct CubeTables {
-	int edge_a[12], edge_b[12];  // corner indices (bit 0 = x, bit 1 = y, bit 2 = z), a < b
-	int face_corner[6][4];       // counter-clockwise seen from outside the cube
-	int face_edge[6][4];         // edge k joins face_corner[k] and face_corner[k + 1]
-	int face_step[6][3];         // neighbour cube across the face
+	int edge_a[12], edge_b[12]; // corner indices (bit 0 = x, bit 1 = y, bit 2 = z), a < b
+	int face_corner[6][4];      // counter-clockwise seen from outside the cube
+	int face_edge[6][4];        // edge k joins face_corner[k] and face_corner[k + 1]
+	int face_step[6][3];        // neighbour cube across the face
 	bool share_face[12][12];
 	CubeTables() {
 		int e = 0, edge_of[8][8];
 		for (int axis = 0; axis < 3; ++axis)
 			for (int c = 0; c < 8; ++c)
-				if (!(c & (1 << axis))) edge_a[e] = c, edge_b[e] = c | (1 << axis), edge_of[c][c | (1 << axis)] = e, ++e;
+				if (!(c & (1 << axis)))
+					edge_a[e] = c, edge_b[e] = c | (1 << axis), edge_of[c][c | (1 << axis)] = e, ++e;
 		auto corner = [](int c) { return V3{double(c & 1), double((c >> 1) & 1), double((c >> 2) & 1)}; };
 		std::memset(share_face, 0, sizeof share_face);
 		for (int f = 0; f < 6; ++f) {
@@ -649,7 +676,9 @@ struct Mesher {
 		oz = -0.5 * h;
 	}
 
-	V3 point(int i, int j, int k) const { return {i * h, oy + j * h, oz + k * h}; }
+	V3 point(int i, int j, int k) const {
+		return {i * h, oy + j * h, oz + k * h};
+	}
 
 	double value(int i, int j, int k) {
 		bool fresh;
@@ -840,7 +869,8 @@ Human generate(const Params& in) {
 	const double* R = p.rotation;
 	double s = p.scale;
 	auto xf = [&](const double* v, double* o) {
-		for (int r = 0; r < 3; ++r) o[r] = s * (R[3 * r] * v[0] + R[3 * r + 1] * v[1] + R[3 * r + 2] * v[2]) + p.translation[r];
+		for (int r = 0; r < 3; ++r)
+			o[r] = s * (R[3 * r] * v[0] + R[3 * r + 1] * v[1] + R[3 * r + 2] * v[2]) + p.translation[r];
 	};
 	out.positions.resize(m.pos.size());
 	for (size_t i = 0; i < m.pos.size(); i += 3) {
@@ -848,7 +878,8 @@ Human generate(const Params& in) {
 		xf(&m.pos[i], o);
 		out.positions[i] = float(o[0]), out.positions[i + 1] = float(o[1]), out.positions[i + 2] = float(o[2]);
 	}
-	double det = R[0] * (R[4] * R[8] - R[5] * R[7]) - R[1] * (R[3] * R[8] - R[5] * R[6]) + R[2] * (R[3] * R[7] - R[4] * R[6]);
+	double det =
+	    R[0] * (R[4] * R[8] - R[5] * R[7]) - R[1] * (R[3] * R[8] - R[5] * R[6]) + R[2] * (R[3] * R[7] - R[4] * R[6]);
 	out.indices = std::move(m.tris);
 	if (det < 0)
 		for (size_t i = 0; i < out.indices.size(); i += 3) std::swap(out.indices[i + 1], out.indices[i + 2]);
@@ -869,7 +900,8 @@ bool write_obj(const Human& h, const char* path) {
 	std::fprintf(f, "# skelfit synthetic human: %zu vertices, %zu triangles\n", h.positions.size() / 3,
 	             h.indices.size() / 3);
 	for (size_t i = 0; i + 2 < h.positions.size(); i += 3)
-		std::fprintf(f, "v %.7g %.7g %.7g\n", double(h.positions[i]), double(h.positions[i + 1]), double(h.positions[i + 2]));
+		std::fprintf(f, "v %.7g %.7g %.7g\n", double(h.positions[i]), double(h.positions[i + 1]),
+		             double(h.positions[i + 2]));
 	for (size_t i = 0; i + 2 < h.indices.size(); i += 3)
 		std::fprintf(f, "f %u %u %u\n", h.indices[i] + 1, h.indices[i + 1] + 1, h.indices[i + 2] + 1);
 	bool ok = !std::ferror(f);

@@ -23,8 +23,8 @@ struct Params {
 	double leg_spread_deg = 4.0;     // each thigh's angle from vertical in the frontal plane
 	double rotation[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}; // row-major 3x3, applied after building (p' = R p)
 	double translation[3] = {0, 0, 0};                // applied after rotation and scale
-	double scale = 1.0;              // uniform, applied before translation (p' = scale * R p + t)
-	int target_triangles = 30000;    // approximate triangle count of the output (within a factor ~1.5), 2000..1000000
+	double scale = 1.0;                               // uniform, applied before translation (p' = scale * R p + t)
+	int target_triangles = 30000; // approximate triangle count of the output (within a factor ~1.5), 2000..1000000
 };
 
 // One ground-truth joint; `parent` is "" for the root.
@@ -35,11 +35,11 @@ struct Joint {
 };
 
 struct Human {
-	std::vector<float> positions;  // xyz per vertex
-	std::vector<uint32_t> indices; // 3 per triangle, outward (counter-clockwise seen from outside)
-	std::vector<Joint> joints;     // ground truth, after the same transform as the mesh
-	double height = 0;             // sole to top of head after scale (= Params.height * scale)
-	double cell_size = 0;          // polygonisation cell edge, in construction units (before scale)
+	std::vector<float> positions;              // xyz per vertex
+	std::vector<uint32_t> indices;             // 3 per triangle, outward (counter-clockwise seen from outside)
+	std::vector<Joint> joints;                 // ground truth, after the same transform as the mesh
+	double height = 0;                         // sole to top of head after scale (= Params.height * scale)
+	double cell_size = 0;                      // polygonisation cell edge, in construction units (before scale)
 	const Joint* find(const char* name) const; // nullptr if absent
 };
 

@@ -117,7 +117,7 @@ TEST_CASE("cli: bad axis arguments and unknown options are usage errors with exi
 	TempDir dir;
 	REQUIRE(!dir.path.empty());
 	std::string mesh = dir.write("t.obj", triangle_obj);
-	const char* bad[] = {"--up q",       "--up 0,0,0", "--front 1,2",      "--up", "--up +y --front -y",
+	const char* bad[] = {"--up q",       "--up 0,0,0", "--front 1,2",     "--up",      "--up +y --front -y",
 	                     "--frobnicate", "",           "'x.obj' 'y.obj'", "--report=1"};
 	for (const char* arguments : bad) {
 		CAPTURE(arguments);

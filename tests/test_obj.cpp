@@ -24,7 +24,9 @@ Parsed parse(const std::string& text, const char* name = "t.obj") {
 	return p;
 }
 
-std::vector<uint32_t> ids(std::initializer_list<uint32_t> list) { return std::vector<uint32_t>(list); }
+std::vector<uint32_t> ids(std::initializer_list<uint32_t> list) {
+	return std::vector<uint32_t>(list);
+}
 
 const char* const unit_square = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";
 
@@ -136,8 +138,8 @@ TEST_CASE("obj: indices out of range are errors at the face's line, negatives re
 }
 
 TEST_CASE("obj: non-numeric and non-finite coordinates are errors with their line") {
-	const char* bad[] = {"v 1 2 x\n", "v 1 nan 2\n", "v inf 0 0\n", "v 1e999 0 0\n", "v 1 2 3e\n", "v 1..0 2 3\n",
-	                     "v 0x10 2 3\n", "v - 2 3\n", "v 1,5 2 3\n"};
+	const char* bad[] = {"v 1 2 x\n",    "v 1 nan 2\n",  "v inf 0 0\n", "v 1e999 0 0\n", "v 1 2 3e\n",
+	                     "v 1..0 2 3\n", "v 0x10 2 3\n", "v - 2 3\n",   "v 1,5 2 3\n"};
 	for (const char* line : bad) {
 		Parsed p = parse(std::string("v 0 0 0\n") + line, "c.obj");
 		CAPTURE(line);
@@ -172,9 +174,20 @@ TEST_CASE("obj: unparseable v and f line starts and bad references are errors") 
 }
 
 TEST_CASE("obj: coordinates are the nearest float to the decimal text") {
-	const char* numbers[] = {"0.1",        "-0.0328000002", "1.55719995", "+3.5",          ".5",
-	                         "5.",         "1e-3",          "-2.5E+2",    "123456789.123", "0.000000000000000001234",
-	                         "3.4028e38",  "1.17549435e-38", "7e-46",     "12345678901234567890123",
+	const char* numbers[] = {"0.1",
+	                         "-0.0328000002",
+	                         "1.55719995",
+	                         "+3.5",
+	                         ".5",
+	                         "5.",
+	                         "1e-3",
+	                         "-2.5E+2",
+	                         "123456789.123",
+	                         "0.000000000000000001234",
+	                         "3.4028e38",
+	                         "1.17549435e-38",
+	                         "7e-46",
+	                         "12345678901234567890123",
 	                         "0.99999999999999999999"};
 	for (const char* number : numbers) {
 		std::string text = std::string("v ") + number + " 0 0\n";
@@ -265,9 +278,9 @@ TEST_CASE("obj: parse_axis accepts signed axis letters in either case") {
 		const char* text;
 		float v[3];
 	};
-	const Case cases[] = {{"+x", {1, 0, 0}}, {"-x", {-1, 0, 0}}, {"x", {1, 0, 0}}, {"+y", {0, 1, 0}},
-	                      {"-y", {0, -1, 0}}, {"y", {0, 1, 0}},  {"+z", {0, 0, 1}}, {"-z", {0, 0, -1}},
-	                      {"Z", {0, 0, 1}},   {"+Z", {0, 0, 1}}, {"-X", {-1, 0, 0}}, {"+Y", {0, 1, 0}}};
+	const Case cases[] = {{"+x", {1, 0, 0}},  {"-x", {-1, 0, 0}}, {"x", {1, 0, 0}},   {"+y", {0, 1, 0}},
+	                      {"-y", {0, -1, 0}}, {"y", {0, 1, 0}},   {"+z", {0, 0, 1}},  {"-z", {0, 0, -1}},
+	                      {"Z", {0, 0, 1}},   {"+Z", {0, 0, 1}},  {"-X", {-1, 0, 0}}, {"+Y", {0, 1, 0}}};
 	for (const Case& c : cases) {
 		float v[3] = {7, 7, 7};
 		CAPTURE(c.text);
@@ -288,9 +301,9 @@ TEST_CASE("obj: parse_axis accepts three numbers and rejects junk and the zero v
 	CHECK(v[0] == -1e-3f);
 	CHECK(v[1] == 2.0f);
 	CHECK(v[2] == 3.5f);
-	const char* junk[] = {"",      "w",        "+",       "xy",       "++x",     "x+",     "1,2",   "1,2,3,4",
-	                      "1,,2",  "0,0,0",    "0,-0,0",  "a,b,c",    "1,2,nan", "1,2,inf", "1,2,1e39",
-	                      "1 2 3", "1;2;3",    "+x,0,0",  ",1,2",     "1,2,"};
+	const char* junk[] = {"",         "w",     "+",     "xy",     "++x",   "x+",      "1,2",
+	                      "1,2,3,4",  "1,,2",  "0,0,0", "0,-0,0", "a,b,c", "1,2,nan", "1,2,inf",
+	                      "1,2,1e39", "1 2 3", "1;2;3", "+x,0,0", ",1,2",  "1,2,"};
 	for (const char* text : junk) {
 		float w[3] = {5, 5, 5};
 		CAPTURE(text);

@@ -23,12 +23,24 @@ const double kPi = 3.14159265358979323846;
 struct D3 {
 	double x, y, z;
 };
-D3 operator-(D3 a, D3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-D3 operator+(D3 a, D3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-D3 operator*(D3 a, double s) { return {a.x * s, a.y * s, a.z * s}; }
-double dot(D3 a, D3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-D3 cross(D3 a, D3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
-double norm(D3 a) { return std::sqrt(dot(a, a)); }
+D3 operator-(D3 a, D3 b) {
+	return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+D3 operator+(D3 a, D3 b) {
+	return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+D3 operator*(D3 a, double s) {
+	return {a.x * s, a.y * s, a.z * s};
+}
+double dot(D3 a, D3 b) {
+	return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+D3 cross(D3 a, D3 b) {
+	return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+double norm(D3 a) {
+	return std::sqrt(dot(a, a));
+}
 
 D3 vert(const Human& h, uint32_t i) {
 	return {double(h.positions[3 * i]), double(h.positions[3 * i + 1]), double(h.positions[3 * i + 2])};
@@ -133,7 +145,8 @@ double point_triangle(D3 p, D3 a, D3 b, D3 c) {
 double surface_distance(const Human& h, D3 p) {
 	double best = 1e30;
 	for (size_t f = 0; f < h.indices.size(); f += 3)
-		best = std::min(best, point_triangle(p, vert(h, h.indices[f]), vert(h, h.indices[f + 1]), vert(h, h.indices[f + 2])));
+		best = std::min(best,
+		                point_triangle(p, vert(h, h.indices[f]), vert(h, h.indices[f + 1]), vert(h, h.indices[f + 2])));
 	return best;
 }
 
@@ -202,7 +215,9 @@ double section_perimeter(const Human& h, D3 c, D3 n, double r) {
 	return total;
 }
 
-double angle_deg(D3 a, D3 b) { return std::acos(std::max(-1.0, std::min(1.0, dot(a, b) / (norm(a) * norm(b))))) * 180 / kPi; }
+double angle_deg(D3 a, D3 b) {
+	return std::acos(std::max(-1.0, std::min(1.0, dot(a, b) / (norm(a) * norm(b))))) * 180 / kPi;
+}
 
 } // namespace
 
@@ -216,7 +231,9 @@ TEST_CASE("synth: mesh is closed, manifold and welded") {
 		std::map<std::vector<float>, int> seen;
 		bool duplicate = false;
 		for (size_t i = 0; i < h.positions.size(); i += 3)
-			duplicate |= !seen.emplace(std::vector<float>(h.positions.begin() + long(i), h.positions.begin() + long(i) + 3), 0).second;
+			duplicate |=
+			    !seen.emplace(std::vector<float>(h.positions.begin() + long(i), h.positions.begin() + long(i) + 3), 0)
+			         .second;
 		CHECK_FALSE(duplicate);
 	}
 }
@@ -248,6 +265,35 @@ TEST_CASE("synth: one closed genus-0 surface (Euler characteristic 2) across arm
 		CHECK(t.components == 1);
 		CHECK(t.vertices - t.edges + t.faces == 2);
 	}
+}
+
+TEST_CASE("synth: body shape parameters keep one genus-0 surface with the joints inside") {
+	struct Shape {
+		double girth, shoulders, hips, legs, elbows;
+	};
+	const Shape shapes[] = {{0.8, 1, 1, 1, 0},    {1.5, 1, 1, 1, 0}, {1, 1.2, 0.85, 1, 0},
+	                        {1, 0.85, 1.2, 1, 0}, {1, 1, 1, 0.9, 0}, {1.2, 1, 1, 1.1, 90}};
+	for (const Shape& sh : shapes) {
+		Params p;
+		p.girth = sh.girth, p.shoulder_width = sh.shoulders, p.hip_width = sh.hips;
+		p.leg_length = sh.legs, p.elbow_flexion_deg = sh.elbows;
+		p.target_triangles = 20000;
+		Human h = skelfit_synth::generate(p);
+		Topology t = topology(h);
+		INFO("girth " << sh.girth << " shoulders " << sh.shoulders << " hips " << sh.hips << " legs " << sh.legs
+		              << " elbows " << sh.elbows);
+		CHECK(t.manifold);
+		CHECK(t.components == 1);
+		CHECK(t.vertices - t.edges + t.faces == 2);
+		CHECK(bounds(h).hi.y == doctest::Approx(1.75).epsilon(0.01));
+		for (const char* name : {"l_radiocarpal", "l_elbow", "l_talocrural", "vt6", "vl3", "skullbase", "l_hip"})
+			CHECK(winding(h, joint(h, name)) > 0.5);
+	}
+	// Girth scales the volume.
+	Params slim, heavy;
+	slim.girth = 0.8, heavy.girth = 1.5;
+	slim.target_triangles = heavy.target_triangles = 20000;
+	CHECK(signed_volume(skelfit_synth::generate(heavy)) > 1.8 * signed_volume(skelfit_synth::generate(slim)));
 }
 
 TEST_CASE("synth: bounding-box height equals Params.height within 1% for any leg spread") {
@@ -305,15 +351,27 @@ TEST_CASE("synth: every joint is inside the body, limb joints at least 5 mm belo
 
 TEST_CASE("synth: joints carry the H-Anim names and parents") {
 	Human h = make();
-	const char* const chain[][2] = {
-	    {"humanoid_root", ""},        {"sacroiliac", "humanoid_root"}, {"l_hip", "sacroiliac"},
-	    {"r_hip", "sacroiliac"},      {"l_knee", "l_hip"},             {"r_talocrural", "r_knee"},
-	    {"l_metatarsophalangeal", "l_talocrural"},                     {"vl5", "humanoid_root"},
-	    {"vl4", "vl5"},               {"vl1", "vl2"},                  {"vt12", "vl1"},
-	    {"vt1", "vt2"},               {"vc7", "vt1"},                  {"vc1", "vc2"},
-	    {"skullbase", "vc1"},         {"skull_tip", "skullbase"},      {"l_sternoclavicular", "vt1"},
-	    {"r_acromioclavicular", "r_sternoclavicular"},                 {"l_shoulder", "l_acromioclavicular"},
-	    {"r_elbow", "r_shoulder"},    {"l_radiocarpal", "l_elbow"}};
+	const char* const chain[][2] = {{"humanoid_root", ""},
+	                                {"sacroiliac", "humanoid_root"},
+	                                {"l_hip", "sacroiliac"},
+	                                {"r_hip", "sacroiliac"},
+	                                {"l_knee", "l_hip"},
+	                                {"r_talocrural", "r_knee"},
+	                                {"l_metatarsophalangeal", "l_talocrural"},
+	                                {"vl5", "humanoid_root"},
+	                                {"vl4", "vl5"},
+	                                {"vl1", "vl2"},
+	                                {"vt12", "vl1"},
+	                                {"vt1", "vt2"},
+	                                {"vc7", "vt1"},
+	                                {"vc1", "vc2"},
+	                                {"skullbase", "vc1"},
+	                                {"skull_tip", "skullbase"},
+	                                {"l_sternoclavicular", "vt1"},
+	                                {"r_acromioclavicular", "r_sternoclavicular"},
+	                                {"l_shoulder", "l_acromioclavicular"},
+	                                {"r_elbow", "r_shoulder"},
+	                                {"l_radiocarpal", "l_elbow"}};
 	for (const auto& c : chain) {
 		const Joint* j = h.find(c[0]);
 		REQUIRE_MESSAGE(j != nullptr, c[0]);
@@ -359,16 +417,18 @@ TEST_CASE("synth: rotation, scale and translation move mesh and joints identical
 	REQUIRE(moved.positions.size() == base.positions.size());
 	REQUIRE(moved.indices == base.indices);
 	auto xf = [&](D3 v) {
-		return D3{p.scale * (R[0] * v.x + R[1] * v.y + R[2] * v.z) + 10, p.scale * (R[3] * v.x + R[4] * v.y + R[5] * v.z) - 3,
+		return D3{p.scale * (R[0] * v.x + R[1] * v.y + R[2] * v.z) + 10,
+		          p.scale * (R[3] * v.x + R[4] * v.y + R[5] * v.z) - 3,
 		          p.scale * (R[6] * v.x + R[7] * v.y + R[8] * v.z) + 0.5};
 	};
 	double worst = 0;
-	for (uint32_t i = 0; i < base.positions.size() / 3; ++i) worst = std::max(worst, norm(xf(vert(base, i)) - vert(moved, i)));
+	for (uint32_t i = 0; i < base.positions.size() / 3; ++i)
+		worst = std::max(worst, norm(xf(vert(base, i)) - vert(moved, i)));
 	CHECK(worst < 1e-5);
 	for (size_t i = 0; i < base.joints.size(); ++i) {
 		const double* q = base.joints[i].position;
-		CHECK(norm(xf({q[0], q[1], q[2]}) - D3{moved.joints[i].position[0], moved.joints[i].position[1],
-		                                        moved.joints[i].position[2]}) < 1e-9);
+		CHECK(norm(xf({q[0], q[1], q[2]}) -
+		           D3{moved.joints[i].position[0], moved.joints[i].position[1], moved.joints[i].position[2]}) < 1e-9);
 	}
 	CHECK(moved.height == doctest::Approx(base.height * 2.5));
 	CHECK(signed_volume(moved) == doctest::Approx(signed_volume(base) * 2.5 * 2.5 * 2.5).epsilon(1e-4));

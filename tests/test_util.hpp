@@ -55,3 +55,76 @@ inline Fit fit(const std::vector<float>& positions, const std::vector<uint32_t>&
 }
 
 } // namespace skelfit_test
+
+namespace skelfit_test {
+
+// A closed UV sphere (outward triangles) of `rings` x `segments`, centred at c.
+inline void append_sphere(std::vector<float>& pos, std::vector<uint32_t>& idx, double cx, double cy, double cz,
+                          double r, int rings = 16, int segments = 32) {
+	const double pi = 3.14159265358979323846;
+	uint32_t base = uint32_t(pos.size() / 3);
+	pos.insert(pos.end(), {float(cx), float(cy + r), float(cz)});
+	for (int i = 1; i < rings; ++i)
+		for (int j = 0; j < segments; ++j) {
+			double th = pi * i / rings, ph = 2 * pi * j / segments;
+			pos.insert(pos.end(), {float(cx + r * std::sin(th) * std::cos(ph)), float(cy + r * std::cos(th)),
+			                       float(cz + r * std::sin(th) * std::sin(ph))});
+		}
+	pos.insert(pos.end(), {float(cx), float(cy - r), float(cz)});
+	uint32_t bottom = uint32_t(pos.size() / 3 - 1);
+	auto ring = [&](int i, int j) { return base + 1 + uint32_t((i - 1) * segments + (j % segments)); };
+	for (int j = 0; j < segments; ++j) idx.insert(idx.end(), {base, ring(1, j + 1), ring(1, j)});
+	for (int i = 1; i + 1 < rings; ++i)
+		for (int j = 0; j < segments; ++j) {
+			idx.insert(idx.end(), {ring(i, j), ring(i, j + 1), ring(i + 1, j)});
+			idx.insert(idx.end(), {ring(i, j + 1), ring(i + 1, j + 1), ring(i + 1, j)});
+		}
+	for (int j = 0; j < segments; ++j) idx.insert(idx.end(), {ring(rings - 1, j), ring(rings - 1, j + 1), bottom});
+}
+
+// Rotation matrix (row-major) about a unit axis by angle (radians).
+inline void rotation_matrix(double ax, double ay, double az, double angle, double* R) {
+	double n = std::sqrt(ax * ax + ay * ay + az * az);
+	ax /= n;
+	ay /= n;
+	az /= n;
+	double c = std::cos(angle), s = std::sin(angle), t = 1 - c;
+	double m[9] = {t * ax * ax + c,      t * ax * ay - s * az, t * ax * az + s * ay,
+	               t * ax * ay + s * az, t * ay * ay + c,      t * ay * az - s * ax,
+	               t * ax * az - s * ay, t * ay * az + s * ax, t * az * az + c};
+	for (int i = 0; i < 9; ++i) R[i] = m[i];
+}
+
+inline void apply(const double* R, double s, const double* t, const double* p, double* out) {
+	for (int i = 0; i < 3; ++i) out[i] = s * (R[i * 3] * p[0] + R[i * 3 + 1] * p[1] + R[i * 3 + 2] * p[2]) + t[i];
+}
+
+} // namespace skelfit_test
+
+namespace skelfit_test {
+
+// Generalised winding number of point q with respect to a triangle mesh (sum of signed solid angles / 4 pi,
+// Van Oosterom & Strackee): ~1 inside a closed outward mesh, ~0 outside.
+inline double winding_number(const std::vector<float>& pos, const std::vector<uint32_t>& idx, const double* q) {
+	double total = 0;
+	for (size_t t = 0; t + 2 < idx.size(); t += 3) {
+		double a[3], b[3], c[3];
+		for (int k = 0; k < 3; ++k) {
+			a[k] = pos[idx[t] * 3 + size_t(k)] - q[k];
+			b[k] = pos[idx[t + 1] * 3 + size_t(k)] - q[k];
+			c[k] = pos[idx[t + 2] * 3 + size_t(k)] - q[k];
+		}
+		double la = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+		double lb = std::sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+		double lc = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+		double det = a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
+		             a[2] * (b[0] * c[1] - b[1] * c[0]);
+		double ab = a[0] * b[0] + a[1] * b[1] + a[2] * b[2], bc = b[0] * c[0] + b[1] * c[1] + b[2] * c[2],
+		       ca = c[0] * a[0] + c[1] * a[1] + c[2] * a[2];
+		double den = la * lb * lc + ab * lc + bc * la + ca * lb;
+		total += 2 * std::atan2(det, den);
+	}
+	return total / (4 * 3.14159265358979323846);
+}
+
+} // namespace skelfit_test

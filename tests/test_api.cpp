@@ -1,0 +1,532 @@
+// The public C API's contracts: names and ids, status codes for every class of bad input, zeroed outputs on
+// failure, allocator use, strides, determinism, thread safety and invariance of the result under the input's
+// representation (welding, degenerate triangles, unused vertices, interleaved buffers, transforms).
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstring>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "skelfit.hpp"
+#include "tests/synth.hpp"
+#include "tests/test_util.hpp"
+
+using skelfit_test::Fit;
+
+namespace {
+
+const skelfit_synth::Human& default_human() {
+	static const skelfit_synth::Human h = [] {
+		skelfit_synth::Params p;
+		p.target_triangles = 20000;
+		return skelfit_synth::generate(p);
+	}();
+	return h;
+}
+
+// A valid tiny mesh (one tetrahedron) for the validation tests: validation runs before any fitting.
+struct Tetra {
+	std::vector<float> pos = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+	std::vector<uint32_t> idx = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+};
+
+int32_t call(const std::vector<float>& pos, const std::vector<uint32_t>& idx, size_t stride = 12,
+             uint32_t capacity = SKELFIT_JOINT_COUNT, const skelfit_options* o = nullptr,
+             const skelfit_input_joint* rough = nullptr, size_t rough_count = 0, skelfit_report* report = nullptr) {
+	skelfit_joint joints[SKELFIT_JOINT_COUNT + 4];
+	uint32_t count = 77;
+	return skelfit_fit(joints, capacity, &count, idx.data(), idx.size(), pos.data(), pos.size() / 3, stride, rough,
+	                   rough_count, o, report);
+}
+
+bool all_zero(const void* p, size_t n) {
+	const unsigned char* b = static_cast<const unsigned char*>(p);
+	for (size_t i = 0; i < n; ++i)
+		if (b[i]) return false;
+	return true;
+}
+
+double max_joint_difference(const Fit& a, const Fit& b) {
+	double m = 0;
+	for (int j = 0; j < SKELFIT_JOINT_COUNT; ++j)
+		m = std::max(m, skelfit_test::distance(a.joints[j].position, b.joints[j].position));
+	return m;
+}
+
+} // namespace
+
+TEST_CASE("api: version number matches the header's macros") {
+	CHECK(skelfit_version() == uint32_t(SKELFIT_VERSION));
+	CHECK(SKELFIT_VERSION == ((SKELFIT_VERSION_MAJOR << 16) | (SKELFIT_VERSION_MINOR << 8) | SKELFIT_VERSION_PATCH));
+}
+
+TEST_CASE("api: every status code has its own message and unknown codes say so") {
+	std::set<std::string> seen;
+	for (int32_t s = SKELFIT_OK; s <= SKELFIT_ERROR_INVALID_ARGUMENT; ++s) {
+		const char* m = skelfit_status_string(s);
+		REQUIRE(m != nullptr);
+		CHECK(std::strlen(m) > 3);
+		CHECK(std::string(m) != "unknown status");
+		seen.insert(m);
+	}
+	CHECK(seen.size() == size_t(SKELFIT_ERROR_INVALID_ARGUMENT + 1));
+	CHECK(std::string(skelfit_status_string(-1)) == "unknown status");
+	CHECK(std::string(skelfit_status_string(9999)) == "unknown status");
+}
+
+TEST_CASE("api: joint names are the H-Anim names and round-trip through the lookup") {
+	std::set<std::string> names;
+	for (int32_t j = 0; j < SKELFIT_JOINT_COUNT; ++j) {
+		const char* n = skelfit_joint_name(j);
+		REQUIRE(n != nullptr);
+		names.insert(n);
+		CHECK(skelfit_joint_from_name(n) == j);
+	}
+	CHECK(names.size() == size_t(SKELFIT_JOINT_COUNT));
+	CHECK(std::string(skelfit_joint_name(SKELFIT_JOINT_VL5)) == "vl5");
+	CHECK(std::string(skelfit_joint_name(SKELFIT_JOINT_VT6)) == "vt6");
+	CHECK(std::string(skelfit_joint_name(SKELFIT_JOINT_VC1)) == "vc1");
+	CHECK(std::string(skelfit_joint_name(SKELFIT_JOINT_L_TALOCRURAL)) == "l_talocrural");
+	CHECK(std::string(skelfit_joint_name(SKELFIT_JOINT_R_RADIOCARPAL)) == "r_radiocarpal");
+	CHECK(skelfit_joint_name(-1) == nullptr);
+	CHECK(skelfit_joint_name(SKELFIT_JOINT_COUNT) == nullptr);
+	CHECK(skelfit_joint_from_name(nullptr) == SKELFIT_JOINT_UNKNOWN);
+	CHECK(skelfit_joint_from_name("") == SKELFIT_JOINT_UNKNOWN);
+	CHECK(skelfit_joint_from_name("L_HIP") == SKELFIT_JOINT_UNKNOWN);
+	CHECK(skelfit_joint_from_name("LeftUpLeg") == SKELFIT_JOINT_UNKNOWN);
+}
+
+TEST_CASE("api: the joint hierarchy is one tree rooted at humanoid_root") {
+	CHECK(skelfit_joint_parent(SKELFIT_JOINT_HUMANOID_ROOT) == SKELFIT_JOINT_UNKNOWN);
+	CHECK(skelfit_joint_parent(-3) == SKELFIT_JOINT_UNKNOWN);
+	CHECK(skelfit_joint_parent(SKELFIT_JOINT_COUNT) == SKELFIT_JOINT_UNKNOWN);
+	for (int32_t j = 1; j < SKELFIT_JOINT_COUNT; ++j) {
+		int32_t p = j, steps = 0;
+		while (p != SKELFIT_JOINT_HUMANOID_ROOT && steps <= SKELFIT_JOINT_COUNT) {
+			p = skelfit_joint_parent(p);
+			REQUIRE(p >= 0);
+			++steps;
+		}
+		CHECK(steps <= SKELFIT_JOINT_COUNT);
+	}
+	CHECK(skelfit_joint_parent(SKELFIT_JOINT_L_KNEE) == SKELFIT_JOINT_L_HIP);
+	CHECK(skelfit_joint_parent(SKELFIT_JOINT_L_HIP) == SKELFIT_JOINT_SACROILIAC);
+	CHECK(skelfit_joint_parent(SKELFIT_JOINT_VL5) == SKELFIT_JOINT_HUMANOID_ROOT);
+	CHECK(skelfit_joint_parent(SKELFIT_JOINT_VT12) == SKELFIT_JOINT_VL1);
+	CHECK(skelfit_joint_parent(SKELFIT_JOINT_VC7) == SKELFIT_JOINT_VT1);
+	CHECK(skelfit_joint_parent(SKELFIT_JOINT_SKULLBASE) == SKELFIT_JOINT_VC1);
+	CHECK(skelfit_joint_parent(SKELFIT_JOINT_SKULL_TIP) == SKELFIT_JOINT_SKULLBASE);
+	CHECK(skelfit_joint_parent(SKELFIT_JOINT_R_STERNOCLAVICULAR) == SKELFIT_JOINT_VT1);
+	CHECK(skelfit_joint_parent(SKELFIT_JOINT_R_SHOULDER) == SKELFIT_JOINT_R_ACROMIOCLAVICULAR);
+	CHECK(skelfit_joint_parent(SKELFIT_JOINT_R_RADIOCARPAL) == SKELFIT_JOINT_R_ELBOW);
+	CHECK(skelfit_joint_parent(SKELFIT_JOINT_L_METATARSOPHALANGEAL) == SKELFIT_JOINT_L_TALOCRURAL);
+}
+
+TEST_CASE("api: NULL pointers give SKELFIT_ERROR_NULL_ARGUMENT") {
+	Tetra t;
+	skelfit_joint joints[SKELFIT_JOINT_COUNT];
+	uint32_t count = 5;
+	CHECK(skelfit_fit(nullptr, SKELFIT_JOINT_COUNT, &count, t.idx.data(), 12, t.pos.data(), 4, 12, nullptr, 0, nullptr,
+	                  nullptr) == SKELFIT_ERROR_NULL_ARGUMENT);
+	CHECK(count == 0);
+	CHECK(skelfit_fit(joints, SKELFIT_JOINT_COUNT, nullptr, t.idx.data(), 12, t.pos.data(), 4, 12, nullptr, 0, nullptr,
+	                  nullptr) == SKELFIT_ERROR_NULL_ARGUMENT);
+	CHECK(skelfit_fit(joints, SKELFIT_JOINT_COUNT, &count, nullptr, 12, t.pos.data(), 4, 12, nullptr, 0, nullptr,
+	                  nullptr) == SKELFIT_ERROR_NULL_ARGUMENT);
+	CHECK(skelfit_fit(joints, SKELFIT_JOINT_COUNT, &count, t.idx.data(), 12, nullptr, 4, 12, nullptr, 0, nullptr,
+	                  nullptr) == SKELFIT_ERROR_NULL_ARGUMENT);
+	CHECK(call(t.pos, t.idx, 12, SKELFIT_JOINT_COUNT, nullptr, nullptr, 3) == SKELFIT_ERROR_NULL_ARGUMENT);
+}
+
+TEST_CASE("api: bad strides, index counts and indices get their own codes") {
+	Tetra t;
+	CHECK(call(t.pos, t.idx, 8) == SKELFIT_ERROR_INVALID_STRIDE);
+	CHECK(call(t.pos, t.idx, 14) == SKELFIT_ERROR_INVALID_STRIDE);
+	CHECK(call(t.pos, t.idx, 0) == SKELFIT_ERROR_INVALID_STRIDE);
+	std::vector<uint32_t> four = {0, 1, 2, 3};
+	CHECK(call(t.pos, four) == SKELFIT_ERROR_INVALID_INDEX_COUNT);
+	std::vector<uint32_t> none;
+	skelfit_joint joints[SKELFIT_JOINT_COUNT];
+	uint32_t count = 1;
+	uint32_t dummy = 0;
+	CHECK(skelfit_fit(joints, SKELFIT_JOINT_COUNT, &count, &dummy, 0, t.pos.data(), 4, 12, nullptr, 0, nullptr,
+	                  nullptr) == SKELFIT_ERROR_INVALID_INDEX_COUNT);
+	std::vector<uint32_t> out_of_range = t.idx;
+	out_of_range[7] = 4;
+	CHECK(call(t.pos, out_of_range) == SKELFIT_ERROR_INDEX_OUT_OF_RANGE);
+	out_of_range[7] = 0xFFFFFFFFu;
+	CHECK(call(t.pos, out_of_range) == SKELFIT_ERROR_INDEX_OUT_OF_RANGE);
+}
+
+TEST_CASE("api: NaN, infinite and huge coordinates are rejected") {
+	Tetra t;
+	std::vector<float> p = t.pos;
+	p[4] = std::nanf("");
+	CHECK(call(p, t.idx) == SKELFIT_ERROR_NON_FINITE);
+	p = t.pos;
+	p[11] = INFINITY;
+	CHECK(call(p, t.idx) == SKELFIT_ERROR_NON_FINITE);
+	p = t.pos;
+	p[0] = -1e8f;
+	CHECK(call(p, t.idx) == SKELFIT_ERROR_COORDINATE_RANGE);
+	p[0] = 9.9e6f;
+	CHECK(call(p, t.idx) != SKELFIT_ERROR_COORDINATE_RANGE);
+}
+
+TEST_CASE("api: a small joint array gives SKELFIT_ERROR_CAPACITY") {
+	Tetra t;
+	CHECK(call(t.pos, t.idx, 12, SKELFIT_JOINT_COUNT - 1) == SKELFIT_ERROR_CAPACITY);
+	CHECK(call(t.pos, t.idx, 12, 0) == SKELFIT_ERROR_CAPACITY);
+}
+
+TEST_CASE("api: struct_size mismatches give SKELFIT_ERROR_STRUCT_SIZE") {
+	Tetra t;
+	skelfit_options o = {};
+	o.struct_size = 7;
+	CHECK(call(t.pos, t.idx, 12, SKELFIT_JOINT_COUNT, &o) == SKELFIT_ERROR_STRUCT_SIZE);
+	skelfit_report r = {};
+	r.struct_size = 5;
+	CHECK(call(t.pos, t.idx, 12, SKELFIT_JOINT_COUNT, nullptr, nullptr, 0, &r) == SKELFIT_ERROR_STRUCT_SIZE);
+}
+
+TEST_CASE("api: bad hints give SKELFIT_ERROR_NON_FINITE or SKELFIT_ERROR_INVALID_OPTIONS") {
+	Tetra t;
+	skelfit_options o = {};
+	o.up[1] = std::nanf("");
+	CHECK(call(t.pos, t.idx, 12, SKELFIT_JOINT_COUNT, &o) == SKELFIT_ERROR_NON_FINITE);
+	o = skelfit_options();
+	o.up[1] = 1;
+	o.front[1] = -2;
+	CHECK(call(t.pos, t.idx, 12, SKELFIT_JOINT_COUNT, &o) == SKELFIT_ERROR_INVALID_OPTIONS);
+	o = skelfit_options();
+	o.front[0] = 1e-30f;
+	CHECK(call(t.pos, t.idx, 12, SKELFIT_JOINT_COUNT, &o) == SKELFIT_ERROR_INVALID_OPTIONS);
+}
+
+TEST_CASE("api: a bad rough skeleton gives SKELFIT_ERROR_INVALID_SKELETON") {
+	Tetra t;
+	skelfit_input_joint r[3] = {};
+	r[0] = {SKELFIT_JOINT_HUMANOID_ROOT, -1, {0, 0, 0}};
+	r[1] = {SKELFIT_JOINT_L_HIP, 0, {0, 0, 0}};
+	r[2] = {SKELFIT_JOINT_L_KNEE, 2, {0, 0, 0}}; // its own parent
+	CHECK(call(t.pos, t.idx, 12, SKELFIT_JOINT_COUNT, nullptr, r, 3) == SKELFIT_ERROR_INVALID_SKELETON);
+	r[2].parent = 1;
+	r[2].id = SKELFIT_JOINT_L_HIP; // repeated role
+	CHECK(call(t.pos, t.idx, 12, SKELFIT_JOINT_COUNT, nullptr, r, 3) == SKELFIT_ERROR_INVALID_SKELETON);
+	r[2].id = 46;
+	CHECK(call(t.pos, t.idx, 12, SKELFIT_JOINT_COUNT, nullptr, r, 3) == SKELFIT_ERROR_INVALID_SKELETON);
+	r[2].id = SKELFIT_JOINT_UNKNOWN;
+	r[2].parent = -2;
+	CHECK(call(t.pos, t.idx, 12, SKELFIT_JOINT_COUNT, nullptr, r, 3) == SKELFIT_ERROR_INVALID_SKELETON);
+	r[2].parent = 1;
+	r[2].position[1] = INFINITY;
+	CHECK(call(t.pos, t.idx, 12, SKELFIT_JOINT_COUNT, nullptr, r, 3) == SKELFIT_ERROR_NON_FINITE);
+	r[2].position[1] = 3e7f;
+	CHECK(call(t.pos, t.idx, 12, SKELFIT_JOINT_COUNT, nullptr, r, 3) == SKELFIT_ERROR_COORDINATE_RANGE);
+}
+
+TEST_CASE("api: degenerate-only meshes give SKELFIT_ERROR_EMPTY_MESH") {
+	std::vector<float> p = {0, 0, 0, 1, 0, 0, 2, 0, 0};
+	std::vector<uint32_t> collinear = {0, 1, 2};
+	CHECK(call(p, collinear) == SKELFIT_ERROR_EMPTY_MESH);
+	std::vector<uint32_t> repeated = {0, 0, 1, 2, 2, 2};
+	CHECK(call(p, repeated) == SKELFIT_ERROR_EMPTY_MESH);
+	std::vector<float> same = {1, 1, 1, 1, 1, 1, 1, 1, 1};
+	std::vector<uint32_t> tri = {0, 1, 2};
+	CHECK(call(same, tri) == SKELFIT_ERROR_EMPTY_MESH);
+}
+
+TEST_CASE("api: non-human shapes give SKELFIT_ERROR_NOT_HUMAN, not a skeleton") {
+	std::vector<float> p;
+	std::vector<uint32_t> i;
+	skelfit_test::append_sphere(p, i, 0, 0, 0, 1);
+	skelfit_report r = {};
+	CHECK(call(p, i, 12, SKELFIT_JOINT_COUNT, nullptr, nullptr, 0, &r) == SKELFIT_ERROR_NOT_HUMAN);
+	CHECK(r.status == SKELFIT_ERROR_NOT_HUMAN);
+	CHECK(r.failed_stage == SKELFIT_STAGE_PREALIGN);
+	CHECK(std::strlen(r.message) > 0);
+	// Two separate spheres side by side: two "legs" but no body above them.
+	std::vector<float> p2;
+	std::vector<uint32_t> i2;
+	skelfit_test::append_sphere(p2, i2, -1, 0, 0, 0.5);
+	skelfit_test::append_sphere(p2, i2, 1, 0, 0, 0.5);
+	skelfit_options o = {};
+	o.up[1] = 1;
+	CHECK(call(p2, i2, 12, SKELFIT_JOINT_COUNT, &o) == SKELFIT_ERROR_NOT_HUMAN);
+	// A single triangle.
+	std::vector<float> p3 = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+	std::vector<uint32_t> i3 = {0, 1, 2};
+	CHECK(call(p3, i3) == SKELFIT_ERROR_NOT_HUMAN);
+}
+
+TEST_CASE("api: on failure the outputs are zeroed and the report names the stage") {
+	Tetra t;
+	skelfit_joint joints[SKELFIT_JOINT_COUNT + 2];
+	std::memset(joints, 0xAB, sizeof(joints));
+	uint32_t count = 99;
+	skelfit_report r;
+	std::memset(&r, 0xCD, sizeof(r));
+	r.struct_size = sizeof(r);
+	int32_t st = skelfit_fit(joints, SKELFIT_JOINT_COUNT + 1, &count, t.idx.data(), t.idx.size(), t.pos.data(), 4, 14,
+	                         nullptr, 0, nullptr, &r);
+	CHECK(st == SKELFIT_ERROR_INVALID_STRIDE);
+	CHECK(count == 0);
+	CHECK(all_zero(joints, sizeof(skelfit_joint) * (SKELFIT_JOINT_COUNT + 1)));
+	// The caller's capacity is respected: nothing written beyond it.
+	CHECK(joints[SKELFIT_JOINT_COUNT + 1].id == int32_t(0xABABABAB));
+	CHECK(r.status == SKELFIT_ERROR_INVALID_STRIDE);
+	CHECK(r.failed_stage == SKELFIT_STAGE_VALIDATE);
+	CHECK(r.struct_size == sizeof(skelfit_report));
+	CHECK(r.warnings == 0);
+}
+
+namespace {
+struct CountingAllocator {
+	size_t allocations = 0, frees = 0, fail_after = SIZE_MAX;
+	static void* allocate(void* user, size_t size) {
+		CountingAllocator* a = static_cast<CountingAllocator*>(user);
+		if (a->allocations >= a->fail_after) return nullptr;
+		a->allocations++;
+		return std::malloc(size);
+	}
+	static void deallocate(void* user, void* p) {
+		static_cast<CountingAllocator*>(user)->frees++;
+		std::free(p);
+	}
+};
+} // namespace
+
+TEST_CASE("api: the caller's allocator gets every allocation back") {
+	const auto& h = default_human();
+	CountingAllocator ca;
+	skelfit_options o = {};
+	o.allocator.allocate = CountingAllocator::allocate;
+	o.allocator.deallocate = CountingAllocator::deallocate;
+	o.allocator.user_data = &ca;
+	Fit f = skelfit_test::fit(h.positions, h.indices, &o);
+	CHECK(f.status == SKELFIT_OK);
+	CHECK(ca.allocations > 10);
+	CHECK(ca.allocations == ca.frees);
+}
+
+TEST_CASE("api: running out of memory is SKELFIT_ERROR_OUT_OF_MEMORY at every point, without leaks") {
+	const auto& h = default_human();
+	for (size_t fail_after : {size_t(0), size_t(1), size_t(5), size_t(20), size_t(60), size_t(200), size_t(1000)}) {
+		CAPTURE(fail_after);
+		CountingAllocator ca;
+		ca.fail_after = fail_after;
+		skelfit_options o = {};
+		o.allocator.allocate = CountingAllocator::allocate;
+		o.allocator.deallocate = CountingAllocator::deallocate;
+		o.allocator.user_data = &ca;
+		Fit f = skelfit_test::fit(h.positions, h.indices, &o);
+		if (f.status != SKELFIT_OK) {
+			CHECK(f.status == SKELFIT_ERROR_OUT_OF_MEMORY);
+			CHECK(f.count == 0);
+		}
+		CHECK(ca.allocations == ca.frees);
+	}
+}
+
+TEST_CASE("api: a successful fit fills every joint and the report") {
+	const auto& h = default_human();
+	Fit f = skelfit_test::fit(h.positions, h.indices);
+	REQUIRE(f.status == SKELFIT_OK);
+	CHECK(f.count == uint32_t(SKELFIT_JOINT_COUNT));
+	for (int j = 0; j < SKELFIT_JOINT_COUNT; ++j) {
+		CAPTURE(j);
+		CHECK(f.joints[j].id == j);
+		CHECK(f.joints[j].parent == skelfit_joint_parent(j));
+		CHECK((f.joints[j].flags & SKELFIT_JOINT_FLAG_VALID) != 0);
+		CHECK(f.joints[j].confidence >= 0.0f);
+		CHECK(f.joints[j].confidence <= 1.0f);
+		CHECK(std::isfinite(f.joints[j].position[0]));
+		CHECK(f.joints[j].reserved == 0);
+	}
+	const skelfit_report& r = f.report;
+	CHECK(r.status == SKELFIT_OK);
+	CHECK(r.failed_stage == SKELFIT_STAGE_NONE);
+	CHECK(r.input_vertices == h.positions.size() / 3);
+	CHECK(r.input_triangles == h.indices.size() / 3);
+	CHECK(r.body_component_count == 1);
+	CHECK(r.open_edges == 0);
+	CHECK(r.frame.height == doctest::Approx(h.height).epsilon(0.01));
+	for (int s : {SKELFIT_STAGE_VALIDATE, SKELFIT_STAGE_PREPARE, SKELFIT_STAGE_PREALIGN, SKELFIT_STAGE_FRAME,
+	              SKELFIT_STAGE_HEAD, SKELFIT_STAGE_TORSO, SKELFIT_STAGE_SPINE, SKELFIT_STAGE_JOINTS})
+		CHECK((r.stages_done & (1u << s)) != 0);
+	// The frame is orthonormal and right-handed: left = up x front.
+	const float *u = r.frame.up, *fr = r.frame.front, *l = r.frame.left;
+	CHECK(u[0] * u[0] + u[1] * u[1] + u[2] * u[2] == doctest::Approx(1).epsilon(1e-5));
+	CHECK(u[0] * fr[0] + u[1] * fr[1] + u[2] * fr[2] == doctest::Approx(0).epsilon(1e-5));
+	CHECK(u[1] * fr[2] - u[2] * fr[1] == doctest::Approx(l[0]).epsilon(1e-5));
+	CHECK(u[2] * fr[0] - u[0] * fr[2] == doctest::Approx(l[1]).epsilon(1e-5));
+	CHECK(u[0] * fr[1] - u[1] * fr[0] == doctest::Approx(l[2]).epsilon(1e-5));
+	CHECK(r.prealign_mask == (uint64_t(1) << SKELFIT_JOINT_COUNT) - 1);
+	CHECK(r.head_slice_count >= 10);
+	CHECK(r.spine_control_count == 6u);
+	for (int p : {SKELFIT_POINT_HEAD_CENTROID, SKELFIT_POINT_NECK, SKELFIT_POINT_BACK, SKELFIT_POINT_LUMBAR,
+	              SKELFIT_POINT_SACROILIAC, SKELFIT_POINT_THROAT, SKELFIT_POINT_CROTCH})
+		CHECK(r.points[p].valid == 1u);
+}
+
+TEST_CASE("api: the same input gives the same bits, also from two threads at once") {
+	const auto& h = default_human();
+	Fit a = skelfit_test::fit(h.positions, h.indices);
+	Fit b, c;
+	std::thread t1([&] { b = skelfit_test::fit(h.positions, h.indices); });
+	std::thread t2([&] { c = skelfit_test::fit(h.positions, h.indices); });
+	t1.join();
+	t2.join();
+	REQUIRE(a.status == SKELFIT_OK);
+	CHECK(std::memcmp(a.joints, b.joints, sizeof(a.joints)) == 0);
+	CHECK(std::memcmp(a.joints, c.joints, sizeof(a.joints)) == 0);
+	CHECK(std::memcmp(&a.report, &b.report, sizeof(a.report)) == 0);
+}
+
+TEST_CASE("api: interleaved vertex buffers (stride 32) give the same skeleton as packed ones") {
+	const auto& h = default_human();
+	size_t n = h.positions.size() / 3;
+	std::vector<float> wide(n * 8, -7.0f); // xyz + normal + uv
+	for (size_t v = 0; v < n; ++v)
+		for (int k = 0; k < 3; ++k) wide[v * 8 + size_t(k)] = h.positions[v * 3 + size_t(k)];
+	Fit a = skelfit_test::fit(h.positions, h.indices);
+	Fit b;
+	b.status = skelfit_fit(b.joints, SKELFIT_JOINT_COUNT, &b.count, h.indices.data(), h.indices.size(), wide.data(), n,
+	                       32, nullptr, 0, nullptr, &b.report);
+	REQUIRE(b.status == SKELFIT_OK);
+	CHECK(std::memcmp(a.joints, b.joints, sizeof(a.joints)) == 0);
+}
+
+TEST_CASE("api: seams, degenerate triangles and unused vertices do not change the skeleton") {
+	const auto& h = default_human();
+	Fit ref = skelfit_test::fit(h.positions, h.indices);
+	REQUIRE(ref.status == SKELFIT_OK);
+	// Triangle soup: every triangle with its own three vertices (a mesh split at every edge).
+	std::vector<float> soup;
+	std::vector<uint32_t> soup_idx;
+	for (size_t t = 0; t < h.indices.size(); ++t) {
+		for (int k = 0; k < 3; ++k) soup.push_back(h.positions[h.indices[t] * 3 + size_t(k)]);
+		soup_idx.push_back(uint32_t(t));
+	}
+	// A far-away unused vertex and some degenerate triangles.
+	soup.insert(soup.end(), {1000.f, -500.f, 3.f});
+	for (uint32_t t = 0; t < 30; ++t) soup_idx.insert(soup_idx.end(), {t * 3, t * 3, t * 3 + 1});
+	Fit f = skelfit_test::fit(soup, soup_idx);
+	REQUIRE(f.status == SKELFIT_OK);
+	CHECK(f.report.welded_vertices == ref.report.welded_vertices + 1);
+	CHECK(f.report.degenerate_triangles == 30u);
+	CHECK(f.report.body_triangles == ref.report.body_triangles);
+	CHECK(max_joint_difference(ref, f) < 1e-6);
+}
+
+TEST_CASE("api: small detached parts (eyes, debris) are left out of the body") {
+	const auto& h = default_human();
+	Fit ref = skelfit_test::fit(h.positions, h.indices);
+	std::vector<float> p = h.positions;
+	std::vector<uint32_t> i = h.indices;
+	const auto* skull = h.find("skullbase");
+	REQUIRE(skull != nullptr);
+	// Two eyeballs inside the head, a pebble on the floor next to a foot.
+	skelfit_test::append_sphere(p, i, skull->position[0] + 0.03, skull->position[1] + 0.02, skull->position[2] + 0.03,
+	                            0.012, 8, 12);
+	skelfit_test::append_sphere(p, i, skull->position[0] - 0.03, skull->position[1] + 0.02, skull->position[2] + 0.03,
+	                            0.012, 8, 12);
+	skelfit_test::append_sphere(p, i, 0.6, 0.02, 0.3, 0.02, 8, 12);
+	Fit f = skelfit_test::fit(p, i);
+	REQUIRE(f.status == SKELFIT_OK);
+	CHECK(f.report.component_count == 4u);
+	CHECK(f.report.body_component_count == 1u);
+	CHECK((f.report.warnings & SKELFIT_WARNING_PARTS_DROPPED) != 0);
+	CHECK(max_joint_difference(ref, f) < 1e-6);
+}
+
+TEST_CASE("api: translating, rotating and scaling the mesh moves the skeleton exactly alike") {
+	const auto& h = default_human();
+	Fit ref = skelfit_test::fit(h.positions, h.indices);
+	REQUIRE(ref.status == SKELFIT_OK);
+	struct Case {
+		double axis[3], angle, scale, t[3];
+	};
+	const Case cases[] = {{{0, 1, 0}, 0.0, 1.0, {3, -2, 5}},
+	                      {{0, 1, 0}, 2.1, 1.0, {0, 0, 0}},
+	                      {{1, 0, 0}, 1.5707963, 100.0, {0, 0, 0}},
+	                      {{0.3, 0.8, -0.5}, 2.5, 0.01, {-0.4, 0.2, 0.1}},
+	                      {{0, 0, 1}, 3.14159265, 2.0, {10, 0, 0}}};
+	for (const Case& c : cases) {
+		CAPTURE(c.angle);
+		CAPTURE(c.scale);
+		double R[9];
+		skelfit_test::rotation_matrix(c.axis[0], c.axis[1], c.axis[2], c.angle, R);
+		std::vector<float> p(h.positions.size());
+		for (size_t v = 0; v < p.size(); v += 3) {
+			double in[3] = {h.positions[v], h.positions[v + 1], h.positions[v + 2]}, out[3];
+			skelfit_test::apply(R, c.scale, c.t, in, out);
+			for (int k = 0; k < 3; ++k) p[v + size_t(k)] = float(out[k]);
+		}
+		Fit f = skelfit_test::fit(p, h.indices);
+		REQUIRE(f.status == SKELFIT_OK);
+		double worst = 0;
+		for (int j = 0; j < SKELFIT_JOINT_COUNT; ++j) {
+			double in[3] = {ref.joints[j].position[0], ref.joints[j].position[1], ref.joints[j].position[2]}, out[3];
+			skelfit_test::apply(R, c.scale, c.t, in, out);
+			worst = std::max(worst, skelfit_test::distance(f.joints[j].position, out) / c.scale);
+		}
+		// 2 mm at 1.75 m: float rounding of the moved vertices may shift a section by a hair.
+		CHECK(worst < 0.002);
+		CHECK(f.report.frame.height == doctest::Approx(ref.report.frame.height * c.scale).epsilon(1e-4));
+	}
+}
+
+TEST_CASE("api: a mirrored mesh gives the mirrored skeleton with left and right swapped") {
+	const auto& h = default_human();
+	Fit ref = skelfit_test::fit(h.positions, h.indices);
+	std::vector<float> p = h.positions;
+	for (size_t v = 0; v < p.size(); v += 3) p[v] = -p[v];
+	std::vector<uint32_t> i = h.indices;
+	for (size_t t = 0; t < i.size(); t += 3) std::swap(i[t + 1], i[t + 2]);
+	Fit f = skelfit_test::fit(p, i);
+	REQUIRE(f.status == SKELFIT_OK);
+	for (int j = 0; j < SKELFIT_JOINT_COUNT; ++j) {
+		std::string name = skelfit_joint_name(j);
+		int m = j;
+		if (name.rfind("l_", 0) == 0) m = skelfit_joint_from_name(("r_" + name.substr(2)).c_str());
+		if (name.rfind("r_", 0) == 0) m = skelfit_joint_from_name(("l_" + name.substr(2)).c_str());
+		CAPTURE(name);
+		float mirrored[3] = {-ref.joints[m].position[0], ref.joints[m].position[1], ref.joints[m].position[2]};
+		CHECK(skelfit_test::distance(f.joints[j].position, mirrored) < 0.002);
+	}
+}
+
+TEST_CASE("api: a rough skeleton's roles guide the fit and its legs give the up axis") {
+	const auto& h = default_human();
+	std::vector<skelfit_input_joint> rough;
+	const char* names[] = {"humanoid_root", "l_hip",        "l_knee",       "l_talocrural", "r_hip",
+	                       "r_knee",        "r_talocrural", "l_shoulder",   "l_elbow",      "l_radiocarpal",
+	                       "r_shoulder",    "r_elbow",      "r_radiocarpal"};
+	const int parents[] = {-1, 0, 1, 2, 0, 4, 5, 0, 7, 8, 0, 10, 11};
+	for (int k = 0; k < 13; ++k) {
+		const auto* j = h.find(names[k]);
+		REQUIRE(j != nullptr);
+		skelfit_input_joint ij = {skelfit_joint_from_name(names[k]),
+		                          parents[k],
+		                          {float(j->position[0]), float(j->position[1]), float(j->position[2])}};
+		rough.push_back(ij);
+	}
+	// A finger without a role is allowed.
+	rough.push_back({SKELFIT_JOINT_UNKNOWN, 9, {0.5f, 0.8f, 0.1f}});
+	Fit f = skelfit_test::fit(h.positions, h.indices, nullptr, rough.data(), rough.size());
+	REQUIRE(f.status == SKELFIT_OK);
+	CHECK(f.report.frame.up_cue == uint32_t(SKELFIT_CUE_ROUGH_SKELETON));
+	// The mean ankle -> hip vector of a straight-legged synthetic human is vertical within a degree.
+	CHECK(f.report.frame.up[1] > std::cos(1.0 * 3.14159265 / 180));
+	for (int k = 1; k < 13; ++k) {
+		int id = rough[size_t(k)].id;
+		CAPTURE(names[k]);
+		CHECK((f.joints[id].flags & SKELFIT_JOINT_FLAG_FROM_ROUGH) != 0);
+		CHECK(skelfit_test::distance(f.joints[id].position, rough[size_t(k)].position) < 1e-6);
+	}
+	CHECK((f.report.warnings & SKELFIT_WARNING_ROUGH_INCOMPLETE) == 0);
+}

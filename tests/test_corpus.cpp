@@ -1,0 +1,257 @@
+// Real meshes with ground truth (../shared/data, see its READMEs): the MakeHuman corpus in rest pose, two
+// re-posed MakeHuman bodies, and two third-party meshes. Every case skips, saying so, when the data is absent.
+#include <doctest/doctest.h>
+
+#include <dirent.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "examples/obj_io.hpp"
+#include "skelfit.hpp"
+#include "tests/test_util.hpp"
+
+namespace {
+
+struct Body {
+	std::string name;
+	skelfit_io::ObjMesh mesh;
+	std::map<std::string, std::vector<double>> truth;
+	double height = 0;
+};
+
+// Every NAME.obj of a folder with a NAME.hanim.joints next to it, sorted by name; loaded once.
+const std::vector<Body>& bodies(const std::string& sub) {
+	static std::map<std::string, std::vector<Body>> cache;
+	auto it = cache.find(sub);
+	if (it != cache.end()) return it->second;
+	std::vector<Body>& out = cache[sub];
+	std::string dir = skelfit_test::data_dir();
+	if (dir.empty()) return out;
+	dir += "/" + sub;
+	std::vector<std::string> names;
+	if (DIR* d = opendir(dir.c_str())) {
+		while (dirent* e = readdir(d)) {
+			std::string n = e->d_name;
+			if (n.size() > 4 && n.compare(n.size() - 4, 4, ".obj") == 0 &&
+			    skelfit_test::file_exists(dir + "/" + n.substr(0, n.size() - 4) + ".hanim.joints"))
+				names.push_back(n.substr(0, n.size() - 4));
+		}
+		closedir(d);
+	}
+	std::sort(names.begin(), names.end());
+	for (const std::string& n : names) {
+		Body b;
+		b.name = n;
+		std::string err;
+		REQUIRE_MESSAGE(skelfit_io::read_obj_file((dir + "/" + n + ".obj").c_str(), b.mesh, err), err);
+		std::vector<skelfit_io::NamedJoint> joints;
+		REQUIRE_MESSAGE(skelfit_io::read_joints_file((dir + "/" + n + ".hanim.joints").c_str(), joints, err), err);
+		for (const auto& j : joints) b.truth[j.name] = {j.position[0], j.position[1], j.position[2]};
+		double lo = 1e30, hi = -1e30;
+		for (size_t v = 1; v < b.mesh.positions.size(); v += 3) {
+			lo = std::min(lo, double(b.mesh.positions[v]));
+			hi = std::max(hi, double(b.mesh.positions[v]));
+		}
+		b.height = hi - lo;
+		out.push_back(std::move(b));
+	}
+	return out;
+}
+
+bool have_data(const char* what) {
+	if (!skelfit_test::data_dir().empty()) return true;
+	MESSAGE("skipped: ../shared/data is absent (", what, ")");
+	return false;
+}
+
+skelfit_test::Fit fit_body(const Body& b, bool hints) {
+	skelfit_options o = {};
+	if (hints) {
+		o.up[1] = 1;
+		o.front[2] = 1;
+	}
+	return skelfit_test::fit(b.mesh.positions, b.mesh.indices, &o);
+}
+
+double err(const float* p, const std::vector<double>& t) {
+	return skelfit_test::distance(p, t.data());
+}
+
+const char* const kLimbs[] = {"l_hip",      "r_hip",      "l_knee",  "r_knee",  "l_talocrural",  "r_talocrural",
+                              "l_shoulder", "r_shoulder", "l_elbow", "r_elbow", "l_radiocarpal", "r_radiocarpal"};
+
+} // namespace
+
+TEST_CASE("corpus: pre-aligned limb joints within 5% of height on every MakeHuman mesh, hinted or not") {
+	if (!have_data("MakeHuman corpus")) return;
+	for (const char* sub : {"makehuman/corpus", "makehuman/posed"}) {
+		const auto& bs = bodies(sub);
+		CHECK(!bs.empty());
+		for (const Body& b : bs)
+			for (bool hints : {true, false}) {
+				CAPTURE(b.name);
+				CAPTURE(hints);
+				skelfit_test::Fit f = fit_body(b, hints);
+				REQUIRE(f.status == SKELFIT_OK);
+				for (const char* j : kLimbs) {
+					CAPTURE(j);
+					int id = skelfit_joint_from_name(j);
+					CHECK(err(f.report.prealign[id], b.truth.at(j)) < 0.05 * b.height);
+				}
+			}
+	}
+}
+
+TEST_CASE("corpus: skull base and C7/T1 within 15 mm mean and 40 mm max (hints +y/+z)") {
+	if (!have_data("MakeHuman corpus")) return;
+	for (const char* joint : {"skullbase", "vc7"}) {
+		CAPTURE(joint);
+		double sum = 0, worst = 0;
+		int n = 0;
+		for (const char* sub : {"makehuman/corpus", "makehuman/posed"})
+			for (const Body& b : bodies(sub)) {
+				skelfit_test::Fit f = fit_body(b, true);
+				REQUIRE(f.status == SKELFIT_OK);
+				int id = skelfit_joint_from_name(joint);
+				double e = err(f.joints[id].position, b.truth.at(joint));
+				CAPTURE(b.name);
+				CHECK(e < 0.040);
+				sum += e;
+				worst = std::max(worst, e);
+				++n;
+			}
+		REQUIRE(n >= 15);
+		MESSAGE(std::string(joint), ": mean ", sum / n * 1000, " mm, max ", worst * 1000, " mm over ", n, " meshes");
+		CHECK(sum / n < 0.015);
+	}
+}
+
+TEST_CASE("corpus: without hints the body frame is right on every MakeHuman mesh") {
+	if (!have_data("MakeHuman corpus")) return;
+	for (const char* sub : {"makehuman/corpus", "makehuman/posed"})
+		for (const Body& b : bodies(sub)) {
+			CAPTURE(b.name);
+			skelfit_test::Fit f = fit_body(b, false);
+			REQUIRE(f.status == SKELFIT_OK);
+			// +Y up, faces +Z: within 2 degrees of up, 3 of front.
+			CHECK(f.report.frame.up[1] > std::cos(2.0 * 3.14159265 / 180));
+			CHECK(f.report.frame.front[2] > std::cos(3.0 * 3.14159265 / 180));
+			CHECK(f.report.frame.left[0] > 0.99);
+			// Left is the body's own left (+X): the l_ joints lie there.
+			CHECK(f.joints[SKELFIT_JOINT_L_HIP].position[0] > 0);
+			CHECK(f.joints[SKELFIT_JOINT_L_SHOULDER].position[0] > 0);
+		}
+}
+
+TEST_CASE("corpus: the two third-party meshes get the right frame without hints") {
+	if (!have_data("assimp meshes")) return;
+	std::string dir = skelfit_test::data_dir() + "/assimp/";
+	struct Expect {
+		const char* file;
+		float up[3], front[3];
+	};
+	for (const Expect& e :
+	     {Expect{"human_zae.obj", {0, 1, 0}, {0, 0, 1}}, Expect{"human_blend.obj", {0, 0, 1}, {0, -1, 0}}}) {
+		CAPTURE(e.file);
+		skelfit_io::ObjMesh m;
+		std::string error;
+		REQUIRE_MESSAGE(skelfit_io::read_obj_file((dir + e.file).c_str(), m, error), error);
+		skelfit_test::Fit f = skelfit_test::fit(m.positions, m.indices);
+		REQUIRE(f.status == SKELFIT_OK);
+		double du = 0, df = 0;
+		for (int k = 0; k < 3; ++k) {
+			du += f.report.frame.up[k] * e.up[k];
+			df += f.report.frame.front[k] * e.front[k];
+		}
+		CHECK(du > std::cos(3.0 * 3.14159265 / 180));
+		CHECK(df > std::cos(5.0 * 3.14159265 / 180));
+		// Mirror pairs at similar heights along the found up axis (the README's plausibility checks).
+		auto h = [&](int j) {
+			double s = 0;
+			for (int k = 0; k < 3; ++k) s += f.joints[j].position[k] * e.up[k];
+			return s;
+		};
+		double H = f.report.frame.height;
+		for (int j : {SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_L_KNEE, SKELFIT_JOINT_L_TALOCRURAL, SKELFIT_JOINT_L_SHOULDER,
+		              SKELFIT_JOINT_L_ELBOW, SKELFIT_JOINT_L_RADIOCARPAL}) {
+			int r = j < SKELFIT_JOINT_R_HIP ? j + 4 : j + 5;
+			CHECK(std::fabs(h(j) - h(r)) < 0.02 * H);
+		}
+		CHECK(h(SKELFIT_JOINT_L_HIP) > h(SKELFIT_JOINT_L_KNEE));
+		CHECK(h(SKELFIT_JOINT_L_KNEE) > h(SKELFIT_JOINT_L_TALOCRURAL));
+	}
+}
+
+TEST_CASE("corpus: human_zae (several parts, open) keeps only the body and matches its ground truth") {
+	if (!have_data("assimp human_zae")) return;
+	const auto& bs = bodies("assimp");
+	REQUIRE(bs.size() == 1);
+	const Body& b = bs[0];
+	skelfit_test::Fit f = fit_body(b, false);
+	REQUIRE(f.status == SKELFIT_OK);
+	CHECK(f.report.component_count == 5u);
+	CHECK(f.report.body_component_count == 1u);
+	CHECK(f.report.body_triangles == 26756u);
+	// The file's 80 open edges belong to the eye parts; the body surface itself is closed.
+	CHECK(f.report.open_edges == 0u);
+	CHECK((f.report.warnings & SKELFIT_WARNING_PARTS_DROPPED) != 0);
+	CHECK(err(f.joints[SKELFIT_JOINT_SKULLBASE].position, b.truth.at("skullbase")) < 0.015);
+	CHECK(err(f.joints[SKELFIT_JOINT_VC7].position, b.truth.at("vc7")) < 0.025);
+}
+
+TEST_CASE("corpus: all 24 vertebral joints and the sacrum lie inside the body, descending smoothly") {
+	if (!have_data("MakeHuman corpus")) return;
+	for (const Body& b : bodies("makehuman/corpus")) {
+		CAPTURE(b.name);
+		skelfit_test::Fit f = fit_body(b, true);
+		REQUIRE(f.status == SKELFIT_OK);
+		std::vector<double> seg;
+		for (int id = SKELFIT_JOINT_SKULLBASE; id >= SKELFIT_JOINT_SACROILIAC; --id) {
+			CAPTURE(skelfit_joint_name(id));
+			CHECK((f.joints[id].flags & SKELFIT_JOINT_FLAG_FALLBACK) == 0);
+			if (id < SKELFIT_JOINT_SKULLBASE) {
+				// Strictly descending from skullbase to sacroiliac.
+				CHECK(f.joints[id].position[1] < f.joints[id + 1].position[1]);
+				seg.push_back(skelfit_test::distance(f.joints[id].position, f.joints[id + 1].position));
+			}
+			// Inside: the proxies are open at eyes and mouth, so only the closed base meshes are tested.
+			if (b.mesh.indices.size() / 3 >= 20000 && id != SKELFIT_JOINT_SKULLBASE) {
+				double q[3] = {f.joints[id].position[0], f.joints[id].position[1], f.joints[id].position[2]};
+				CHECK(skelfit_test::winding_number(b.mesh.positions, b.mesh.indices, q) > 0.5);
+			}
+		}
+		// Smooth spacing (Eq. 1 varies the vertebral size gradually): neighbouring segments within a factor 2
+		// of each other, none shorter than 0.1% or longer than 6% of the height.
+		for (size_t i = 0; i < seg.size(); ++i) {
+			CHECK(seg[i] > 0.001 * b.height);
+			CHECK(seg[i] < 0.06 * b.height);
+			if (i > 0) CHECK(std::max(seg[i], seg[i - 1]) < 2.0 * std::min(seg[i], seg[i - 1]));
+		}
+	}
+}
+
+TEST_CASE("corpus: tessellation barely moves the skull base and C7/T1 (paper Table 1 protocol, from 3k up)") {
+	if (!have_data("MakeHuman corpus")) return;
+	const auto& bs = bodies("makehuman/corpus");
+	auto find = [&](const char* n) -> const Body* {
+		for (const Body& b : bs)
+			if (b.name == n) return &b;
+		return nullptr;
+	};
+	const Body* base = find("male_average");
+	REQUIRE(base != nullptr);
+	skelfit_test::Fit ref = fit_body(*base, true);
+	for (const char* other : {"male_average__male1591", "male_average__sub1"}) {
+		const Body* b = find(other);
+		REQUIRE(b != nullptr);
+		CAPTURE(other);
+		skelfit_test::Fit f = fit_body(*b, true);
+		REQUIRE(f.status == SKELFIT_OK);
+		for (int id : {SKELFIT_JOINT_SKULLBASE, SKELFIT_JOINT_VC7})
+			CHECK(skelfit_test::distance(f.joints[id].position, ref.joints[id].position) < 0.012);
+	}
+}
