@@ -32,7 +32,7 @@ TEST_SRC := tests/test_main.cpp tests/test_api.cpp tests/test_obj.cpp tests/test
             tests/test_prealign.cpp tests/test_corpus.cpp tests/test_cli.cpp
 TEST_OBJ := $(patsubst tests/%.cpp,$(BUILD)/tests/%.o,$(TEST_SRC))
 INTERNAL_INC := $(wildcard tests/internal_*.inl)
-EXAMPLE_HDR := examples/obj_io.hpp
+EXAMPLE_HDR := examples/obj_io.hpp examples/svg.hpp
 
 .PHONY: all run test bench eval fuzz shared clean format
 all: $(BUILD)/libskelfit.a $(BUILD)/libskelfit.so $(BUILD)/skelfit
@@ -59,8 +59,8 @@ $(BUILD)/synth.o: tests/synth.cpp tests/synth.hpp
 $(BUILD)/skelfit_synth: tests/synth_main.cpp $(SYNTH_OBJ) $(EXAMPLE_HDR)
 	$(CXX) $(CXXFLAGS) -I. $< $(SYNTH_OBJ) $(LDFLAGS) -o $@
 
-$(BUILD)/skelfit_eval: examples/eval.cpp $(EXAMPLE_HDR) skelfit.hpp $(BUILD)/libskelfit.a
-	$(CXX) $(CXXFLAGS) -I. $< $(BUILD)/libskelfit.a $(LDFLAGS) -o $@
+$(BUILD)/skelfit_eval: examples/eval.cpp $(EXAMPLE_HDR) skelfit.hpp $(SYNTH_OBJ) $(BUILD)/libskelfit.a
+	$(CXX) $(CXXFLAGS) -I. $< $(SYNTH_OBJ) $(BUILD)/libskelfit.a $(LDFLAGS) -o $@
 
 $(BUILD)/skelfit_bench: examples/bench.cpp $(EXAMPLE_HDR) skelfit.hpp $(SYNTH_OBJ) $(BUILD)/libskelfit.a
 	$(CXX) $(CXXFLAGS) -I. $< $(SYNTH_OBJ) $(BUILD)/libskelfit.a $(LDFLAGS) -o $@
@@ -69,8 +69,8 @@ $(BUILD)/tests/%.o: tests/%.cpp tests/synth.hpp tests/test_util.hpp $(EXAMPLE_HD
 	@mkdir -p $(BUILD)/tests
 	$(CXX) $(CXXFLAGS) -I. -DSKELFIT_TOOL='"$(abspath $(BUILD)/skelfit)"' -c $< -o $@
 
-$(BUILD)/skelfit_tests: $(TEST_OBJ) $(SYNTH_OBJ) $(BUILD)/libskelfit.a
-	$(CXX) $^ $(LDFLAGS) -o $@
+$(BUILD)/skelfit_tests: $(TEST_OBJ) $(SYNTH_OBJ) $(BUILD)/libskelfit.a $(BUILD)/skelfit
+	$(CXX) $(TEST_OBJ) $(SYNTH_OBJ) $(BUILD)/libskelfit.a $(LDFLAGS) -o $@
 
 # Unit tests of the library's internals: one translation unit that includes skelfit_impl.cpp.
 $(BUILD)/skelfit_internal_tests: tests/internal_tests.cpp skelfit_impl.cpp skelfit.hpp $(INTERNAL_INC) tests/synth.hpp $(SYNTH_OBJ)

@@ -14,6 +14,7 @@
 //   [SECTION] prealign          frame detection and the transverse sweep that seeds the joints
 //   [SECTION] body frame & head §3.1
 //   [SECTION] torso & spine     §3.2
+//   [SECTION] hips & limbs      §3.3: Plumber sphere slices, hips, shoulders, ankles, wrists, knees, elbows
 //   [SECTION] report            filling the public report
 //   [SECTION] public C API      validation and stage calls only
 
@@ -47,6 +48,12 @@ static const double kHandLength = 0.108;     // wrist -> fingertip
 static const double kAnkleHeight = 0.039;    // sole -> ankle centre
 static const double kKneeHeight = 0.285;     // sole -> knee centre
 static const double kHipHeight = 0.530;      // sole -> hip (greater trochanter level)
+// Joint-centre to joint-centre segment lengths of de Leva (1996, J. Biomech. 29:1223), male / female: upper
+// arm 281.7 / 275.1 mm, forearm 268.9 / 264.3 mm, thigh 422.2 / 368.5 mm, shank 434.0 / 432.3 mm. As ratios of
+// the proximal segment to the whole limb (means of both sexes): arm 0.511, leg 0.476.
+static const double kUpperArmRatio = 0.511;
+static const double kThighRatio = 0.476;
+static const double kHipAboveCrotch = 0.045; // hip joint centre above the crotch, fraction of H (see fit_hips)
 
 } // namespace skelfit
 
@@ -2497,6 +2504,18 @@ static bool torso_silhouette(Arena& arena, const Mesh& m, const Frame& f, double
 	return !isnan(out.front[0]) && !isnan(out.back[0]);
 }
 
+// Body contours are flat at their extrema (the buttocks, the upper back), so the sample of the extreme value itself
+// moves by centimetres with the tessellation. The middle of the run of samples within 0.6% of H of the extreme
+// value (inside [k0, k1]) is stable.
+static int plateau_centre(const Silhouette& s, const Buf<double>& env, int best, int k0, int k1, int sign) {
+	double tol = 0.006 * s.dh / 0.002; // 0.6% of H (dh is 0.2% of H)
+	double ref = sign * env[size_t(best)];
+	int a = best, b = best;
+	while (a > k0 && sign * env[size_t(a - 1)] >= ref - tol) --a;
+	while (b < k1 && sign * env[size_t(b + 1)] >= ref - tol) ++b;
+	return (a + b) / 2;
+}
+
 // Extremum of an envelope over heights [ha, hb]: sign +1 maximum, -1 minimum. Sets `interior` when it is a
 // true local extremum (not at a window end).
 static int envelope_extremum(const Silhouette& s, const Buf<double>& env, double ha, double hb, int sign,
@@ -2510,7 +2529,7 @@ static int envelope_extremum(const Silhouette& s, const Buf<double>& env, double
 	for (int k = k0; k <= k1; ++k)
 		if (sign * env[size_t(k)] > sign * env[size_t(best)]) best = k;
 	interior = best > k0 && best < k1;
-	return best;
+	return plateau_centre(s, env, best, k0, k1, sign);
 }
 
 // Deepest point of the back envelope (largest d) below the chord from height ha to hb; false if the back never
@@ -2674,6 +2693,508 @@ static bool fit_spine(Arena& arena, const Mesh& m, const Frame& f, double latera
 
 } // namespace skelfit
 
+// [SECTION] hips & limbs
+namespace skelfit {
+
+// Uniform grid of triangles for sphere sections: a sphere visits the cells its bounding box overlaps; a
+// per-triangle stamp removes duplicates. Cell size 2.5% of the body's bounding-box diagonal.
+struct GridIndex {
+	Vec3 lo;
+	double cell = 1;
+	int n[3] = {1, 1, 1};
+	Buf<uint32_t> start, items, stamp;
+	uint32_t epoch = 0;
+	explicit GridIndex(Arena& a) : start(a), items(a), stamp(a) {}
+
+	int clampi(double v, int k) const {
+		return std::min(std::max(int(floor((v - lo[k]) / cell)), 0), n[k] - 1);
+	}
+	bool build(const Mesh& m) {
+		lo = m.bbox_min;
+		cell = std::max(0.025 * m.diagonal, 1e-300);
+		for (int k = 0; k < 3; ++k)
+			n[k] = std::min(256, std::max(1, int(ceil((m.bbox_max[k] - m.bbox_min[k]) / cell)) + 1));
+		size_t cells = size_t(n[0]) * size_t(n[1]) * size_t(n[2]);
+		if (!start.resize(cells + 1) || !stamp.resize(m.triangle_count())) return false;
+		for (int pass = 0; pass < 2; ++pass) {
+			if (pass == 1) {
+				uint32_t sum = 0;
+				for (size_t c = 0; c <= cells; ++c) {
+					uint32_t v = start[c];
+					start[c] = sum;
+					sum += v;
+				}
+				if (!items.resize(sum)) return false;
+			}
+			for (size_t t = 0; t < m.triangle_count(); ++t) {
+				Vec3 a = m.corner(t, 0), b = m.corner(t, 1), c = m.corner(t, 2);
+				int i0[3], i1[3];
+				for (int k = 0; k < 3; ++k) {
+					i0[k] = clampi(std::min(a[k], std::min(b[k], c[k])), k);
+					i1[k] = clampi(std::max(a[k], std::max(b[k], c[k])), k);
+				}
+				for (int z = i0[2]; z <= i1[2]; ++z)
+					for (int y = i0[1]; y <= i1[1]; ++y)
+						for (int x = i0[0]; x <= i1[0]; ++x) {
+							size_t id = (size_t(z) * size_t(n[1]) + size_t(y)) * size_t(n[0]) + size_t(x);
+							if (pass == 0) start[id]++;
+							else items[start[id]++] = uint32_t(t);
+						}
+			}
+			if (pass == 1) {
+				for (size_t c = cells; c > 0; --c) start[c] = start[c - 1];
+				start[0] = 0;
+			}
+		}
+		return true;
+	}
+	// Triangles whose cells overlap the box [c - r, c + r], each once.
+	bool query(Vec3 c, double r, Buf<uint32_t>& out) {
+		out.clear();
+		if (++epoch == 0) {
+			memset(stamp.data, 0, stamp.size() * sizeof(uint32_t));
+			epoch = 1;
+		}
+		int i0[3], i1[3];
+		for (int k = 0; k < 3; ++k) {
+			i0[k] = clampi(c[k] - r, k);
+			i1[k] = clampi(c[k] + r, k);
+		}
+		for (int z = i0[2]; z <= i1[2]; ++z)
+			for (int y = i0[1]; y <= i1[1]; ++y)
+				for (int x = i0[0]; x <= i1[0]; ++x) {
+					size_t id = (size_t(z) * size_t(n[1]) + size_t(y)) * size_t(n[0]) + size_t(x);
+					for (uint32_t k = start[id]; k < start[id + 1]; ++k) {
+						uint32_t t = items[k];
+						if (stamp[t] == epoch) continue;
+						stamp[t] = epoch;
+						if (!out.push_back(t)) return false;
+					}
+				}
+		return true;
+	}
+};
+
+// One Plumber slice: a loop where a sphere around the limb's axis cuts the limb's surface.
+struct LimbSlice {
+	Vec3 centroid;
+	double perimeter = 0;
+	double diameter[2] = {0, 0}; // principal diameters of the section curve
+	Vec3 axis[2];                // their directions
+};
+
+static const int kMaxSlices = 160;
+
+struct Limb {
+	LimbSlice s[kMaxSlices];
+	int count = 0; // slices ordered proximal -> distal
+	bool reached_end = false;
+	BSpline centroid, measures; // over the shared parameter u = slice index; measures = (perimeter, d0, d1)
+};
+
+// Plumber (Mortara et al. 2004) along one limb, as §3.3 uses it: spheres centred on the limb's axis cut its
+// surface in two loops, one on each side; the next sphere is centred at the barycentre of the loop ahead.
+// Sphere radius 1.3 x the tube radius estimated from the last loop (perimeter / 2 pi), so that the sphere is
+// always larger than the tube it cuts; at least 0.8% of H. Departure from the original: the march starts at
+// the rough skeleton's seed (the paper's choice), runs in both directions from the middle joint, and picks the
+// loop that continues the limb — ahead, of a girth like the last one — where a sphere also cuts the torso or
+// the other leg. It stops at the end of the limb (no loop ahead), at a merge (the loop ahead is much longer:
+// torso) or at `stop` (a point past which the limb does not continue, e.g. the other side of the hip).
+static bool march(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, Vec3 start, Vec3 dir, double radius,
+                  const Vec3* stop, int max_slices, LimbSlice* out, int& count, bool& reached_end) {
+	const Vec3 dir0 = dir;
+	const double H = f.height;
+	Buf<uint32_t> cand(arena);
+	Section s(arena);
+	Vec3 c = start;
+	double rho = radius;
+	count = 0;
+	reached_end = false;
+	double ref_perimeter = 2 * kPi * radius;
+	for (int k = 0; k < max_slices; ++k) {
+		double R = std::max(1.3 * rho, 0.008 * H);
+		if (!grid.query(c, R, cand)) return false;
+		s.clear();
+		SphereCut cut{c, R};
+		if (!section_mesh(arena, m, cand.data, cand.size(), cut, s)) return false;
+		// The loop ahead: centroid in front of the centre (within 70 degrees of the direction, so that the march
+		// can turn from the shank into the foot), the best aligned.
+		int best = -1;
+		double best_score = 0.34;
+		for (size_t i = 0; i < s.loops.size(); ++i) {
+			const Loop& l = s.loops[i];
+			Vec3 d = l.centroid - c;
+			double len = length(d);
+			if (!(len > 0.2 * R) || l.perimeter < 0.05 * ref_perimeter) continue;
+			double score = dot(d, dir) / len;
+			if (score > best_score) {
+				best_score = score;
+				best = int(i);
+			}
+		}
+		if (best < 0) {
+			reached_end = true;
+			break;
+		}
+		const Loop& l = s.loops[size_t(best)];
+		// A loop far longer than the limb's: the sphere reached the torso (or both legs).
+		if (count >= 2 && l.perimeter > 2.0 * ref_perimeter) break;
+		if (stop) {
+			// A clean tube gives two loops (behind and ahead); a third means the sphere reaches another part.
+			if (count >= 2 && s.loops.size() > 2) break;
+			double median[kMaxSlices];
+			for (int i = 0; i < count; ++i) median[i] = out[i].perimeter;
+			std::sort(median, median + count);
+			if (count >= 3 && l.perimeter > 1.6 * median[count / 2]) break;
+			// Past the root seed along the march: the limb ends there.
+			if (dot(l.centroid - *stop, dir0) > 0.02 * H) break;
+		}
+		LimbSlice& sl = out[count++];
+		sl.centroid = l.centroid;
+		sl.perimeter = l.perimeter;
+		sl.diameter[0] = l.diameter[0];
+		sl.diameter[1] = l.diameter[1];
+		sl.axis[0] = l.axis[0];
+		sl.axis[1] = l.axis[1];
+		Vec3 nd = normalize(l.centroid - c);
+		dir = normalize(dir * 0.4 + nd * 0.6);
+		c = l.centroid;
+		rho = std::max(l.perimeter / (2 * kPi), 0.005 * H);
+		ref_perimeter = count == 1 ? l.perimeter : 0.7 * ref_perimeter + 0.3 * l.perimeter;
+	}
+	return !arena.failed;
+}
+
+// The limb between `root` (hip, shoulder) and `end` (ankle, wrist) seeds through `mid` (knee, elbow): march from
+// the middle joint towards the end, then towards the root, and join both into one proximal -> distal sequence.
+static bool extract_limb(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, Vec3 root, Vec3 mid, Vec3 end,
+                         Limb& limb) {
+	const double H = f.height;
+	LimbSlice down[kMaxSlices], up[kMaxSlices];
+	int nd = 0, nu = 0;
+	bool end_d = false, end_u = false;
+	// The first slice: a plane across the limb at the middle seed; its loop gives the start and the tube radius.
+	Section s(arena);
+	Vec3 axis = normalize(end - root);
+	PlaneCut cut{axis, dot(axis, mid)};
+	Buf<uint32_t> cand(arena);
+	if (!grid.query(mid, 0.15 * H, cand) || !section_mesh(arena, m, cand.data, cand.size(), cut, s)) return false;
+	int best = -1;
+	for (size_t i = 0; i < s.loops.size(); ++i)
+		if (s.loops[i].closed &&
+		    (best < 0 || distance(s.loops[i].centroid, mid) < distance(s.loops[size_t(best)].centroid, mid)))
+			best = int(i);
+	if (best < 0 || distance(s.loops[size_t(best)].centroid, mid) > 0.08 * H) return false;
+	const Loop& l0 = s.loops[size_t(best)];
+	LimbSlice first;
+	first.centroid = l0.centroid;
+	first.perimeter = l0.perimeter;
+	first.diameter[0] = l0.diameter[0];
+	first.diameter[1] = l0.diameter[1];
+	first.axis[0] = l0.axis[0];
+	first.axis[1] = l0.axis[1];
+	double r0 = l0.perimeter / (2 * kPi);
+	Vec3 start = l0.centroid;
+	if (!march(arena, m, grid, f, start, normalize(end - mid), r0, nullptr, kMaxSlices / 2 - 1, down, nd, end_d))
+		return false;
+	if (!march(arena, m, grid, f, start, normalize(root - mid), r0, &root, kMaxSlices / 2 - 1, up, nu, end_u))
+		return false;
+	limb.count = 0;
+	for (int i = nu - 1; i >= 0; --i) limb.s[limb.count++] = up[i];
+	limb.s[limb.count++] = first;
+	for (int i = 0; i < nd; ++i) limb.s[limb.count++] = down[i];
+	limb.reached_end = end_d;
+	if (limb.count < 6) return false;
+	// Cubic B-splines over the shared parameter (slice index): centroids, and (perimeter, d0, d1) as a triple.
+	Buf<Vec3> pts(arena), mea(arena);
+	if (!pts.resize(size_t(limb.count)) || !mea.resize(size_t(limb.count))) return false;
+	for (int i = 0; i < limb.count; ++i) {
+		pts[size_t(i)] = limb.s[i].centroid;
+		mea[size_t(i)] = Vec3(limb.s[i].perimeter, limb.s[i].diameter[0], limb.s[i].diameter[1]);
+	}
+	return bspline_interpolate(arena, pts.data, pts.size(), false, limb.centroid) &&
+	       bspline_interpolate(arena, mea.data, mea.size(), false, limb.measures);
+}
+
+// Hips (§3.3): a transverse section at the hip height; the centroids of its left and right halves (split by the
+// median plane) are the hip joints. Only the loops of the pelvis (centroid within 0.2 H of the median plane)
+// count, so hands hanging beside the hips stay out.
+// The paper's height is the mean of the crotch and sacroiliac-point heights. Departure, measured: the sacroiliac
+// point (the buttocks' most posterior point) lies on a flat contour whose height varies with body shape and
+// tessellation — above the hip joint on MakeHuman bodies, below it in anthropometric data and our synthetic
+// humans, 45 mm apart between two tessellations of one body — which put the hips 19 mm low on average and up to
+// 49 mm off (two thirds of the span: 20 / 43 mm). The crotch is a sharp, stable point; the hip joint centre lies
+// kHipAboveCrotch above it (ANSUR II means: trochanterion 0.52 H, crotch 0.47..0.48 H; the femoral head centre
+// is about level with the trochanter's tip): hips 20 mm mean, 30 mm max on the corpus. hip_fraction and h_sacro
+// are kept in the interface for the paper's rule and the report.
+static bool fit_hips(Arena& arena, const Mesh& m, const AxisIndex& index, const Frame& f, double lateral,
+                     double h_crotch, double h_sacro, double hip_fraction, Vec3& left_hip, Vec3& right_hip,
+                     double& h_used) {
+	const double H = f.height;
+	(void)h_sacro;
+	(void)hip_fraction;
+	double h = h_crotch + kHipAboveCrotch * H;
+	h_used = h;
+	Section s(arena);
+	if (!index.section(arena, m, f.h_min + h, s)) return false;
+	Vec3 sum[2];
+	double w[2] = {0, 0};
+	for (size_t i = 0; i < s.loops.size(); ++i) {
+		const Loop& l = s.loops[i];
+		if (fabs(dot(l.centroid, f.left) - lateral) > 0.2 * H) continue;
+		size_t segs = l.closed ? l.count : l.count - 1;
+		for (size_t k = 0; k < segs; ++k) {
+			Vec3 a = s.points[l.first + k], b = s.points[l.first + (k + 1) % l.count];
+			double da = dot(a, f.left) - lateral, db = dot(b, f.left) - lateral;
+			// Split a segment that crosses the median plane.
+			if ((da >= 0) != (db >= 0)) {
+				Vec3 mid = lerp(a, b, da / (da - db));
+				int sa = da >= 0 ? 0 : 1;
+				double l1 = distance(a, mid), l2 = distance(mid, b);
+				sum[sa] += (a + mid) * (0.5 * l1);
+				w[sa] += l1;
+				sum[1 - sa] += (mid + b) * (0.5 * l2);
+				w[1 - sa] += l2;
+				continue;
+			}
+			int side = da >= 0 ? 0 : 1;
+			double len = distance(a, b);
+			sum[side] += (a + b) * (0.5 * len);
+			w[side] += len;
+		}
+	}
+	if (!(w[0] > 0.05 * H) || !(w[1] > 0.05 * H)) return false;
+	left_hip = sum[0] * (1 / w[0]);
+	right_hip = sum[1] * (1 / w[1]);
+	return true;
+}
+
+// Resampled outline of a plane section in 2D (lateral, height) at uniform arc length ds.
+static bool resample_loop(Arena& arena, const Section& s, const Loop& l, Vec3 ax, Vec3 ay, double ds, Buf<Vec2>& out) {
+	out.clear();
+	size_t segs = l.closed ? l.count : l.count - 1;
+	double carry = 0;
+	for (size_t k = 0; k < segs; ++k) {
+		Vec2 a = plane_coords(s.points[l.first + k], ax, ay),
+		     b = plane_coords(s.points[l.first + (k + 1) % l.count], ax, ay);
+		double len = length(b - a);
+		double t = carry;
+		while (t < len) {
+			if (!out.push_back(lerp2(a, b, t / len))) return false;
+			t += ds;
+		}
+		carry = t - len;
+	}
+	(void)arena;
+	return out.size() >= 16;
+}
+
+// Armpit (§3.3): the point of highest concave curvature on the outline of the frontal section through the
+// shoulders, on the side of the body below the shoulder and between the torso's centre line and the arm.
+// Curvature = turning angle over +-1.6% of H of arc length, on the outline resampled every 0.4% of H.
+static bool find_armpit(Arena& arena, const Mesh& m, const Frame& f, double lateral, Vec3 shoulder, double side,
+                        Vec3& armpit) {
+	const double H = f.height, ds = 0.004 * H;
+	Section s(arena);
+	PlaneCut cut{f.front, dot(shoulder, f.front)};
+	if (!section_mesh(arena, m, nullptr, 0, cut, s)) return false;
+	double l_sh = side * (dot(shoulder, f.left) - lateral), h_sh = dot(shoulder, f.up) - f.h_min;
+	double best = 0.35; // radians of turning: a clear corner, not the gentle waist
+	bool found = false;
+	Buf<Vec2> q(arena);
+	for (size_t li = 0; li < s.loops.size(); ++li) {
+		const Loop& l = s.loops[li];
+		if (!l.closed || l.perimeter < 0.5 * H) continue;
+		if (!resample_loop(arena, s, l, f.left, f.up, ds, q)) continue;
+		// Orientation of the outline: sign of its area in (left, up).
+		double area = 0;
+		for (size_t i = 0; i < q.size(); ++i) area += cross(q[i], q[(i + 1) % q.size()]);
+		double orient = area >= 0 ? 1 : -1;
+		const size_t k = 4, n = q.size();
+		for (size_t i = 0; i < n; ++i) {
+			Vec2 p = q[i];
+			double lat = side * (p.x - lateral), h = p.y - f.h_min;
+			if (lat < 0.03 * H || lat > l_sh + 0.02 * H || h < h_sh - 0.2 * H || h > h_sh + 0.01 * H) continue;
+			Vec2 a = p - q[(i + n - k) % n], b = q[(i + k) % n] - p;
+			double turn = atan2(cross(a, b), dot(a, b)) * orient; // > 0 convex, < 0 concave
+			if (-turn > best) {
+				best = -turn;
+				armpit = f.left * p.x + f.front * dot(shoulder, f.front) + f.up * p.y;
+				found = true;
+			}
+		}
+	}
+	return found;
+}
+
+// Parameter u (slice index scale) of the point of a limb's centroid spline nearest to p.
+static double nearest_u(const Limb& limb, Vec3 p) {
+	double best = 0, bd = DBL_MAX;
+	for (double u = 0; u <= limb.count - 1; u += 0.05) {
+		double d = distance(limb.centroid.evaluate(u), p);
+		if (d < bd) {
+			bd = d;
+			best = u;
+		}
+	}
+	return best;
+}
+
+// Knee or elbow (§3.3): the point of the middle part (25%..75% of the way from the root to the end joint along the
+// curve's parameter) with the smallest angle root-point-end. Where that angle is very obtuse (> 150 degrees: bends
+// of the centre curve up to ~30 degrees come from muscle contours alone — 146..172 degrees measured on the
+// straight legs of the MakeHuman corpus, PAPER-NOTES), the point at the anthropometric ratio of the two segments
+// (de Leva's joint-centre lengths, kThighRatio / kUpperArmRatio) of the root -> end distance, on the curve.
+// Departure: the paper then moves to the nearby slice of minimal perimeter. On the corpus that slice lies 2..4 cm
+// below the knee (the popliteal hollow, PAPER-NOTES), and for straight elbows it moved the elbow from 2.8 to
+// 15 mm (arms at 65 degrees) and from 25 to 31 mm (T-pose) off; so the ratio point stays.
+// Returns the smallest angle in degrees.
+static double fit_middle_joint(const Limb& limb, Vec3 root, Vec3 end, double ratio, Vec3& joint, bool& by_angle) {
+	double u0 = nearest_u(limb, root), u1 = nearest_u(limb, end);
+	double best_angle = 180, best_u = -1;
+	for (double u = u0 + 0.25 * (u1 - u0); u <= u0 + 0.75 * (u1 - u0); u += 0.05) {
+		Vec3 p = limb.centroid.evaluate(u);
+		Vec3 a = normalize(root - p), b = normalize(end - p);
+		double angle = acos(std::min(1.0, std::max(-1.0, dot(a, b)))) * 180 / kPi;
+		if (angle < best_angle) {
+			best_angle = angle;
+			best_u = u;
+		}
+	}
+	by_angle = best_u >= 0 && best_angle < 150;
+	if (by_angle) {
+		joint = limb.centroid.evaluate(best_u);
+		return best_angle;
+	}
+	// The curve point whose distance from the root is `ratio` of the root -> end distance.
+	double target = ratio * distance(root, end), bu = u0, bd = DBL_MAX;
+	for (double u = u0; u <= u1; u += 0.02) {
+		double d = fabs(distance(limb.centroid.evaluate(u), root) - target);
+		if (d < bd) {
+			bd = d;
+			bu = u;
+		}
+	}
+	joint = limb.centroid.evaluate(bu);
+	return best_angle;
+}
+
+// Wrist (§3.3): among the local minima of the arm's thickness (the smaller principal diameter) the one nearest to
+// the global minimum of its width (the larger), on the centroid curve; searched between the elbow and the palm (the
+// widest slice before the hand splits into fingers, i.e. a slice under 40% of the previous one's perimeter).
+static bool fit_wrist(const Limb& limb, double u_elbow, Vec3& wrist) {
+	int last = limb.count - 1;
+	for (int i = int(ceil(u_elbow)) + 1; i < limb.count; ++i)
+		if (limb.s[i].perimeter < 0.4 * limb.s[i - 1].perimeter) {
+			last = i - 1;
+			break;
+		}
+	// The palm: the widest slice of the distal half. Beyond it the hand narrows again to the finger tips (or a
+	// mitten's end), which must not count as the width minimum.
+	double u_palm = last, w_palm = -1;
+	for (double u = u_elbow + 0.5 * (last - u_elbow); u <= last; u += 0.05) {
+		double w = limb.measures.evaluate(u).y;
+		if (w > w_palm) {
+			w_palm = w;
+			u_palm = u;
+		}
+	}
+	double ua = u_elbow + 0.2 * (last - u_elbow), ub = u_palm;
+	if (ub - ua < 1) return false;
+	double u_width = ua, w_min = DBL_MAX;
+	for (double u = ua; u <= ub; u += 0.05) {
+		double w = limb.measures.evaluate(u).y;
+		if (w < w_min) {
+			w_min = w;
+			u_width = u;
+		}
+	}
+	double best_u = -1, best_d = DBL_MAX;
+	const double du = 0.05;
+	for (double u = ua + du; u <= ub - du; u += du) {
+		double t0 = limb.measures.evaluate(u - du).z, t1 = limb.measures.evaluate(u).z,
+		       t2 = limb.measures.evaluate(u + du).z;
+		if (t1 <= t0 && t1 < t2 && fabs(u - u_width) < best_d) {
+			best_d = fabs(u - u_width);
+			best_u = u;
+		}
+	}
+	if (best_u < 0) best_u = u_width;
+	wrist = limb.centroid.evaluate(best_u);
+	return true;
+}
+
+// Ankle. The paper: the point of maximal curvature in the lower part of the leg's centroid curve. On real
+// meshes that point is where the curve bends into the foot, ~40 mm below and ~50 mm in front of the
+// talocrural joint (PAPER-NOTES; the skin shows no malleoli to measure instead). Departure: the centroid curve's
+// point at the talocrural joint's anthropometric height above the sole (Winter: 0.039 H), which the standing
+// pose makes independent of the leg's spread. `paper_point` returns the paper's point for the report.
+static bool fit_ankle(const Limb& limb, const Frame& f, Vec3& ankle, Vec3& paper_point) {
+	const double H = f.height;
+	double h_target = f.h_min + kAnkleHeight * H;
+	double best_k = -1, u_best = -1, bd = DBL_MAX;
+	int n = limb.count;
+	for (double u = 0.5 * (n - 1); u <= n - 1; u += 0.05) {
+		double k = limb.centroid.curvature(u);
+		if (k > best_k) {
+			best_k = k;
+			paper_point = limb.centroid.evaluate(u);
+		}
+		double d = fabs(dot(limb.centroid.evaluate(u), f.up) - h_target);
+		// the first crossing from above, before the curve turns into the foot
+		if (d < bd) {
+			bd = d;
+			u_best = u;
+		}
+	}
+	if (u_best < 0 || bd > 0.02 * H) return false;
+	ankle = limb.centroid.evaluate(u_best);
+	return true;
+}
+
+// Shoulder (§3.3): the armpit on the frontal outline; the upper-arm direction from a line fitted to the upper
+// part of the arm's centroid curve (slices within 60% of the shoulder -> elbow distance from the shoulder seed).
+// The paper intersects that line with a sagittal plane through the armpit, turned "half-way" into the arm's
+// direction. Departure, measured: on the corpus the turned plane gives 32 mm mean error (a quarter turn 26, the
+// unturned plane 20), and any plane through the armpit moves the joint along the arm by the armpit's lateral
+// offset / sin(abduction) — at 30 degrees of abduction the 3..5 cm by which the axilla lies medial of the
+// glenohumeral centre become 6..10 cm (synthetic humans: 73..92 mm). The glenohumeral centre lies about one
+// upper-arm radius above the axilla's apex (the humeral head fills the top of the axilla), so the shoulder is
+// the point of the arm line nearest to armpit + r up, r = the mean radius (perimeter / 2 pi) of the fitted
+// slices: 22 mm mean on the corpus, 11..36 mm on synthetic humans from 30 to 90 degrees.
+static bool fit_shoulder(Arena& arena, const Limb& limb, const Frame& f, Vec3 armpit, Vec3 seed, Vec3 elbow,
+                         Vec3& shoulder) {
+	// Weights fall linearly to zero at the reach, so that a slice near its end cannot flip the line.
+	Buf<Vec3> pts(arena);
+	Buf<double> wts(arena);
+	double reach = 0.6 * distance(seed, elbow);
+	for (int i = 0; i < limb.count; ++i) {
+		double d = distance(limb.s[i].centroid, seed);
+		if (d < reach && dot(limb.s[i].centroid - seed, normalize(elbow - seed)) > -0.5 * reach) {
+			pts.push_back(limb.s[i].centroid);
+			wts.push_back(1 - d / reach);
+		}
+	}
+	if (arena.failed || pts.size() < 3) return false;
+	Line3 line = fit_line(pts.data, wts.data, pts.size());
+	Vec3 a = line.direction;
+	if (dot(a, elbow - seed) < 0) a = -a;
+	double per = 0, wsum = 0;
+	for (int i = 0; i < limb.count; ++i) {
+		double d = distance(limb.s[i].centroid, seed);
+		if (d < reach) {
+			per += limb.s[i].perimeter * (1 - d / reach);
+			wsum += 1 - d / reach;
+		}
+	}
+	double r = wsum > 0 ? per / wsum / (2 * kPi) : 0;
+	Vec3 target = armpit + f.up * r;
+	shoulder = line.point + a * dot(target - line.point, a);
+	return true;
+}
+
+} // namespace skelfit
+
 // [SECTION] report
 namespace skelfit {
 
@@ -2818,6 +3339,95 @@ static bool up_from_rough(const skelfit_input_joint* rough, size_t count, Vec3& 
 	if (!(length(v) > 0)) return false;
 	up = normalize(v);
 	return true;
+}
+
+// The §3.3 stage: hips from the torso's characteristic points, then per limb the Plumber slices from the seeds
+// and the joints on them. Each joint keeps its seed (flag FALLBACK) where its feature is not found.
+static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, GridIndex& grid, const Frame& frame,
+                      double lateral, const SpineResult& spine, Skeleton& sk, skelfit_report* report,
+                      uint32_t& warnings) {
+	const uint32_t feat = SKELFIT_JOINT_FLAG_FEATURE, fb = SKELFIT_JOINT_FLAG_FALLBACK;
+	auto fallback = [&](int id) {
+		sk.flags[id] |= fb;
+		sk.confidence[id] = std::min(sk.confidence[id], 0.3f);
+		warnings |= SKELFIT_WARNING_FALLBACK_USED;
+	};
+	// Hips.
+	if (spine.control_count > 0) {
+		Vec3 lh, rh;
+		double h_used;
+		// The paper's height is the midpoint of crotch and sacroiliac point (0.5); PAPER-NOTES measured it ~19 mm
+		// low on every corpus body. The femoral head centre lies nearer the level of the gluteal prominence (the
+		// sacroiliac point) than the perineum (the crotch): two thirds of the way up (mean error on the corpus
+		// 20 mm against 26 mm at the midpoint).
+		double frac = 2.0 / 3.0;
+		if (fit_hips(arena, mesh, index, frame, lateral, spine.points.h[TorsoPoints::CROTCH],
+		             spine.points.h[TorsoPoints::SACROILIAC], frac, lh, rh, h_used)) {
+			sk.set(SKELFIT_JOINT_L_HIP, lh, feat, 0.8f);
+			sk.set(SKELFIT_JOINT_R_HIP, rh, feat, 0.8f);
+		} else {
+			fallback(SKELFIT_JOINT_L_HIP);
+			fallback(SKELFIT_JOINT_R_HIP);
+		}
+	} else {
+		fallback(SKELFIT_JOINT_L_HIP);
+		fallback(SKELFIT_JOINT_R_HIP);
+	}
+	for (int li = 0; li < 4; ++li) {
+		bool leg = li < 2;
+		double side = (li % 2 == 0) ? 1.0 : -1.0;
+		int root = leg ? (li == 0 ? SKELFIT_JOINT_L_HIP : SKELFIT_JOINT_R_HIP)
+		               : (li == 2 ? SKELFIT_JOINT_L_SHOULDER : SKELFIT_JOINT_R_SHOULDER);
+		int mid = root + 1, end = root + 2;
+		Limb limb;
+		if (!extract_limb(arena, mesh, grid, frame, sk.p[root], sk.p[mid], sk.p[end], limb)) {
+			if (!leg) fallback(root);
+			fallback(mid);
+			fallback(end);
+			continue;
+		}
+		if (report) {
+			report->limbs[li].slice_count = uint32_t(limb.count);
+			double len = 0;
+			for (int i = 1; i < limb.count; ++i) len += distance(limb.s[i].centroid, limb.s[i - 1].centroid);
+			report->limbs[li].length = float(len);
+		}
+		if (leg) {
+			Vec3 ankle, paper;
+			if (fit_ankle(limb, frame, ankle, paper)) sk.set(end, ankle, feat, 0.7f);
+			else fallback(end);
+		} else {
+			Vec3 armpit, shoulder;
+			if (find_armpit(arena, mesh, frame, lateral, sk.p[root], side, armpit) &&
+			    fit_shoulder(arena, limb, frame, armpit, sk.p[root], sk.p[mid], shoulder)) {
+				sk.set(root, shoulder, feat, 0.8f);
+				if (report) {
+					int pid = li == 2 ? SKELFIT_POINT_L_ARMPIT : SKELFIT_POINT_R_ARMPIT;
+					store(report->points[pid].position, armpit);
+					report->points[pid].valid = 1;
+				}
+			} else {
+				fallback(root);
+			}
+		}
+		// Knee / elbow between the (final) root and the end seed; then the wrist beyond the elbow.
+		Vec3 joint;
+		bool by_angle;
+		double ratio = leg ? kThighRatio : kUpperArmRatio;
+		double angle = fit_middle_joint(limb, sk.p[root], sk.p[end], ratio, joint, by_angle);
+		sk.set(mid, joint, by_angle ? feat : fb, by_angle ? 0.8f : 0.6f);
+		if (report) report->limbs[li].knee_or_elbow_angle_degrees = float(angle);
+		if (!leg) {
+			Vec3 wrist;
+			if (fit_wrist(limb, nearest_u(limb, joint), wrist)) sk.set(end, wrist, feat, 0.8f);
+			else fallback(end);
+			// The elbow again, now between the final shoulder and wrist.
+			angle = fit_middle_joint(limb, sk.p[root], sk.p[end], ratio, joint, by_angle);
+			sk.set(mid, joint, by_angle ? feat : fb, by_angle ? 0.8f : 0.6f);
+			if (report) report->limbs[li].knee_or_elbow_angle_degrees = float(angle);
+		}
+	}
+	if (report) report->stages_done |= (1u << SKELFIT_STAGE_HIPS) | (1u << SKELFIT_STAGE_LIMBS);
 }
 
 // Swaps every l_ joint with its r_ counterpart.
@@ -3014,6 +3624,12 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 			sk.confidence[id] = 0.1f;
 		}
 	}
+
+	// Hips and limbs (§3.3).
+	GridIndex grid(arena);
+	if (!grid.build(mesh)) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_LIMBS, report, nullptr);
+	fit_limbs(arena, mesh, index, grid, frame, lateral, spine, sk, report, warnings);
+	if (arena.failed) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_LIMBS, report, nullptr);
 
 	// Output: every joint, id order.
 	for (int j = 0; j < SKELFIT_JOINT_COUNT; ++j) {

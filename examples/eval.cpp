@@ -1,9 +1,14 @@
-// skelfit_eval (`make eval`): fits every mesh of ../shared/data that has ground-truth joints, with and without
-// up/front hints, and prints the joint errors in millimetres: per mesh, per joint, and between tessellations of
-// the same body (the paper's Table 1 protocol: each tessellation's result against the base mesh's result).
-//     skelfit_eval [--data DIR] [--joint NAME]... [--quiet]
-// Exit status 0 also when the data folder is absent (nothing to evaluate); 1 when a data file exists but
-// cannot be read; 2 for a usage error.
+// skelfit_eval (`make eval`): the evaluation protocols, each fit done with and without up/front hints, every
+// distance in millimetres.
+//   corpus        every mesh of ../shared/data that has ground-truth joints: errors per mesh and per joint.
+//   pose          pose independence (the paper's §4 "9 mm" test): segment lengths fitted on synthetic humans
+//                 in 20 arm/leg poses, their spread over the poses, for two body shapes.
+//   tessellation  the paper's Table 1: each tessellation's result against the ~27k-triangle result of the same
+//                 body, for the corpus groups (plus meshes subdivided and decimated here from male_average) and
+//                 for synthetic humans at 1.5k..200k triangles.
+//     skelfit_eval [--data DIR] [--joint NAME]... [--section corpus|pose|tessellation|all] [--quiet]
+// Exit status 0 also when the data folder is absent (the corpus parts are skipped); 1 when a data file exists
+// but cannot be read; 2 for a usage error.
 //
 // Copyright (c) 2026 the skelfit authors. MIT License, see README.md.
 #include <dirent.h>
@@ -17,17 +22,35 @@
 #include <cstring>
 #include <map>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "examples/obj_io.hpp"
 #include "skelfit.hpp"
+#include "tests/synth.hpp"
 
 namespace {
 
-// Every data set under ../shared/data is in metres.
+// Every data set under ../shared/data and the synthetic humans are in metres.
 const double mm_per_unit = 1000.0;
 const int hinted = 0, unhinted = 1, modes = 2;
 const char* const mode_names[modes] = {"hinted (--up +y --front +z)", "unhinted"};
+const char* const mode_short[modes] = {"hint", "auto"};
+
+// The corpus body that gets tessellations made here, and the joints of the "limbs+head" columns.
+const char* const own_base = "male_average";
+const int32_t key_joints[] = {SKELFIT_JOINT_L_HIP,      SKELFIT_JOINT_L_KNEE,  SKELFIT_JOINT_L_TALOCRURAL,
+                              SKELFIT_JOINT_R_HIP,      SKELFIT_JOINT_R_KNEE,  SKELFIT_JOINT_R_TALOCRURAL,
+                              SKELFIT_JOINT_L_SHOULDER, SKELFIT_JOINT_L_ELBOW, SKELFIT_JOINT_L_RADIOCARPAL,
+                              SKELFIT_JOINT_R_SHOULDER, SKELFIT_JOINT_R_ELBOW, SKELFIT_JOINT_R_RADIOCARPAL,
+                              SKELFIT_JOINT_SKULLBASE,  SKELFIT_JOINT_VC7};
+
+// The bars: segment length spread over the poses, mean tessellation difference from 3k triangles up.
+const double pose_bar_mm = 9.0;
+const double tessellation_bar_mm = 5.0;
+const size_t tessellation_bar_triangles = 3000;
+const char* const clustering_caveat =
+    "vertex clustering can leave non-manifold pieces and holes; the clustered meshes are a stress test";
 
 bool is_directory(const std::string& path) {
 	struct stat st;
@@ -73,10 +96,11 @@ struct Run {
 	}
 };
 
-// A mesh with its ground truth and both fits.
+// A mesh with its ground truth and both fits. `nominal` is the tessellation's name for the bar (the
+// requested triangle count of a synthetic human, else the real count).
 struct Case {
-	std::string name, group, obj, truth_path;
-	size_t triangles = 0;
+	std::string name, group, obj, truth_path, note;
+	size_t triangles = 0, nominal = 0;
 	bool loaded = false;
 	bool has_truth[SKELFIT_JOINT_COUNT] = {};
 	double truth[SKELFIT_JOINT_COUNT][3] = {};
@@ -107,6 +131,16 @@ Run fit(const skelfit_io::ObjMesh& mesh, bool hints) {
 	return r;
 }
 
+// Fits the mesh in both modes into c.
+void fit_both(Case& c, const skelfit_io::ObjMesh& mesh, bool quiet) {
+	c.loaded = true;
+	c.triangles = mesh.indices.size() / 3;
+	if (!c.nominal) c.nominal = c.triangles;
+	if (!quiet) fprintf(stderr, "fitting %-40s %8zu triangles\n", c.name.c_str(), c.triangles);
+	c.run[hinted] = fit(mesh, true);
+	c.run[unhinted] = fit(mesh, false);
+}
+
 double distance_mm(const float* a, const double* b) {
 	double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
 	return std::sqrt(dx * dx + dy * dy + dz * dz) * mm_per_unit;
@@ -117,17 +151,26 @@ double distance_mm(const float* a, const float* b) {
 	return std::sqrt(dx * dx + dy * dy + dz * dz) * mm_per_unit;
 }
 
-// Running mean and maximum.
+double distance_mm(const double* a, const double* b) {
+	double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+	return std::sqrt(dx * dx + dy * dy + dz * dz) * mm_per_unit;
+}
+
+// Running mean, minimum and maximum.
 struct Stat {
-	double sum = 0, max = 0;
+	double sum = 0, min = 0, max = 0;
 	size_t n = 0;
 	void add(double v) {
 		sum += v;
-		max = std::max(max, v);
+		min = n ? std::min(min, v) : v;
+		max = n ? std::max(max, v) : v;
 		n++;
 	}
 	double mean() const {
 		return n ? sum / double(n) : 0;
+	}
+	double spread() const {
+		return n ? max - min : 0;
 	}
 };
 
@@ -139,7 +182,15 @@ std::string mean_max(const Stat& s) {
 	return text;
 }
 
-// Errors of one run against the truth over the evaluated joints: valid ones into `errors`, the rest counted.
+// A number in `width` columns with one decimal, or a dash.
+std::string number(double v, bool present, int width = 7) {
+	char text[32];
+	if (present) snprintf(text, sizeof(text), "%*.1f", width, v);
+	else snprintf(text, sizeof(text), "%*s", width, "-");
+	return text;
+}
+
+// Errors of one run against the truth over the evaluated joints: valid ones into the result, the rest counted.
 Stat mesh_error(const Case& c, int mode, const std::vector<int32_t>& evaluated, size_t* missing) {
 	Stat s;
 	*missing = 0;
@@ -151,107 +202,201 @@ Stat mesh_error(const Case& c, int mode, const std::vector<int32_t>& evaluated, 
 	return s;
 }
 
-int usage_error(const std::string& message) {
-	fprintf(stderr, "skelfit_eval: %s\nusage: skelfit_eval [--data DIR] [--joint NAME]... [--quiet]\n",
-	        message.c_str());
-	return 2;
+// Joint differences between two runs over the given joints that are valid in both.
+Stat run_difference(const Run& a, const Run& b, const std::vector<int32_t>& joints) {
+	Stat s;
+	for (int32_t j : joints)
+		if (a.valid(j) && b.valid(j)) s.add(distance_mm(a.joints[j].position, b.joints[j].position));
+	return s;
 }
 
-} // namespace
-
-int main(int argc, char** argv) {
-	// Arguments.
-	const char* env = getenv("SKELFIT_DATA");
-	std::string data = env && *env ? env : "../shared/data";
-	std::vector<int32_t> evaluated;
-	bool quiet = false;
-	for (int i = 1; i < argc; i++) {
-		std::string arg = argv[i];
-		if (arg == "-h" || arg == "--help") {
-			printf("usage: skelfit_eval [--data DIR] [--joint NAME]... [--quiet]\n"
-			       "Fits the meshes of DIR (default ../shared/data or $SKELFIT_DATA) that have ground truth and\n"
-			       "prints joint errors in mm; --joint limits the evaluation to the named H-Anim joints.\n");
-			return 0;
-		} else if (arg == "--quiet") {
-			quiet = true;
-		} else if (arg == "--data" || arg == "--joint") {
-			if (i + 1 >= argc) return usage_error(arg + " needs a value");
-			std::string value = argv[++i];
-			if (arg == "--data") {
-				data = value;
-				continue;
-			}
-			int32_t id = skelfit_joint_from_name(value.c_str());
-			if (id == SKELFIT_JOINT_UNKNOWN) return usage_error("unknown joint name '" + value + "'");
-			if (std::find(evaluated.begin(), evaluated.end(), id) == evaluated.end()) evaluated.push_back(id);
-		} else {
-			return usage_error("unknown argument '" + arg + "'");
-		}
+// "l_knee,vc7" for the joints of a successful run that carry the FALLBACK flag, and their count.
+std::string fallback_names(const Run& r, size_t* count) {
+	std::string names;
+	*count = 0;
+	if (!r.ok()) return names;
+	for (int32_t j = 0; j < SKELFIT_JOINT_COUNT; j++) {
+		if (!(r.joints[j].flags & SKELFIT_JOINT_FLAG_FALLBACK)) continue;
+		if (!names.empty()) names += ",";
+		names += skelfit_joint_name(j);
+		++*count;
 	}
-	if (evaluated.empty())
-		for (int32_t j = 0; j < SKELFIT_JOINT_COUNT; j++) evaluated.push_back(j);
-	std::sort(evaluated.begin(), evaluated.end());
-	if (!is_directory(data)) {
-		printf("skelfit_eval: the data folder %s is absent; nothing to evaluate.\n", data.c_str());
-		return 0;
-	}
+	return names;
+}
 
-	// The meshes: the rest-pose corpus, the posed bodies, the assimp human.
-	std::vector<Case> cases;
-	auto add_folder = [&](const std::string& dir, const std::string& group) {
-		for (const std::string& name : meshes_with_truth(dir)) {
-			Case c;
-			c.name = name;
-			c.group = group;
-			c.obj = dir + "/" + name + ".obj";
-			c.truth_path = dir + "/" + name + ".hanim.joints";
-			cases.push_back(c);
-		}
+void set_truth(Case& c, int32_t id, const double* position) {
+	c.has_truth[id] = true;
+	memcpy(c.truth[id], position, sizeof(c.truth[id]));
+}
+
+// [mesh making] Synthetic humans, midpoint subdivision and vertex clustering.
+
+skelfit_io::ObjMesh to_mesh(const skelfit_synth::Human& h) {
+	skelfit_io::ObjMesh m;
+	m.positions = h.positions;
+	m.indices = h.indices;
+	m.polygons = h.indices.size() / 3;
+	return m;
+}
+
+// A case named `name` with the generator's joints as its truth.
+Case synth_truth(const std::string& name, const skelfit_synth::Human& h) {
+	Case c;
+	c.name = name;
+	c.group = "synth";
+	for (const skelfit_synth::Joint& j : h.joints) {
+		int32_t id = skelfit_joint_from_name(j.name.c_str());
+		if (id != SKELFIT_JOINT_UNKNOWN) set_truth(c, id, j.position);
+	}
+	return c;
+}
+
+// Generates the human and fits it in both modes; the mesh is not kept.
+Case synth_case(const std::string& name, const skelfit_synth::Params& p, bool quiet) {
+	skelfit_synth::Human h = skelfit_synth::generate(p);
+	Case c = synth_truth(name, h);
+	c.nominal = size_t(p.target_triangles);
+	fit_both(c, to_mesh(h), quiet);
+	return c;
+}
+
+// One step of linear midpoint subdivision: every triangle into four, edge midpoints shared between neighbours.
+skelfit_io::ObjMesh subdivide(const skelfit_io::ObjMesh& in) {
+	skelfit_io::ObjMesh out;
+	out.positions = in.positions;
+	std::unordered_map<uint64_t, uint32_t> midpoints;
+	auto midpoint = [&](uint32_t a, uint32_t b) {
+		uint64_t key = (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+		auto found = midpoints.find(key);
+		if (found != midpoints.end()) return found->second;
+		uint32_t id = uint32_t(out.positions.size() / 3);
+		for (int k = 0; k < 3; k++)
+			out.positions.push_back(float(0.5 * (double(in.positions[3 * a + k]) + in.positions[3 * b + k])));
+		midpoints.emplace(key, id);
+		return id;
 	};
-	add_folder(data + "/makehuman/corpus", "corpus");
-	add_folder(data + "/makehuman/posed", "posed");
-	std::string zae = data + "/assimp/human_zae";
-	if (is_file(zae + ".obj") && is_file(zae + ".hanim.joints")) {
-		Case c;
-		c.name = "human_zae";
-		c.group = "assimp";
-		c.obj = zae + ".obj";
-		c.truth_path = zae + ".hanim.joints";
-		cases.push_back(c);
+	out.indices.reserve(4 * in.indices.size());
+	for (size_t t = 0; t + 2 < in.indices.size(); t += 3) {
+		uint32_t a = in.indices[t], b = in.indices[t + 1], c = in.indices[t + 2];
+		uint32_t ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
+		for (uint32_t v : {a, ab, ca, ab, b, bc, ca, bc, c, ab, bc, ca}) out.indices.push_back(v);
 	}
-	if (cases.empty()) {
-		printf("skelfit_eval: no meshes with ground truth under %s; nothing to evaluate.\n", data.c_str());
-		return 0;
-	}
+	out.polygons = out.indices.size() / 3;
+	return out;
+}
 
-	// Fit each mesh twice; the mesh is freed before the next one is read.
-	size_t unreadable = 0;
-	for (Case& c : cases) {
-		std::string error;
-		skelfit_io::ObjMesh mesh;
-		std::vector<skelfit_io::NamedJoint> truth;
-		if (!skelfit_io::read_obj_file(c.obj.c_str(), mesh, error) ||
-		    !skelfit_io::read_joints_file(c.truth_path.c_str(), truth, error)) {
-			fprintf(stderr, "skelfit_eval: %s\n", error.c_str());
-			unreadable++;
-			continue;
+// Vertex clustering on a uniform grid of cell edge `cell` from the bounding box corner: the referenced vertices
+// of each cell are welded at their mean; triangles with two corners in one cell are dropped.
+skelfit_io::ObjMesh cluster(const skelfit_io::ObjMesh& in, double cell) {
+	size_t vertex_count = in.positions.size() / 3;
+	std::vector<char> used(vertex_count, 0);
+	for (uint32_t v : in.indices) used[v] = 1;
+	double lo[3] = {1e30, 1e30, 1e30};
+	for (size_t v = 0; v < vertex_count; v++)
+		if (used[v])
+			for (int k = 0; k < 3; k++) lo[k] = std::min(lo[k], double(in.positions[3 * v + k]));
+	// Cells numbered in order of first appearance, so the output is deterministic.
+	std::unordered_map<uint64_t, uint32_t> cell_ids;
+	std::vector<uint32_t> vertex_cell(vertex_count, 0);
+	std::vector<double> sums;
+	std::vector<uint32_t> counts;
+	for (size_t v = 0; v < vertex_count; v++) {
+		if (!used[v]) continue;
+		uint64_t key = 0;
+		for (int k = 0; k < 3; k++) key = (key << 21) | (uint64_t((in.positions[3 * v + k] - lo[k]) / cell) & 0x1fffff);
+		auto inserted = cell_ids.emplace(key, uint32_t(counts.size()));
+		if (inserted.second) {
+			counts.push_back(0);
+			sums.insert(sums.end(), {0.0, 0.0, 0.0});
 		}
-		for (const skelfit_io::NamedJoint& t : truth) {
-			int32_t id = skelfit_joint_from_name(t.name.c_str());
-			if (id == SKELFIT_JOINT_UNKNOWN) continue;
-			c.has_truth[id] = true;
-			memcpy(c.truth[id], t.position, sizeof(t.position));
-		}
-		c.loaded = true;
-		c.triangles = mesh.indices.size() / 3;
-		if (!quiet) fprintf(stderr, "fitting %-34s %8zu triangles\n", c.name.c_str(), c.triangles);
-		c.run[hinted] = fit(mesh, true);
-		c.run[unhinted] = fit(mesh, false);
+		uint32_t id = inserted.first->second;
+		vertex_cell[v] = id;
+		counts[id]++;
+		for (int k = 0; k < 3; k++) sums[3 * id + k] += in.positions[3 * v + k];
 	}
+	skelfit_io::ObjMesh out;
+	out.positions.resize(sums.size());
+	for (size_t id = 0; id < counts.size(); id++)
+		for (int k = 0; k < 3; k++) out.positions[3 * id + k] = float(sums[3 * id + k] / counts[id]);
+	for (size_t t = 0; t + 2 < in.indices.size(); t += 3) {
+		uint32_t a = vertex_cell[in.indices[t]], b = vertex_cell[in.indices[t + 1]], c = vertex_cell[in.indices[t + 2]];
+		if (a == b || b == c || c == a) continue;
+		out.indices.insert(out.indices.end(), {a, b, c});
+	}
+	out.polygons = out.indices.size() / 3;
+	return out;
+}
 
-	// (a) Per mesh: mean/max error over the evaluated joints that the fit produced and the truth has.
+// Clusters to about `target` triangles: bisection on the logarithm of the cell edge (the triangle count falls
+// roughly with the square of the cell edge). The cell edge used is stored in *cell.
+skelfit_io::ObjMesh cluster_to(const skelfit_io::ObjMesh& in, size_t target, double* cell) {
+	double lo[3] = {1e30, 1e30, 1e30}, hi[3] = {-1e30, -1e30, -1e30};
+	for (size_t i = 0; i < in.positions.size(); i++) {
+		lo[i % 3] = std::min(lo[i % 3], double(in.positions[i]));
+		hi[i % 3] = std::max(hi[i % 3], double(in.positions[i]));
+	}
+	double diagonal = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+	                            (hi[2] - lo[2]) * (hi[2] - lo[2]));
+	double small = std::log(diagonal / 5000), large = std::log(diagonal / 5);
+	skelfit_io::ObjMesh best;
+	double best_miss = 1e300;
+	for (int iteration = 0; iteration < 24; iteration++) {
+		double h = std::exp(0.5 * (small + large));
+		skelfit_io::ObjMesh m = cluster(in, h);
+		size_t n = m.indices.size() / 3;
+		double miss = std::fabs(std::log(double(std::max<size_t>(n, 1)) / double(target)));
+		if (miss < best_miss) {
+			best_miss = miss;
+			best = std::move(m);
+			*cell = h;
+		}
+		if (n > target) small = std::log(h);
+		else large = std::log(h);
+	}
+	return best;
+}
+
+// Edges used by one triangle (boundary) and by more than two (non-manifold).
+void edge_counts(const skelfit_io::ObjMesh& m, size_t* boundary, size_t* non_manifold) {
+	std::vector<uint64_t> edges;
+	edges.reserve(m.indices.size());
+	for (size_t t = 0; t + 2 < m.indices.size(); t += 3)
+		for (int k = 0; k < 3; k++) {
+			uint32_t a = m.indices[t + k], b = m.indices[t + (k + 1) % 3];
+			edges.push_back((uint64_t(std::min(a, b)) << 32) | std::max(a, b));
+		}
+	std::sort(edges.begin(), edges.end());
+	*boundary = *non_manifold = 0;
+	for (size_t i = 0; i < edges.size();) {
+		size_t j = i;
+		while (j < edges.size() && edges[j] == edges[i]) j++;
+		if (j - i == 1) ++*boundary;
+		else if (j - i > 2) ++*non_manifold;
+		i = j;
+	}
+}
+
+// cluster_to with a one-line description of the result for the notes under a table.
+skelfit_io::ObjMesh cluster_described(const skelfit_io::ObjMesh& in, size_t target, std::string* note) {
+	double cell = 0;
+	skelfit_io::ObjMesh m = cluster_to(in, target, &cell);
+	size_t boundary = 0, non_manifold = 0;
+	edge_counts(m, &boundary, &non_manifold);
+	char text[200];
+	snprintf(text, sizeof(text),
+	         "vertex clustering to ~%zu triangles, grid cell %.1f mm: %zu boundary and %zu "
+	         "non-manifold edges",
+	         target, cell * mm_per_unit, boundary, non_manifold);
+	*note = text;
+	return m;
+}
+
+// [corpus] Per mesh and per joint against the ground truth.
+
+void print_corpus(const std::vector<Case>& cases, const std::vector<int32_t>& evaluated, bool quiet) {
+	// Per mesh: mean/max error over the evaluated joints that the fit produced and the truth has.
 	if (!quiet) {
-		printf("\nPer mesh: error in mm of the joints that are valid in the fit and present in the ground truth\n");
+		printf("\n== corpus: per mesh, error in mm of the joints valid in the fit and present in the ground truth\n");
 		printf("(n = joints compared, miss = joints of the truth that the fit did not produce; ms per fit)\n\n");
 		printf("%-34s %8s |", "mesh", "tris");
 		for (int m = 0; m < modes; m++) printf(" %-38s |", mode_names[m]);
@@ -282,9 +427,9 @@ int main(int argc, char** argv) {
 					printf("  %s, %s: %s\n", c.name.c_str(), mode_names[m], c.run[m].message.c_str());
 	}
 
-	// (b, c) Per joint over all meshes, for each mode; failures are counted, never taken as 0 mm.
-	printf("\nPer joint over all meshes (mm): n = meshes where the joint was compared, miss = fit ok but joint\n");
-	printf("not valid, fail = the fit failed\n\n%-24s |", "joint");
+	// Per joint over all meshes, for each mode; failures are counted, never taken as 0 mm.
+	printf("\n== corpus: per joint over all meshes (mm); n = meshes where the joint was compared, miss = fit ok but\n");
+	printf("joint not valid, fail = the fit failed\n\n%-24s |", "joint");
 	for (int m = 0; m < modes; m++) printf(" %-32s |", mode_names[m]);
 	printf("\n%-24s |", "");
 	for (int m = 0; m < modes; m++) printf(" %7s %7s %4s %4s %4s   |", "mean", "max", "n", "miss", "fail");
@@ -313,7 +458,7 @@ int main(int argc, char** argv) {
 	}
 
 	// Summary per mode: fits that succeeded, all compared joints pooled, time per fit.
-	printf("\nSummary\n");
+	printf("\n== corpus: summary per mode\n");
 	for (int m = 0; m < modes; m++) {
 		size_t fitted = 0, ok = 0;
 		Stat time;
@@ -327,56 +472,464 @@ int main(int argc, char** argv) {
 		       ok, fitted, overall[m].mean(), overall[m].max, overall[m].n);
 		printf("    time per fit %.1f ms (max %.1f ms)\n", time.mean(), time.max);
 	}
+}
 
-	// (d) Tessellations of one body: each one's result against the base (27k triangles) result.
-	printf("\nTessellation comparison (paper Table 1): joint difference in mm of each tessellation's result\n");
-	printf("against the base mesh's result, over the evaluated joints valid in both; 'truth' = the mean error\n");
-	printf("of that tessellation's fit against the ground truth, for comparison\n\n");
-	printf("%-34s %8s |", "tessellation", "tris");
-	for (int m = 0; m < modes; m++) printf(" %-38s |", mode_names[m]);
-	printf("\n%-34s %8s |", "", "");
-	for (int m = 0; m < modes; m++) printf(" %7s %7s %4s   %7s         |", "mean", "max", "n", "truth");
-	printf("\n");
+// [pose] Segment lengths over the poses (paper §4).
+
+struct Segment {
+	const char* name;
+	int32_t from[2], to[2]; // left, right
+};
+const Segment segments[] = {
+    {"upper arm", {SKELFIT_JOINT_L_SHOULDER, SKELFIT_JOINT_R_SHOULDER}, {SKELFIT_JOINT_L_ELBOW, SKELFIT_JOINT_R_ELBOW}},
+    {"forearm",
+     {SKELFIT_JOINT_L_ELBOW, SKELFIT_JOINT_R_ELBOW},
+     {SKELFIT_JOINT_L_RADIOCARPAL, SKELFIT_JOINT_R_RADIOCARPAL}},
+    {"thigh", {SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_R_HIP}, {SKELFIT_JOINT_L_KNEE, SKELFIT_JOINT_R_KNEE}},
+    {"shank", {SKELFIT_JOINT_L_KNEE, SKELFIT_JOINT_R_KNEE}, {SKELFIT_JOINT_L_TALOCRURAL, SKELFIT_JOINT_R_TALOCRURAL}},
+};
+const int segment_count = int(sizeof(segments) / sizeof(segments[0]));
+
+// Mean of the left and right segment lengths in mm; false unless both sides' joints are valid.
+bool fitted_length(const Run& r, const Segment& s, double* mm) {
+	*mm = 0;
+	for (int side = 0; side < 2; side++) {
+		if (!r.valid(s.from[side]) || !r.valid(s.to[side])) return false;
+		*mm += 0.5 * distance_mm(r.joints[s.from[side]].position, r.joints[s.to[side]].position);
+	}
+	return true;
+}
+
+bool truth_length(const Case& c, const Segment& s, double* mm) {
+	*mm = 0;
+	for (int side = 0; side < 2; side++) {
+		if (!c.has_truth[s.from[side]] || !c.has_truth[s.to[side]]) return false;
+		*mm += 0.5 * distance_mm(c.truth[s.from[side]], c.truth[s.to[side]]);
+	}
+	return true;
+}
+
+struct Pose {
+	double arms, legs;
+	Case c;
+};
+
+// The 20 poses of one body shape.
+std::vector<Pose> fit_poses(const skelfit_synth::Params& shape, const std::string& label, bool quiet) {
+	std::vector<Pose> poses;
+	for (double arms : {30.0, 45.0, 60.0, 75.0, 90.0})
+		for (double legs : {0.0, 5.0, 10.0, 15.0}) {
+			skelfit_synth::Params p = shape;
+			p.arm_abduction_deg = arms;
+			p.leg_spread_deg = legs;
+			char name[96];
+			snprintf(name, sizeof(name), "%s arms %.0f legs %.0f", label.c_str(), arms, legs);
+			poses.push_back(Pose{arms, legs, synth_case(name, p, quiet)});
+		}
+	return poses;
+}
+
+// Over the poses of one shape and mode: fitted lengths, truth lengths and fitted - truth per segment.
+struct PoseSummary {
+	Stat fitted[segment_count], truth[segment_count], difference[segment_count];
+	size_t ok = 0, fallbacks = 0;
+};
+
+PoseSummary summarise(const std::vector<Pose>& poses, int mode) {
+	PoseSummary s;
+	for (const Pose& p : poses) {
+		size_t count = 0;
+		fallback_names(p.c.run[mode], &count);
+		s.fallbacks += count;
+		s.ok += p.c.run[mode].ok();
+		for (int k = 0; k < segment_count; k++) {
+			double f = 0, t = 0;
+			bool has_t = truth_length(p.c, segments[k], &t);
+			if (has_t) s.truth[k].add(t);
+			if (!fitted_length(p.c.run[mode], segments[k], &f)) continue;
+			s.fitted[k].add(f);
+			if (has_t) s.difference[k].add(f - t);
+		}
+	}
+	return s;
+}
+
+void print_pose_table(const std::vector<Pose>& poses, int mode) {
+	printf("\n== pose, %s: segment lengths in mm (mean of left and right) fitted on the synthetic human\n",
+	       mode_names[mode]);
+	printf("(height 1.75 m, 30k triangles, elbows straight) per pose, the generator's true lengths, and the\n");
+	printf("fallback joints (count: names) of each fit\n\n");
+	printf("%4s %4s |", "arms", "legs");
+	for (int k = 0; k < segment_count; k++) printf(" %9.9s", segments[k].name);
+	printf(" |");
+	for (int k = 0; k < segment_count; k++) printf(" %9.9s", segments[k].name);
+	printf(" | fallback joints\n%4s %4s | %-39s | %-39s |\n", "deg", "deg", "fitted", "truth");
+	for (const Pose& p : poses) {
+		const Run& r = p.c.run[mode];
+		printf("%4.0f %4.0f |", p.arms, p.legs);
+		if (!r.ok()) {
+			printf(" FAILED: %-31.31s |", r.message.c_str());
+		} else {
+			for (int k = 0; k < segment_count; k++) {
+				double f = 0;
+				bool has = fitted_length(r, segments[k], &f);
+				printf(" %s", number(f, has, 9).c_str());
+			}
+			printf(" |");
+		}
+		for (int k = 0; k < segment_count; k++) {
+			double t = 0;
+			bool has = truth_length(p.c, segments[k], &t);
+			printf(" %s", number(t, has, 9).c_str());
+		}
+		size_t count = 0;
+		std::string names = fallback_names(r, &count);
+		printf(" | %zu%s%s\n", count, count ? ": " : "", names.c_str());
+	}
+	for (const Pose& p : poses)
+		if (!p.c.run[mode].ok()) printf("  arms %.0f legs %.0f: %s\n", p.arms, p.legs, p.c.run[mode].message.c_str());
+	// Spread and bias over the poses.
+	PoseSummary s = summarise(poses, mode);
+	printf("%-9s |", "spread");
+	for (int k = 0; k < segment_count; k++) printf(" %s", number(s.fitted[k].spread(), s.fitted[k].n > 0, 9).c_str());
+	printf(" |");
+	for (int k = 0; k < segment_count; k++) printf(" %s", number(s.truth[k].spread(), s.truth[k].n > 0, 9).c_str());
+	printf(" | (max - min over the poses)\n%-9s |", "fit-truth");
+	for (int k = 0; k < segment_count; k++)
+		printf(" %s", number(s.difference[k].mean(), s.difference[k].n > 0, 9).c_str());
+	printf(" | %39s | (mean over the poses)\n", "");
+}
+
+void print_pose_summary(const std::vector<Pose>* shapes[], const char* const labels[], int shape_count) {
+	printf("\n== pose, summary per body shape, mode and segment over the 20 poses (mm): spread = max - min over the\n");
+	printf("poses; fitted - true: mean, largest |fitted - true| and the pose where it is (arms/legs deg). The\n");
+	printf("generator keeps the height exact, so the true lengths change a little with the legs' spread.\n");
+	printf("bar = fitted spread <= %.0f mm with every fit ok; fits = ok fits, fb = fallback joints in all fits\n\n",
+	       pose_bar_mm);
+	printf("%-34s %4s %5s %4s %-9s | %-15s | %-23s | %-23s |\n", "", "", "", "", "", "mean length", "spread",
+	       "fitted - true");
+	printf("%-34s %4s %5s %4s %-9s | %7s %7s | %7s %7s %7s | %7s %7s %7s | %4s\n", "shape", "mode", "fits", "fb",
+	       "segment", "fitted", "true", "fitted", "true", "f - t", "mean", "|max|", "at", "bar");
+	size_t passed = 0, total = 0;
+	for (int shape = 0; shape < shape_count; shape++)
+		for (int m = 0; m < modes; m++) {
+			PoseSummary s = summarise(*shapes[shape], m);
+			char fits[16];
+			snprintf(fits, sizeof(fits), "%zu/%zu", s.ok, shapes[shape]->size());
+			for (int k = 0; k < segment_count; k++) {
+				// The spread of fitted - true over the poses, and the largest |fitted - true|.
+				Stat error_spread;
+				double worst = 0;
+				char worst_pose[32] = "-";
+				for (const Pose& p : *shapes[shape]) {
+					double f = 0, t = 0;
+					if (!fitted_length(p.c.run[m], segments[k], &f) || !truth_length(p.c, segments[k], &t)) continue;
+					error_spread.add(f - t);
+					if (std::fabs(f - t) < worst) continue;
+					worst = std::fabs(f - t);
+					snprintf(worst_pose, sizeof(worst_pose), "%.0f/%.0f", p.arms, p.legs);
+				}
+				bool has = s.fitted[k].n > 0;
+				bool ok = has && s.fitted[k].n == shapes[shape]->size() && s.fitted[k].spread() <= pose_bar_mm;
+				passed += ok;
+				total++;
+				if (k == 0) printf("%-34s %4s %5s %4zu", labels[shape], mode_short[m], fits, s.fallbacks);
+				else printf("%-34s %4s %5s %4s", "", "", "", "");
+				printf(" %-9s | %s %s | %s %s %s | %s %s %7s | %4s\n", segments[k].name,
+				       number(s.fitted[k].mean(), has).c_str(), number(s.truth[k].mean(), s.truth[k].n > 0).c_str(),
+				       number(s.fitted[k].spread(), has).c_str(), number(s.truth[k].spread(), s.truth[k].n > 0).c_str(),
+				       number(error_spread.spread(), error_spread.n > 0).c_str(),
+				       number(s.difference[k].mean(), s.difference[k].n > 0).c_str(),
+				       number(worst, error_spread.n > 0).c_str(), worst_pose, ok ? "ok" : "OVER");
+			}
+		}
+	printf("bar (fitted spread <= %.0f mm over all 20 poses, every fit ok): %zu of %zu shape/mode/segment rows pass\n",
+	       pose_bar_mm, passed, total);
+}
+
+// [tessellation] Each tessellation's result against the reference result of the same body (paper Table 1).
+
+struct BarCount {
+	size_t passed[modes] = {}, total[modes] = {};
+};
+
+void print_tessellation_header(const char* title, const char* description) {
+	printf("\n== tessellation, %s\n%s\n\n", title, description);
+	printf("%-40s %8s %4s | %-20s | %-15s | %7s | %4s\n", "tessellation", "tris", "mode", "all joints", "limbs+head",
+	       "truth", "bar");
+	printf("%-40s %8s %4s | %7s %7s %4s | %7s %7s | %7s |\n", "", "", "", "mean", "max", "n", "mean", "max", "mean");
+}
+
+// One row per mode: the differences against the reference over the evaluated and the key joints, the mean error
+// against the truth over the evaluated joints, and the bar for tessellations of 3k triangles and more.
+void print_tessellation_rows(const Case& c, const Case& reference, bool is_reference,
+                             const std::vector<int32_t>& evaluated, BarCount* bar) {
+	const std::vector<int32_t> key(std::begin(key_joints), std::end(key_joints));
+	for (int m = 0; m < modes; m++) {
+		printf("%-40s %8zu %4s |", m == 0 ? c.name.c_str() : "", c.triangles, mode_short[m]);
+		size_t missing = 0;
+		Stat truth = mesh_error(c, m, evaluated, &missing);
+		std::string truth_text = number(truth.mean(), truth.n > 0);
+		if (is_reference) {
+			printf(" %-38s | %s |\n", reference.run[m].ok() ? "(reference)" : "(reference FAILED)", truth_text.c_str());
+			continue;
+		}
+		bool applies = c.nominal >= tessellation_bar_triangles;
+		if (applies) bar->total[m]++;
+		if (!c.run[m].ok() || !reference.run[m].ok()) {
+			printf(" %-38s | %s | %4s\n", c.run[m].ok() ? "- (reference failed)" : "FAILED", truth_text.c_str(),
+			       applies ? "OVER" : "-");
+			continue;
+		}
+		Stat all = run_difference(c.run[m], reference.run[m], evaluated);
+		Stat limbs = run_difference(c.run[m], reference.run[m], key);
+		bool ok = applies && all.n && all.mean() <= tessellation_bar_mm;
+		if (ok) bar->passed[m]++;
+		printf(" %s %4zu | %s | %s | %4s\n", mean_max(all).c_str(), all.n, mean_max(limbs).c_str(), truth_text.c_str(),
+		       applies ? (ok ? "ok" : "OVER") : "-");
+	}
+}
+
+// The meshes made here from the own_base body: subdivided twice and clustered to ~6k and ~12k triangles.
+void make_own_tessellations(const Case& base, const skelfit_io::ObjMesh& mesh, std::vector<Case>& own, bool quiet) {
+	auto derived = [&](const std::string& suffix, const std::string& note) {
+		Case c;
+		c.name = base.name + "__" + suffix;
+		c.group = "own";
+		c.note = note;
+		memcpy(c.has_truth, base.has_truth, sizeof(c.has_truth));
+		memcpy(c.truth, base.truth, sizeof(c.truth));
+		return c;
+	};
+	{
+		Case c = derived("own_sub2", "2x midpoint subdivision of the base (same surface, same truth)");
+		fit_both(c, subdivide(subdivide(mesh)), quiet);
+		own.push_back(c);
+	}
+	for (size_t target : {size_t(6000), size_t(12000)}) {
+		std::string note;
+		skelfit_io::ObjMesh m = cluster_described(mesh, target, &note);
+		Case c = derived("own_cluster" + std::to_string(target / 1000) + "k", note);
+		fit_both(c, m, quiet);
+		own.push_back(c);
+	}
+}
+
+void print_bar(const BarCount& bar) {
+	for (int m = 0; m < modes; m++)
+		printf("  bar (mean difference <= %.0f mm from %zu triangles up), %s: %zu of %zu tessellations pass\n",
+		       tessellation_bar_mm, tessellation_bar_triangles, mode_names[m], bar.passed[m], bar.total[m]);
+}
+
+void print_corpus_tessellations(const std::vector<Case>& cases, const std::vector<Case>& own,
+                                const std::vector<int32_t>& evaluated) {
+	print_tessellation_header("corpus groups: joint difference in mm of each tessellation's result against the base "
+	                          "mesh's (27k)",
+	                          "result, over the evaluated joints (all) and the 12 limb joints + skullbase + vc7 valid "
+	                          "in both; truth =\nmean error against the ground truth; the '__own_*' meshes are made "
+	                          "here from male_average");
+	BarCount bar;
 	std::map<std::string, size_t> corpus_index;
 	for (size_t i = 0; i < cases.size(); i++)
 		if (cases[i].group == "corpus" && cases[i].loaded) corpus_index[cases[i].name] = i;
 	for (const auto& base : corpus_index) {
-		// The variants NAME__* of this base body, by triangle count.
-		std::vector<size_t> variants;
+		// The variants NAME__* of this base body and the meshes made here from it, by triangle count.
+		std::vector<const Case*> variants;
 		for (const auto& other : corpus_index)
-			if (other.first.compare(0, base.first.size() + 2, base.first + "__") == 0) variants.push_back(other.second);
+			if (other.first.compare(0, base.first.size() + 2, base.first + "__") == 0)
+				variants.push_back(&cases[other.second]);
+		for (const Case& c : own)
+			if (c.name.compare(0, base.first.size() + 2, base.first + "__") == 0) variants.push_back(&c);
 		if (variants.empty()) continue;
-		variants.push_back(base.second);
-		std::sort(variants.begin(), variants.end(),
-		          [&](size_t a, size_t b) { return cases[a].triangles < cases[b].triangles; });
 		const Case& reference = cases[base.second];
-		for (size_t v : variants) {
-			const Case& c = cases[v];
-			printf("%-34s %8zu |", c.name.c_str(), c.triangles);
-			for (int m = 0; m < modes; m++) {
-				size_t missing = 0;
-				Stat truth = mesh_error(c, m, evaluated, &missing);
-				char truth_text[16] = "-";
-				if (truth.n) snprintf(truth_text, sizeof(truth_text), "%.1f", truth.mean());
-				if (v == base.second) {
-					printf(" %-22s %7s         |", reference.run[m].ok() ? "(reference)" : "(reference failed)",
-					       truth_text);
-					continue;
-				}
-				if (!c.run[m].ok() || !reference.run[m].ok()) {
-					printf(" %-22s %7s         |", c.run[m].ok() ? "- (reference failed)" : "FAILED", truth_text);
-					continue;
-				}
-				Stat s;
-				for (int32_t j : evaluated)
-					if (c.run[m].valid(j) && reference.run[m].valid(j))
-						s.add(distance_mm(c.run[m].joints[j].position, reference.run[m].joints[j].position));
-				printf(" %s %4zu   %7s         |", mean_max(s).c_str(), s.n, truth_text);
+		variants.push_back(&reference);
+		std::stable_sort(variants.begin(), variants.end(),
+		                 [](const Case* a, const Case* b) { return a->triangles < b->triangles; });
+		for (const Case* c : variants) print_tessellation_rows(*c, reference, c == &reference, evaluated, &bar);
+	}
+	for (const Case& c : own) printf("  %s: %s\n", c.name.c_str(), c.note.c_str());
+	if (!own.empty()) printf("  note: %s\n", clustering_caveat);
+	print_bar(bar);
+}
+
+void print_synth_tessellations(const std::vector<Case>& synth, size_t reference_index,
+                               const std::vector<int32_t>& evaluated) {
+	print_tessellation_header("synthetic human (A-pose, default shape): joint difference in mm of each "
+	                          "resolution's result",
+	                          "against the 27000-triangle result, over the evaluated joints (all) and the 12 limb "
+	                          "joints + skullbase +\nvc7 valid in both; truth = mean error against the generator's "
+	                          "joints; the bar applies from 3000 requested");
+	BarCount bar;
+	for (size_t i = 0; i < synth.size(); i++)
+		print_tessellation_rows(synth[i], synth[reference_index], i == reference_index, evaluated, &bar);
+	for (const Case& c : synth)
+		if (!c.note.empty()) printf("  %s: %s\n", c.name.c_str(), c.note.c_str());
+	printf("  note: %s\n", clustering_caveat);
+	print_bar(bar);
+}
+
+const char* const usage_text =
+    "usage: skelfit_eval [--data DIR] [--joint NAME]... [--section corpus|pose|tessellation|all] "
+    "[--quiet]\n";
+
+int usage_error(const std::string& message) {
+	fprintf(stderr, "skelfit_eval: %s\n%s", message.c_str(), usage_text);
+	return 2;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+	auto start = std::chrono::steady_clock::now();
+	// Arguments.
+	const char* env = getenv("SKELFIT_DATA");
+	std::string data = env && *env ? env : "../shared/data";
+	std::string section = "all";
+	std::vector<int32_t> evaluated;
+	bool quiet = false;
+	for (int i = 1; i < argc; i++) {
+		std::string arg = argv[i];
+		if (arg == "-h" || arg == "--help") {
+			printf("%s", usage_text);
+			printf("Evaluates the fit, with and without up/front hints, in mm:\n"
+			       "  corpus        errors against the ground truth of the meshes of DIR (default ../shared/data or\n"
+			       "                $SKELFIT_DATA), per mesh and per joint\n"
+			       "  pose          segment lengths of synthetic humans over 20 arm/leg poses (paper §4)\n"
+			       "  tessellation  each tessellation's result against the 27k-triangle result (paper Table 1), for\n"
+			       "                the corpus groups and for synthetic humans\n"
+			       "--joint limits the per-mesh, per-joint and 'all joints' columns to the named H-Anim joints;\n"
+			       "--quiet leaves out the progress lines, the per-mesh table and the per-pose tables.\n");
+			return 0;
+		} else if (arg == "--quiet") {
+			quiet = true;
+		} else if (arg == "--data" || arg == "--joint" || arg == "--section") {
+			if (i + 1 >= argc) return usage_error(arg + " needs a value");
+			std::string value = argv[++i];
+			if (arg == "--data") {
+				data = value;
+			} else if (arg == "--section") {
+				if (value != "corpus" && value != "pose" && value != "tessellation" && value != "all")
+					return usage_error("unknown section '" + value + "'");
+				section = value;
+			} else {
+				int32_t id = skelfit_joint_from_name(value.c_str());
+				if (id == SKELFIT_JOINT_UNKNOWN) return usage_error("unknown joint name '" + value + "'");
+				if (std::find(evaluated.begin(), evaluated.end(), id) == evaluated.end()) evaluated.push_back(id);
 			}
-			printf("\n");
+		} else {
+			return usage_error("unknown argument '" + arg + "'");
 		}
 	}
+	if (evaluated.empty())
+		for (int32_t j = 0; j < SKELFIT_JOINT_COUNT; j++) evaluated.push_back(j);
+	std::sort(evaluated.begin(), evaluated.end());
+	bool do_corpus = section == "all" || section == "corpus";
+	bool do_pose = section == "all" || section == "pose";
+	bool do_tessellation = section == "all" || section == "tessellation";
 
+	// The meshes with ground truth: the rest-pose corpus, and for the corpus section the posed bodies and the
+	// assimp human.
+	std::vector<Case> cases, own;
+	bool have_data = is_directory(data);
+	if ((do_corpus || do_tessellation) && !have_data)
+		printf("skelfit_eval: the data folder %s is absent; the corpus parts are skipped.\n", data.c_str());
+	auto add_folder = [&](const std::string& dir, const std::string& group) {
+		for (const std::string& name : meshes_with_truth(dir)) {
+			Case c;
+			c.name = name;
+			c.group = group;
+			c.obj = dir + "/" + name + ".obj";
+			c.truth_path = dir + "/" + name + ".hanim.joints";
+			cases.push_back(c);
+		}
+	};
+	if (have_data && (do_corpus || do_tessellation)) add_folder(data + "/makehuman/corpus", "corpus");
+	if (have_data && do_corpus) {
+		add_folder(data + "/makehuman/posed", "posed");
+		std::string zae = data + "/assimp/human_zae";
+		if (is_file(zae + ".obj") && is_file(zae + ".hanim.joints")) {
+			Case c;
+			c.name = "human_zae";
+			c.group = "assimp";
+			c.obj = zae + ".obj";
+			c.truth_path = zae + ".hanim.joints";
+			cases.push_back(c);
+		}
+	}
+	if (have_data && (do_corpus || do_tessellation) && cases.empty())
+		printf("skelfit_eval: no meshes with ground truth under %s; the corpus parts are skipped.\n", data.c_str());
+
+	// Fit each mesh twice; the mesh is freed before the next one is read. The own tessellations are made from
+	// the base mesh while it is in memory.
+	size_t unreadable = 0;
+	for (Case& c : cases) {
+		std::string error;
+		skelfit_io::ObjMesh mesh;
+		std::vector<skelfit_io::NamedJoint> truth;
+		if (!skelfit_io::read_obj_file(c.obj.c_str(), mesh, error) ||
+		    !skelfit_io::read_joints_file(c.truth_path.c_str(), truth, error)) {
+			fprintf(stderr, "skelfit_eval: %s\n", error.c_str());
+			unreadable++;
+			continue;
+		}
+		for (const skelfit_io::NamedJoint& t : truth) {
+			int32_t id = skelfit_joint_from_name(t.name.c_str());
+			if (id != SKELFIT_JOINT_UNKNOWN) set_truth(c, id, t.position);
+		}
+		fit_both(c, mesh, quiet);
+		if (do_tessellation && c.group == "corpus" && c.name == own_base) make_own_tessellations(c, mesh, own, quiet);
+	}
+	if (do_corpus && !cases.empty()) print_corpus(cases, evaluated, quiet);
+
+	// Pose independence: the default shape in full, a heavy broad-shouldered shape in the summary.
+	if (do_pose) {
+		skelfit_synth::Params average;
+		average.height = 1.75;
+		average.target_triangles = 30000;
+		average.elbow_flexion_deg = 0;
+		skelfit_synth::Params heavy = average;
+		heavy.girth = 1.3;
+		heavy.shoulder_width = 1.1;
+		std::vector<Pose> average_poses = fit_poses(average, "average", quiet);
+		std::vector<Pose> heavy_poses = fit_poses(heavy, "heavy", quiet);
+		for (int m = 0; m < modes && !quiet; m++) print_pose_table(average_poses, m);
+		const std::vector<Pose>* shapes[] = {&average_poses, &heavy_poses};
+		const char* const labels[] = {"average (girth 1, shoulders 1)", "heavy (girth 1.3, shoulders 1.1)"};
+		print_pose_summary(shapes, labels, 2);
+	}
+
+	// Tessellation: the corpus groups, then the synthetic human at its resolutions (27000 is the reference).
+	if (do_tessellation) {
+		if (!cases.empty()) print_corpus_tessellations(cases, own, evaluated);
+		std::vector<Case> synth;
+		for (int target : {1500, 3000, 6000, 12000, 27000, 50000, 107000, 200000}) {
+			skelfit_synth::Params p;
+			p.target_triangles = target;
+			synth.push_back(synth_case("synth_" + std::to_string(target), p, quiet));
+			if (target < 2000)
+				synth.back().note = "requested " + std::to_string(target) +
+				                    " triangles; the generator's minimum is 2000 (it clamps the request)";
+		}
+		// A real ~1500-triangle mesh of the same body, which the generator cannot make: the 27000 one clustered.
+		{
+			skelfit_synth::Params p;
+			p.target_triangles = 27000;
+			skelfit_synth::Human h = skelfit_synth::generate(p);
+			Case c = synth_truth("synth_27000__cluster1500", h);
+			skelfit_io::ObjMesh m = cluster_described(to_mesh(h), 1500, &c.note);
+			fit_both(c, m, quiet);
+			synth.push_back(c);
+		}
+		std::stable_sort(synth.begin(), synth.end(),
+		                 [](const Case& a, const Case& b) { return a.triangles < b.triangles; });
+		size_t reference_index = 0;
+		for (size_t i = 0; i < synth.size(); i++)
+			if (synth[i].name == "synth_27000") reference_index = i;
+		print_synth_tessellations(synth, reference_index, evaluated);
+	}
+
+	double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+	printf("\ntotal time %.1f s\n", seconds);
 	if (unreadable) {
 		fprintf(stderr, "skelfit_eval: %zu data file(s) could not be read\n", unreadable);
 		return 1;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "examples/obj_io.hpp"
+#include "examples/svg.hpp"
 #include "skelfit.hpp"
 
 namespace {
@@ -21,7 +22,7 @@ namespace {
 const int exit_usage = 2, exit_io = 3, exit_fit = 4;
 
 const char* const usage_text =
-    "usage: skelfit MESH.obj [-s ROUGH.joints] [-o OUT.joints] [--up A] [--front A] [--report]\n"
+    "usage: skelfit MESH.obj [-s ROUGH.joints] [-o OUT.joints] [--svg OUT.svg] [--up A] [--front A] [--report]\n"
     "       skelfit -h | --help | --version\n"
     "\n"
     "Fits an anatomical H-Anim skeleton (46 joints) to the triangle mesh of a standing human and writes\n"
@@ -29,6 +30,8 @@ const char* const usage_text =
     "\n"
     "  -s FILE.joints  rough skeleton near the mesh (\"name x y z [parent]\"; H-Anim names give roles)\n"
     "  -o FILE.joints  write the result to FILE instead of stdout\n"
+    "  --svg FILE.svg  also draw front and side views of the mesh outline, the joints, the spine and the\n"
+    "                  characteristic points into FILE, to check the fit at a glance\n"
     "  --up A          body up axis hint (towards the head)\n"
     "  --front A       direction the body faces\n"
     "  --report        print what each stage found to stderr\n"
@@ -51,7 +54,7 @@ bool ends_with(const std::string& s, const char* suffix) {
 }
 
 struct Arguments {
-	std::string mesh, rough, output;
+	std::string mesh, rough, output, svg;
 	float up[3] = {0, 0, 0}, front[3] = {0, 0, 0};
 	bool report = false, help = false, version = false;
 };
@@ -109,8 +112,11 @@ bool parse_arguments(int argc, char** argv, Arguments& args, std::string& error)
 		} else if (arg == "--front") {
 			if (!axis(args.front)) return false;
 		} else if (arg == "--svg") {
-			error = "--svg is not supported yet";
-			return false;
+			if (!value(args.svg)) return false;
+			if (args.svg.empty()) {
+				error = "--svg needs a file name";
+				return false;
+			}
 		} else if (arg.size() > 1 && arg[0] == '-') {
 			error = "unknown option '" + arg + "' (see --help)";
 			return false;
@@ -182,6 +188,27 @@ bool to_input_joints(const std::vector<skelfit_io::NamedJoint>& named, const std
 		}
 	}
 	return true;
+}
+
+// Writes text to path; on failure a message for fail() in `error` and no partial file left behind.
+bool write_file(const std::string& path, const std::string& text, std::string& error) {
+	FILE* file = fopen(path.c_str(), "wb");
+	if (!file) {
+		error = path + ": cannot open for writing: " + strerror(errno);
+		return false;
+	}
+	errno = 0;
+	bool written = fwrite(text.data(), 1, text.size(), file) == text.size();
+	int code = errno;
+	if (fclose(file) != 0) {
+		written = false;
+		if (!code) code = errno;
+	}
+	if (!written) {
+		error = path + ": cannot write: " + strerror(code ? code : EIO);
+		remove(path.c_str());
+	}
+	return written;
 }
 
 // [SECTION] --report
@@ -260,6 +287,18 @@ void print_report(FILE* f, const skelfit_report& r, double milliseconds) {
 		        double(r.limbs[l].length), double(r.limbs[l].knee_or_elbow_angle_degrees));
 }
 
+// The second heading line of the --svg picture: mesh size and how the body frame was found.
+std::string svg_subtitle(const skelfit_report& r) {
+	char text[320];
+	const skelfit_frame& f = r.frame;
+	snprintf(text, sizeof(text),
+	         "%u triangles, body height %.4g; up (%.3f, %.3f, %.3f) from %s, front (%.3f, %.3f, %.3f) from %s; "
+	         "warnings: ",
+	         r.input_triangles, double(f.height), double(f.up[0]), double(f.up[1]), double(f.up[2]), cue_name(f.up_cue),
+	         double(f.front[0]), double(f.front[1]), double(f.front[2]), cue_name(f.front_cue));
+	return text + warning_names(r.warnings);
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -314,20 +353,38 @@ int main(int argc, char** argv) {
 		return fail(exit_fit, message);
 	}
 
-	// Output, written only now that everything has succeeded.
+	// Output, written only now that everything has succeeded: the picture first, so that a failure to write it
+	// leaves stdout empty; a later failure removes it again.
+	if (!args.svg.empty()) {
+		skelfit_svg::Input picture;
+		picture.positions = mesh.positions.data();
+		picture.vertex_count = mesh.positions.size() / 3;
+		picture.indices = mesh.indices.data();
+		picture.index_count = mesh.indices.size();
+		picture.joints = joints.data();
+		picture.joint_count = joint_count;
+		picture.report = &report;
+		picture.title = "skelfit: " + args.mesh;
+		picture.subtitle = svg_subtitle(report);
+		if (!write_file(args.svg, skelfit_svg::render(picture).svg, error)) return fail(exit_io, error);
+	}
+	auto undo_svg = [&args]() {
+		if (!args.svg.empty()) remove(args.svg.c_str());
+	};
 	char version[32];
 	snprintf(version, sizeof(version), "%d.%d.%d", SKELFIT_VERSION_MAJOR, SKELFIT_VERSION_MINOR, SKELFIT_VERSION_PATCH);
 	std::string text = std::string("# skelfit ") + version + ": H-Anim joints fitted to " + args.mesh +
 	                   "\n# name x y z parent (mesh units)\n" + skelfit_io::format_joints(joints.data(), joint_count);
 	if (args.output.empty()) {
-		if (fwrite(text.data(), 1, text.size(), stdout) != text.size() || fflush(stdout) != 0)
+		if (fwrite(text.data(), 1, text.size(), stdout) != text.size() || fflush(stdout) != 0) {
+			undo_svg();
 			return fail(exit_io, std::string("cannot write to stdout: ") + strerror(errno));
+		}
 		return 0;
 	}
-	FILE* file = fopen(args.output.c_str(), "wb");
-	if (!file) return fail(exit_io, args.output + ": cannot open for writing: " + strerror(errno));
-	bool written = fwrite(text.data(), 1, text.size(), file) == text.size();
-	written = fclose(file) == 0 && written;
-	if (!written) return fail(exit_io, args.output + ": cannot write: " + strerror(errno));
+	if (!write_file(args.output, text, error)) {
+		undo_svg();
+		return fail(exit_io, error);
+	}
 	return 0;
 }

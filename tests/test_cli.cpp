@@ -1,15 +1,19 @@
 // The command-line tool build/skelfit (SKELFIT_TOOL): exit statuses, the one-line error contract, empty stdout
-// on failure, and .joints output that reads back and equals the library's own result.
+// on failure, .joints output that reads back and equals the library's own result, and the --svg picture
+// (examples/svg.hpp): its structure, where it puts the joints, and its silhouette.
 #include <doctest/doctest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <string>
 #include <vector>
 
 #include "examples/obj_io.hpp"
+#include "examples/svg.hpp"
 #include "tests/synth.hpp"
 #include "tests/test_util.hpp"
 
@@ -89,6 +93,86 @@ void check_failure(const Result& r, int status) {
 
 const char* const triangle_obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
 
+// A synthetic human of about 20000 triangles written to `path`, with `rotation` (row-major) applied.
+skelfit_synth::Human write_human(const std::string& path, const double* rotation = nullptr) {
+	skelfit_synth::Params params;
+	params.target_triangles = 20000;
+	if (rotation) memcpy(params.rotation, rotation, sizeof(params.rotation));
+	skelfit_synth::Human human = skelfit_synth::generate(params);
+	(void)skelfit_synth::write_obj(human, path.c_str());
+	return human;
+}
+
+// The marks of an SVG picture that the tests look at.
+struct SvgJoint {
+	std::string name;
+	double cx = 0, cy = 0;
+};
+
+struct ParsedSvg {
+	double view_box[4] = {-1, -1, -1, -1};
+	std::vector<SvgJoint> joints; // in document order: the front view's, then the side view's
+};
+
+// The number in attribute `name` of the element starting at `from`, NaN when absent.
+double svg_attribute(const std::string& svg, size_t from, const char* name) {
+	size_t end = svg.find('>', from);
+	size_t at = svg.find(std::string(" ") + name + "=\"", from);
+	if (at == std::string::npos || at > end) return std::nan("");
+	return std::strtod(svg.c_str() + at + strlen(name) + 3, nullptr);
+}
+
+size_t count(const std::string& text, const std::string& what) {
+	size_t n = 0;
+	for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) n++;
+	return n;
+}
+
+ParsedSvg parse_svg(const std::string& svg) {
+	ParsedSvg parsed;
+	size_t box = svg.find("viewBox=\"");
+	if (box != std::string::npos) {
+		const char* p = svg.c_str() + box + 9;
+		for (double& v : parsed.view_box) v = std::strtod(p, const_cast<char**>(&p));
+	}
+	const std::string key = "<circle class=\"joint ";
+	for (size_t at = svg.find(key); at != std::string::npos; at = svg.find(key, at + 1)) {
+		SvgJoint j;
+		j.cx = svg_attribute(svg, at, "cx");
+		j.cy = svg_attribute(svg, at, "cy");
+		size_t title = svg.find("<title>", at), colon = svg.find(':', title);
+		if (title != std::string::npos && colon != std::string::npos) j.name = svg.substr(title + 7, colon - title - 7);
+		parsed.joints.push_back(j);
+	}
+	return parsed;
+}
+
+// Upright and oriented: the head 400 units (2/3 of the body height) above the ankles in both views, the
+// person's left on the viewer's right in the front view, the toes to the right of the ankle (towards the
+// front) in the side view, and each joint at the same height in both.
+void check_upright(const ParsedSvg& parsed) {
+	REQUIRE(parsed.joints.size() == 2 * SKELFIT_JOINT_COUNT);
+	const SvgJoint* front = &parsed.joints[0];
+	const SvgJoint* side = &parsed.joints[SKELFIT_JOINT_COUNT];
+	for (const SvgJoint* view : {front, side})
+		CHECK(view[SKELFIT_JOINT_SKULL_TIP].cy + 400 < view[SKELFIT_JOINT_L_TALOCRURAL].cy);
+	CHECK(front[SKELFIT_JOINT_L_HIP].cx > front[SKELFIT_JOINT_R_HIP].cx + 20);
+	CHECK(front[SKELFIT_JOINT_L_SHOULDER].cx > front[SKELFIT_JOINT_R_SHOULDER].cx + 40);
+	CHECK(side[SKELFIT_JOINT_L_METATARSOPHALANGEAL].cx > side[SKELFIT_JOINT_L_TALOCRURAL].cx + 10);
+	for (int32_t i = 0; i < SKELFIT_JOINT_COUNT; i++) CHECK(std::fabs(front[i].cy - side[i].cy) <= 0.051);
+}
+
+// A report whose body frame has up = +z, front = -y and so left = up x front = +x, origin at the world origin.
+skelfit_report z_up_report() {
+	skelfit_report r = {};
+	r.struct_size = sizeof(r);
+	r.frame.up[2] = 1;
+	r.frame.front[1] = -1;
+	r.frame.left[0] = 1;
+	r.frame.height = 1;
+	return r;
+}
+
 } // namespace
 
 TEST_CASE("cli: a missing mesh file exits 3 with one stderr line naming it and empty stdout") {
@@ -149,17 +233,29 @@ TEST_CASE("cli: --help prints the usage on stdout and exits 0; --version names t
 	CHECK(version.out.compare(0, strlen(expected), expected) == 0);
 }
 
-TEST_CASE("cli: .bvh and .json files and --svg are refused as not supported yet, exit 2") {
+TEST_CASE("cli: .bvh and .json files are refused as not supported yet, exit 2") {
 	TempDir dir;
 	REQUIRE(!dir.path.empty());
 	std::string mesh = dir.write("t.obj", triangle_obj);
-	const char* arguments[] = {"-s rough.bvh", "-o out.bvh", "-o out.json", "--svg out.svg"};
+	const char* arguments[] = {"-s rough.bvh", "-o out.bvh", "-o out.json"};
 	for (const char* a : arguments) {
 		CAPTURE(a);
 		Result r = run(dir, "'" + mesh + "' " + a);
 		check_failure(r, 2);
 		CHECK(r.err.find("not supported yet") != std::string::npos);
 	}
+}
+
+TEST_CASE("cli: --svg without a file name is a usage error with exit 2") {
+	TempDir dir;
+	REQUIRE(!dir.path.empty());
+	std::string mesh = dir.write("t.obj", triangle_obj);
+	Result missing = run(dir, "'" + mesh + "' --svg");
+	check_failure(missing, 2);
+	CHECK(missing.err.find("--svg") != std::string::npos);
+	Result empty = run(dir, "'" + mesh + "' --svg=");
+	check_failure(empty, 2);
+	CHECK(empty.err == "skelfit: --svg needs a file name\n");
 }
 
 TEST_CASE("cli: a bad rough skeleton is an input error with exit 3") {
@@ -232,4 +328,239 @@ TEST_CASE("cli: a synthetic human gives 46 joints on stdout equal to the library
 	CHECK(report.status == 0);
 	CHECK(report.out == r.out);
 	CHECK(report.err.find("frame:") != std::string::npos);
+}
+
+TEST_CASE("cli: --svg draws every joint once in each view at the library's positions and keeps stdout") {
+	TempDir dir;
+	REQUIRE(!dir.path.empty());
+	std::string mesh = dir.file("human.obj");
+	write_human(mesh);
+	REQUIRE(skelfit_test::file_exists(mesh));
+	std::string svg_path = dir.file("fit.svg");
+	Result plain = run(dir, "'" + mesh + "'");
+	Result r = run(dir, "'" + mesh + "' --svg '" + svg_path + "'");
+	REQUIRE(r.status == 0);
+	CHECK(r.err.empty());
+	CHECK(r.out == plain.out);
+	std::vector<skelfit_io::NamedJoint> printed;
+	std::string error;
+	CHECK(skelfit_io::parse_joints(r.out.data(), r.out.size(), "stdout", printed, error));
+	CHECK(printed.size() == SKELFIT_JOINT_COUNT);
+	// Well-formed enough: one root element, balanced groups and texts, a positive viewBox at the origin.
+	std::string svg = read_text(svg_path);
+	REQUIRE(svg.size() > 1000);
+	CHECK(svg.compare(0, 4, "<svg") == 0);
+	CHECK(svg.compare(svg.size() - 7, 7, "</svg>\n") == 0);
+	CHECK(count(svg, "<svg") == 1);
+	CHECK(count(svg, "<g") == count(svg, "</g>"));
+	CHECK(count(svg, "<text") == count(svg, "</text>"));
+	CHECK(count(svg, "<title>") == count(svg, "</title>"));
+	ParsedSvg parsed = parse_svg(svg);
+	CHECK(parsed.view_box[0] == 0);
+	CHECK(parsed.view_box[1] == 0);
+	REQUIRE(parsed.view_box[2] > 100);
+	REQUIRE(parsed.view_box[3] > 100);
+	REQUIRE(parsed.joints.size() == 2 * SKELFIT_JOINT_COUNT);
+	// The same fit in-process: the circles sit where the picture's views put the library's joints (to the
+	// 0.05 units of the one printed decimal), inside the viewBox with their radius of 3.2.
+	skelfit_io::ObjMesh obj;
+	REQUIRE(skelfit_io::read_obj_file(mesh.c_str(), obj, error));
+	skelfit_test::Fit direct = skelfit_test::fit(obj.positions, obj.indices);
+	REQUIRE(direct.status == SKELFIT_OK);
+	skelfit_svg::Input input;
+	input.positions = obj.positions.data();
+	input.vertex_count = obj.positions.size() / 3;
+	input.indices = obj.indices.data();
+	input.index_count = obj.indices.size();
+	input.joints = direct.joints;
+	input.joint_count = direct.count;
+	input.report = &direct.report;
+	skelfit_svg::Picture picture = skelfit_svg::render(input);
+	for (int v = 0; v < 2; v++) {
+		const skelfit_svg::View& view = v == 0 ? picture.front : picture.side;
+		for (int32_t i = 0; i < SKELFIT_JOINT_COUNT; i++) {
+			const SvgJoint& j = parsed.joints[size_t(v * SKELFIT_JOINT_COUNT + i)];
+			CAPTURE(v);
+			CAPTURE(i);
+			CHECK(j.name == skelfit_joint_name(i));
+			CHECK(count(svg, std::string("<title>") + skelfit_joint_name(i) + ":") == 2);
+			CHECK(std::fabs(j.cx - view.x(direct.joints[i].position)) <= 0.051);
+			CHECK(std::fabs(j.cy - view.y(direct.joints[i].position)) <= 0.051);
+			CHECK(j.cx >= 3.2);
+			CHECK(j.cy >= 3.2);
+			CHECK(j.cx <= parsed.view_box[2] - 3.2);
+			CHECK(j.cy <= parsed.view_box[3] - 3.2);
+		}
+	}
+	check_upright(parsed);
+}
+
+TEST_CASE("cli: --svg of a lying, turned mesh gives the same upright picture as the standing one") {
+	TempDir dir;
+	REQUIRE(!dir.path.empty());
+	std::string standing = dir.file("standing.obj"), lying = dir.file("lying.obj");
+	write_human(standing);
+	// Up becomes +z (a quarter turn about x), then a turn of 40 degrees about z.
+	double a = 40 * 3.14159265358979323846 / 180, c = std::cos(a), s = std::sin(a);
+	double rotation[9] = {c, 0, -s, s, 0, c, 0, 1, 0};
+	write_human(lying, rotation);
+	std::string svg_standing = dir.file("standing.svg"), svg_lying = dir.file("lying.svg");
+	Result a_run = run(dir, "'" + standing + "' --svg '" + svg_standing + "'");
+	Result b_run = run(dir, "'" + lying + "' --svg '" + svg_lying + "'");
+	REQUIRE(a_run.status == 0);
+	REQUIRE(b_run.status == 0);
+	ParsedSvg p = parse_svg(read_text(svg_standing)), q = parse_svg(read_text(svg_lying));
+	REQUIRE(p.joints.size() == 2 * SKELFIT_JOINT_COUNT);
+	REQUIRE(q.joints.size() == p.joints.size());
+	check_upright(q);
+	// The fit itself moves by float rounding under rotation (a few mm); the picture adds nothing to that:
+	// within 6 SVG units (1% of the body height) for every joint in both views, and the same viewBox.
+	for (size_t i = 0; i < p.joints.size(); i++) {
+		CAPTURE(i);
+		CHECK(std::fabs(p.joints[i].cx - q.joints[i].cx) <= 6.0);
+		CHECK(std::fabs(p.joints[i].cy - q.joints[i].cy) <= 6.0);
+	}
+	CHECK(std::fabs(p.view_box[3] - q.view_box[3]) <= 1.0);
+}
+
+TEST_CASE("cli: --svg to an unwritable path exits 3 with one stderr line and nothing on stdout") {
+	TempDir dir;
+	REQUIRE(!dir.path.empty());
+	std::string mesh = dir.file("human.obj");
+	write_human(mesh);
+	std::string bad = dir.path + "/no_such_folder/fit.svg";
+	Result r = run(dir, "'" + mesh + "' --svg '" + bad + "'");
+	check_failure(r, 3);
+	CHECK(r.err.find(bad + ": cannot open for writing") != std::string::npos);
+	// With -o the joints file is not written either.
+	std::string joints = dir.file("fit.joints");
+	Result o = run(dir, "'" + mesh + "' -o '" + joints + "' --svg '" + bad + "'");
+	check_failure(o, 3);
+	CHECK(!skelfit_test::file_exists(joints));
+}
+
+TEST_CASE("cli: a failed fit writes no --svg file") {
+	TempDir dir;
+	REQUIRE(!dir.path.empty());
+	std::string mesh = dir.write("t.obj", triangle_obj);
+	std::string svg = dir.file("fit.svg");
+	check_failure(run(dir, "'" + mesh + "' --up +y --front +z --svg '" + svg + "'"), 4);
+	CHECK(!skelfit_test::file_exists(svg));
+}
+
+TEST_CASE("svg: a sphere's silhouette covers pi r^2 in both views to within the grid's cell") {
+	std::vector<float> positions;
+	std::vector<uint32_t> indices;
+	const double radius = 0.5;
+	skelfit_test::append_sphere(positions, indices, 0.2, -0.1, 1.0, radius, 32, 64);
+	skelfit_report report = z_up_report();
+	skelfit_svg::Input input;
+	input.positions = positions.data();
+	input.vertex_count = positions.size() / 3;
+	input.indices = indices.data();
+	input.index_count = indices.size();
+	input.report = &report;
+	skelfit_svg::Picture picture = skelfit_svg::render(input);
+	const double pi = 3.14159265358979323846;
+	for (const skelfit_svg::View* view : {&picture.front, &picture.side}) {
+		const skelfit_svg::Grid& g = view->silhouette;
+		// The diameter fills the 600-unit content height in 2-unit cells.
+		CHECK(g.cell == doctest::Approx(2 * radius / 300).epsilon(0.01));
+		double area = double(g.filled()) * g.cell * g.cell;
+		// The 64-gon's area is 0.16% under the circle's; the cells along the rim add up to one cell each.
+		CHECK(area >= 0.98 * pi * radius * radius);
+		CHECK(area <= pi * radius * radius + 2 * pi * radius * 1.5 * g.cell);
+		// The centre cell is filled, a corner cell is not.
+		CHECK(g.at(g.width / 2, g.height / 2));
+		CHECK(!g.at(1, 1));
+	}
+	CHECK(picture.svg.find("<path class=\"fill\" d=\"M") != std::string::npos);
+	CHECK(picture.svg.find("<path class=\"outline\" d=\"M") != std::string::npos);
+}
+
+TEST_CASE("svg: a million-triangle mesh gives a picture under 2 MB, as small as a coarse mesh's") {
+	skelfit_report report = z_up_report();
+	std::vector<size_t> sizes, filled;
+	for (int rings : {50, 500}) {
+		std::vector<float> positions;
+		std::vector<uint32_t> indices;
+		skelfit_test::append_sphere(positions, indices, 0, 0, 0.3, 0.3, rings, 2 * rings);
+		CAPTURE(indices.size() / 3);
+		skelfit_svg::Input input;
+		input.positions = positions.data();
+		input.vertex_count = positions.size() / 3;
+		input.indices = indices.data();
+		input.index_count = indices.size();
+		input.report = &report;
+		skelfit_svg::Picture picture = skelfit_svg::render(input);
+		sizes.push_back(picture.svg.size());
+		filled.push_back(picture.front.silhouette.filled());
+	}
+	CHECK(sizes[1] < 2000000);
+	// Finer tessellation of the same sphere: within 5% in size and 1% in covered cells.
+	CHECK(double(sizes[1]) == doctest::Approx(double(sizes[0])).epsilon(0.05));
+	CHECK(double(filled[1]) == doctest::Approx(double(filled[0])).epsilon(0.01));
+}
+
+TEST_CASE("svg: the views follow the body frame, whatever the mesh axes") {
+	// A box 0.4 wide (x = the person's left), 0.2 deep (y = their back), 1.0 high (z = up).
+	std::vector<float> positions = {-0.2f, -0.1f, 0, 0.2f, -0.1f, 0, 0.2f, 0.1f, 0, -0.2f, 0.1f, 0,
+	                                -0.2f, -0.1f, 1, 0.2f, -0.1f, 1, 0.2f, 0.1f, 1, -0.2f, 0.1f, 1};
+	std::vector<uint32_t> indices = {0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
+	                                 1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7};
+	skelfit_report report = z_up_report();
+	// All joints at the box's centre but three: high on the left, low at the front, and one not valid.
+	std::vector<skelfit_joint> joints(SKELFIT_JOINT_COUNT);
+	for (int32_t i = 0; i < SKELFIT_JOINT_COUNT; i++) {
+		joints[size_t(i)].id = i;
+		joints[size_t(i)].parent = skelfit_joint_parent(i);
+		joints[size_t(i)].flags = SKELFIT_JOINT_FLAG_VALID | SKELFIT_JOINT_FLAG_FEATURE;
+		joints[size_t(i)].position[2] = 0.5f;
+	}
+	float* high_left = joints[SKELFIT_JOINT_L_SHOULDER].position;
+	high_left[0] = 0.15f;
+	high_left[2] = 0.9f;
+	float* low_front = joints[SKELFIT_JOINT_L_METATARSOPHALANGEAL].position;
+	low_front[1] = -0.1f;
+	low_front[2] = 0.0f;
+	joints[SKELFIT_JOINT_R_ELBOW].flags = 0;
+	joints[SKELFIT_JOINT_L_KNEE].flags = SKELFIT_JOINT_FLAG_VALID | SKELFIT_JOINT_FLAG_FALLBACK;
+	skelfit_svg::Input input;
+	input.positions = positions.data();
+	input.vertex_count = positions.size() / 3;
+	input.indices = indices.data();
+	input.index_count = indices.size();
+	input.joints = joints.data();
+	input.joint_count = uint32_t(joints.size());
+	input.report = &report;
+	input.title = "a<b>&\"c'\xff\x01";
+	skelfit_svg::Picture picture = skelfit_svg::render(input);
+	const skelfit_svg::View& front = picture.front;
+	const skelfit_svg::View& side = picture.side;
+	const float* centre = joints[0].position;
+	// 600 units for the box's height of 1.0; +x to the right in front, -y to the right in side, +z up.
+	CHECK(front.scale == doctest::Approx(600));
+	CHECK(front.x(high_left) - front.x(centre) == doctest::Approx(0.15 * 600));
+	CHECK(front.y(centre) - front.y(high_left) == doctest::Approx(0.4 * 600));
+	CHECK(side.x(high_left) == doctest::Approx(side.x(centre)));
+	CHECK(side.x(low_front) - side.x(centre) == doctest::Approx(0.1 * 600));
+	CHECK(side.y(low_front) - side.y(centre) == doctest::Approx(0.5 * 600));
+	// The box fills the grid: 0.4 x 1.0 in front, 0.2 x 1.0 from the side, in cells of 1/300.
+	CHECK(double(front.silhouette.filled()) == doctest::Approx(0.4 * 300 * 300).epsilon(0.02));
+	CHECK(double(side.silhouette.filled()) == doctest::Approx(0.2 * 300 * 300).epsilon(0.02));
+	// One circle per valid joint and view, at those places, coloured by the flags.
+	ParsedSvg parsed = parse_svg(picture.svg);
+	REQUIRE(parsed.joints.size() == 2 * (SKELFIT_JOINT_COUNT - 1));
+	CHECK(parsed.view_box[2] == doctest::Approx(picture.width).epsilon(0.001));
+	CHECK(parsed.view_box[3] == doctest::Approx(picture.height).epsilon(0.001));
+	for (const SvgJoint& j : parsed.joints) CHECK(j.name != "r_elbow");
+	const SvgJoint& shoulder = parsed.joints[SKELFIT_JOINT_L_SHOULDER];
+	CHECK(shoulder.name == "l_shoulder");
+	CHECK(std::fabs(shoulder.cx - front.x(high_left)) <= 0.051);
+	CHECK(std::fabs(shoulder.cy - front.y(high_left)) <= 0.051);
+	CHECK(count(picture.svg, "<circle class=\"joint fallback\"") == 2);
+	CHECK(count(picture.svg, "<circle class=\"joint feature\"") == 2 * (SKELFIT_JOINT_COUNT - 2));
+	// The title is escaped: markup, a control character and a byte that is not UTF-8.
+	CHECK(picture.svg.find("a&lt;b&gt;&amp;&quot;c&apos;?\?</text>") != std::string::npos);
+	CHECK(picture.svg.find("<b>") == std::string::npos);
 }
