@@ -29,7 +29,7 @@ LDFLAGS += $(LDSAN)
 LIB_OBJ := $(BUILD)/skelfit_impl.o
 SYNTH_OBJ := $(BUILD)/synth.o
 TEST_SRC := tests/test_main.cpp tests/test_api.cpp tests/test_obj.cpp tests/test_synth.cpp \
-            tests/test_prealign.cpp tests/test_corpus.cpp tests/test_cli.cpp
+            tests/test_prealign.cpp tests/test_corpus.cpp tests/test_cli.cpp tests/test_limbs.cpp
 TEST_OBJ := $(patsubst tests/%.cpp,$(BUILD)/tests/%.o,$(TEST_SRC))
 INTERNAL_INC := $(wildcard tests/internal_*.inl)
 EXAMPLE_HDR := examples/obj_io.hpp examples/svg.hpp
@@ -97,9 +97,9 @@ bench: $(BUILD)/skelfit_bench
 	$(BUILD)/skelfit_bench
 
 fuzz:
-	@mkdir -p build/fuzz
+	@mkdir -p build/fuzz/corpus
 	clang++ -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined -I. tests/fuzz_fit.cpp skelfit_impl.cpp -o build/fuzz/fuzz_fit
-	build/fuzz/fuzz_fit -max_total_time=60 -max_len=4096
+	build/fuzz/fuzz_fit -artifact_prefix=build/fuzz/ -max_total_time=60 -max_len=4096 build/fuzz/corpus
 
 format:
 	clang-format -i skelfit.hpp skelfit_impl.cpp examples/*.cpp examples/*.hpp tests/*.cpp tests/*.hpp tests/*.c

@@ -2813,23 +2813,29 @@ static bool march(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, 
 	double ref_perimeter = 2 * kPi * radius;
 	for (int k = 0; k < max_slices; ++k) {
 		double R = std::max(1.3 * rho, 0.008 * H);
-		if (!grid.query(c, R, cand)) return false;
-		s.clear();
-		SphereCut cut{c, R};
-		if (!section_mesh(arena, m, cand.data, cand.size(), cut, s)) return false;
-		// The loop ahead: centroid in front of the centre (within 70 degrees of the direction, so that the march
-		// can turn from the shank into the foot), the best aligned.
 		int best = -1;
-		double best_score = 0.34;
-		for (size_t i = 0; i < s.loops.size(); ++i) {
-			const Loop& l = s.loops[i];
-			Vec3 d = l.centroid - c;
-			double len = length(d);
-			if (!(len > 0.2 * R) || l.perimeter < 0.05 * ref_perimeter) continue;
-			double score = dot(d, dir) / len;
-			if (score > best_score) {
-				best_score = score;
-				best = int(i);
+		// On coarse meshes a sphere can fall between two rings of vertices and cut no edge ahead: then retry with
+		// a larger sphere (1.5x, twice) before calling it the end of the limb.
+		for (int attempt = 0; attempt < 3 && best < 0; ++attempt, R *= 1.5) {
+			if (!grid.query(c, R, cand)) return false;
+			s.clear();
+			SphereCut cut{c, R};
+			if (!section_mesh(arena, m, cand.data, cand.size(), cut, s)) return false;
+			// The loop ahead: centroid in front of the centre (within 70 degrees of the direction, so that the march
+			// can turn from the shank into the foot), the best aligned.
+			double best_score = 0.34;
+			for (size_t i = 0; i < s.loops.size(); ++i) {
+				const Loop& l = s.loops[i];
+				Vec3 d = l.centroid - c;
+				double len = length(d);
+				if (!(len > 0.2 * R) || l.perimeter < 0.05 * ref_perimeter) continue;
+				// A retry's larger sphere may reach other parts: only a loop of the limb's own girth continues it.
+				if (attempt > 0 && (l.perimeter < 0.5 * ref_perimeter || l.perimeter > 1.6 * ref_perimeter)) continue;
+				double score = dot(d, dir) / len;
+				if (score > best_score) {
+					best_score = score;
+					best = int(i);
+				}
 			}
 		}
 		if (best < 0) {
@@ -2841,7 +2847,9 @@ static bool march(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, 
 		if (count >= 2 && l.perimeter > 2.0 * ref_perimeter) break;
 		if (stop) {
 			// A clean tube gives two loops (behind and ahead); a third means the sphere reaches another part.
-			if (count >= 2 && s.loops.size() > 2) break;
+			int big = 0;
+			for (size_t i = 0; i < s.loops.size(); ++i) big += s.loops[i].perimeter > 0.3 * ref_perimeter ? 1 : 0;
+			if (count >= 2 && big > 2) break;
 			double median[kMaxSlices];
 			for (int i = 0; i < count; ++i) median[i] = out[i].perimeter;
 			std::sort(median, median + count);
@@ -3175,7 +3183,7 @@ static bool fit_shoulder(Arena& arena, const Limb& limb, const Frame& f, Vec3 ar
 			wts.push_back(1 - d / reach);
 		}
 	}
-	if (arena.failed || pts.size() < 3) return false;
+	if (arena.failed || pts.size() < 2) return false;
 	Line3 line = fit_line(pts.data, wts.data, pts.size());
 	Vec3 a = line.direction;
 	if (dot(a, elbow - seed) < 0) a = -a;
@@ -3394,12 +3402,14 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 		}
 		if (leg) {
 			Vec3 ankle, paper;
-			if (fit_ankle(limb, frame, ankle, paper)) sk.set(end, ankle, feat, 0.7f);
+			if (fit_ankle(limb, frame, ankle, paper) && distance(ankle, sk.p[end]) < 0.08 * frame.height)
+				sk.set(end, ankle, feat, 0.7f);
 			else fallback(end);
 		} else {
 			Vec3 armpit, shoulder;
 			if (find_armpit(arena, mesh, frame, lateral, sk.p[root], side, armpit) &&
-			    fit_shoulder(arena, limb, frame, armpit, sk.p[root], sk.p[mid], shoulder)) {
+			    fit_shoulder(arena, limb, frame, armpit, sk.p[root], sk.p[mid], shoulder) &&
+			    distance(shoulder, sk.p[root]) < 0.08 * frame.height) {
 				sk.set(root, shoulder, feat, 0.8f);
 				if (report) {
 					int pid = li == 2 ? SKELFIT_POINT_L_ARMPIT : SKELFIT_POINT_R_ARMPIT;
@@ -3419,7 +3429,13 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 		if (report) report->limbs[li].knee_or_elbow_angle_degrees = float(angle);
 		if (!leg) {
 			Vec3 wrist;
-			if (fit_wrist(limb, nearest_u(limb, joint), wrist)) sk.set(end, wrist, feat, 0.8f);
+			// The march must have reached the hand; a wrist far from its seed is a failed search, not a feature.
+			double reach_end = DBL_MAX;
+			for (int i = 0; i < limb.count; ++i)
+				reach_end = std::min(reach_end, distance(limb.s[i].centroid, sk.p[end]));
+			if (reach_end < 0.03 * frame.height && fit_wrist(limb, nearest_u(limb, joint), wrist) &&
+			    distance(wrist, sk.p[end]) < 0.08 * frame.height)
+				sk.set(end, wrist, feat, 0.8f);
 			else fallback(end);
 			// The elbow again, now between the final shoulder and wrist.
 			angle = fit_middle_joint(limb, sk.p[root], sk.p[end], ratio, joint, by_angle);
@@ -3446,15 +3462,15 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
                    size_t index_count, const float* positions, size_t vertex_count, size_t stride,
                    const skelfit_input_joint* rough, size_t rough_count, const skelfit_options* options,
                    skelfit_report* report) {
-	// Boundary validation: every input, each class of error its own status.
+	// Boundary validation: every input, each class of error its own status. Outputs are zeroed first.
+	if (joints && joint_capacity) memset(joints, 0, size_t(joint_capacity) * sizeof(skelfit_joint));
+	if (joint_count) *joint_count = 0;
 	if (report && report->struct_size != 0 && report->struct_size != sizeof(skelfit_report))
-		return SKELFIT_ERROR_STRUCT_SIZE;
+		return SKELFIT_ERROR_STRUCT_SIZE; // a report of another size must not be written
 	if (report) {
 		memset(report, 0, sizeof(*report));
 		report->struct_size = sizeof(skelfit_report);
 	}
-	if (joints && joint_capacity) memset(joints, 0, size_t(joint_capacity) * sizeof(skelfit_joint));
-	if (joint_count) *joint_count = 0;
 	const int32_t V = SKELFIT_STAGE_VALIDATE;
 	if (!joints || !joint_count || !indices || !positions) return fail(SKELFIT_ERROR_NULL_ARGUMENT, V, report, nullptr);
 	if (joint_capacity < SKELFIT_JOINT_COUNT) return fail(SKELFIT_ERROR_CAPACITY, V, report, nullptr);

@@ -1,0 +1,267 @@
+// Hips and limbs (paper §3.3): Plumber slices and the joints found on them, on the MakeHuman corpus (with the
+// issue's bars) and on synthetic humans across poses, tessellations and placements.
+#include <doctest/doctest.h>
+
+#include <dirent.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "examples/obj_io.hpp"
+#include "skelfit.hpp"
+#include "tests/synth.hpp"
+#include "tests/test_util.hpp"
+
+namespace {
+
+const char* const kLimbs[] = {"l_hip",      "r_hip",      "l_knee",  "r_knee",  "l_talocrural",  "r_talocrural",
+                              "l_shoulder", "r_shoulder", "l_elbow", "r_elbow", "l_radiocarpal", "r_radiocarpal"};
+
+struct Mesh {
+	std::string name;
+	skelfit_io::ObjMesh obj;
+	std::map<std::string, std::vector<double>> truth;
+};
+
+std::vector<Mesh> load(const char* sub) {
+	std::vector<Mesh> out;
+	std::string dir = skelfit_test::data_dir();
+	if (dir.empty()) return out;
+	dir += std::string("/") + sub;
+	std::vector<std::string> names;
+	if (DIR* d = opendir(dir.c_str())) {
+		while (dirent* e = readdir(d)) {
+			std::string n = e->d_name;
+			if (n.size() > 4 && n.compare(n.size() - 4, 4, ".obj") == 0 &&
+			    skelfit_test::file_exists(dir + "/" + n.substr(0, n.size() - 4) + ".hanim.joints"))
+				names.push_back(n.substr(0, n.size() - 4));
+		}
+		closedir(d);
+	}
+	std::sort(names.begin(), names.end());
+	for (const auto& n : names) {
+		Mesh m;
+		m.name = n;
+		std::string err;
+		REQUIRE_MESSAGE(skelfit_io::read_obj_file((dir + "/" + n + ".obj").c_str(), m.obj, err), err);
+		std::vector<skelfit_io::NamedJoint> js;
+		REQUIRE_MESSAGE(skelfit_io::read_joints_file((dir + "/" + n + ".hanim.joints").c_str(), js, err), err);
+		for (const auto& j : js) m.truth[j.name] = {j.position[0], j.position[1], j.position[2]};
+		out.push_back(std::move(m));
+	}
+	return out;
+}
+
+skelfit_synth::Human synth(double arms, double legs, int tris = 30000, double girth = 1.0) {
+	skelfit_synth::Params p;
+	p.arm_abduction_deg = arms;
+	p.leg_spread_deg = legs;
+	p.target_triangles = tris;
+	p.girth = girth;
+	return skelfit_synth::generate(p);
+}
+
+double seg(const skelfit_test::Fit& f, int a, int b) {
+	return skelfit_test::distance(f.joints[a].position, f.joints[b].position);
+}
+
+} // namespace
+
+TEST_CASE("limbs: MakeHuman corpus and posed bodies within 20 mm mean and 45 mm max, with and without hints") {
+	if (skelfit_test::data_dir().empty()) {
+		MESSAGE("skipped: ../shared/data is absent");
+		return;
+	}
+	std::vector<Mesh> all = load("makehuman/corpus");
+	std::vector<Mesh> posed = load("makehuman/posed");
+	for (auto& m : posed) all.push_back(std::move(m));
+	REQUIRE(all.size() >= 19);
+	for (bool hints : {true, false}) {
+		CAPTURE(hints);
+		double sum = 0, worst = 0;
+		int n = 0;
+		for (const Mesh& m : all) {
+			CAPTURE(m.name);
+			skelfit_options o = {};
+			if (hints) {
+				o.up[1] = 1;
+				o.front[2] = 1;
+			}
+			skelfit_test::Fit f = skelfit_test::fit(m.obj.positions, m.obj.indices, &o);
+			REQUIRE(f.status == SKELFIT_OK);
+			for (const char* j : kLimbs) {
+				CAPTURE(j);
+				double e = skelfit_test::distance(f.joints[skelfit_joint_from_name(j)].position, m.truth.at(j).data());
+				CHECK(e < 0.045);
+				sum += e;
+				worst = std::max(worst, e);
+				++n;
+			}
+			// The limbs were sliced (Plumber) and the report says how.
+			for (int l = 0; l < 4; ++l) CHECK(f.report.limbs[l].slice_count >= 5u);
+			// The 1.5k proxy's armpit is a single coarse corner; from 3k triangles up it is found.
+			if (m.obj.indices.size() / 3 >= 2500) {
+				CHECK(f.report.points[SKELFIT_POINT_L_ARMPIT].valid == 1u);
+				CHECK(f.report.points[SKELFIT_POINT_R_ARMPIT].valid == 1u);
+			}
+		}
+		MESSAGE("limb joints ", std::string(hints ? "hinted" : "unhinted"), ": mean ", sum / n * 1000, " mm, max ",
+		        worst * 1000, " mm");
+		CHECK(sum / n < 0.020);
+	}
+}
+
+TEST_CASE("limbs: tessellation moves the limb joints little (paper Table 1, male_average 3k and 107k vs 27k)") {
+	if (skelfit_test::data_dir().empty()) {
+		MESSAGE("skipped: ../shared/data is absent");
+		return;
+	}
+	std::vector<Mesh> all = load("makehuman/corpus");
+	auto find = [&](const char* n) -> const Mesh* {
+		for (const Mesh& m : all)
+			if (m.name == n) return &m;
+		return nullptr;
+	};
+	const Mesh* base = find("male_average");
+	REQUIRE(base != nullptr);
+	skelfit_options o = {};
+	o.up[1] = 1;
+	o.front[2] = 1;
+	skelfit_test::Fit ref = skelfit_test::fit(base->obj.positions, base->obj.indices, &o);
+	REQUIRE(ref.status == SKELFIT_OK);
+	for (const char* other : {"male_average__male1591", "male_average__sub1"}) {
+		const Mesh* m = find(other);
+		REQUIRE(m != nullptr);
+		CAPTURE(other);
+		skelfit_test::Fit f = skelfit_test::fit(m->obj.positions, m->obj.indices, &o);
+		REQUIRE(f.status == SKELFIT_OK);
+		double sum = 0;
+		for (const char* j : kLimbs) {
+			int id = skelfit_joint_from_name(j);
+			sum += skelfit_test::distance(f.joints[id].position, ref.joints[id].position);
+		}
+		MESSAGE(std::string(other), ": mean limb-joint difference to 27k ", sum / 12 * 1000, " mm");
+		// 3k proxies differ in shape, not only in tessellation (they are fitted to the body, not subdivided).
+		CHECK(sum / 12 < (std::string(other) == "male_average__sub1" ? 0.003 : 0.012));
+	}
+}
+
+TEST_CASE("limbs: synthetic humans from 30 to 90 degrees of abduction keep every limb joint near the truth") {
+	for (double arms : {30.0, 45.0, 60.0, 90.0})
+		for (double legs : {0.0, 10.0}) {
+			CAPTURE(arms);
+			CAPTURE(legs);
+			skelfit_synth::Human h = synth(arms, legs);
+			skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
+			REQUIRE(f.status == SKELFIT_OK);
+			for (const char* j : kLimbs) {
+				CAPTURE(j);
+				const auto* g = h.find(j);
+				REQUIRE(g != nullptr);
+				// 4% of H: the generator's shoulder sits 5 cm lateral of its armpit and its segment proportions are
+				// Winter's landmark lengths, not de Leva's joint-centre lengths the fit assumes for straight limbs.
+				CHECK(skelfit_test::distance(f.joints[skelfit_joint_from_name(j)].position, g->position) <
+				      0.04 * h.height);
+			}
+			// Order along the limbs: hip above knee above ankle; elbow between shoulder and wrist.
+			for (int s = 0; s < 2; ++s) {
+				int hip = s ? SKELFIT_JOINT_R_HIP : SKELFIT_JOINT_L_HIP;
+				int sh = s ? SKELFIT_JOINT_R_SHOULDER : SKELFIT_JOINT_L_SHOULDER;
+				CHECK(f.joints[hip].position[1] > f.joints[hip + 1].position[1]);
+				CHECK(f.joints[hip + 1].position[1] > f.joints[hip + 2].position[1]);
+				CHECK(seg(f, sh, sh + 1) + seg(f, sh + 1, sh + 2) < 1.05 * seg(f, sh, sh + 2) + 0.01);
+			}
+		}
+}
+
+TEST_CASE("limbs: knees, ankles and wrists on synthetic humans are found by their features within 3 cm") {
+	skelfit_synth::Human h = synth(45, 4);
+	skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
+	REQUIRE(f.status == SKELFIT_OK);
+	for (const char* j : {"l_knee", "r_knee", "l_talocrural", "r_talocrural", "l_radiocarpal", "r_radiocarpal"}) {
+		CAPTURE(j);
+		int id = skelfit_joint_from_name(j);
+		CHECK(skelfit_test::distance(f.joints[id].position, h.find(j)->position) < 0.03);
+	}
+	// Straight limbs: knees and elbows come from the anthropometric ratio, flagged as such; the report keeps the
+	// smallest angle found (close to straight).
+	CHECK((f.joints[SKELFIT_JOINT_L_KNEE].flags & SKELFIT_JOINT_FLAG_FALLBACK) != 0);
+	CHECK(f.report.limbs[0].knee_or_elbow_angle_degrees > 150.0f);
+	CHECK(f.report.limbs[2].knee_or_elbow_angle_degrees > 150.0f);
+	CHECK((f.joints[SKELFIT_JOINT_L_TALOCRURAL].flags & SKELFIT_JOINT_FLAG_FEATURE) != 0);
+	CHECK((f.joints[SKELFIT_JOINT_L_RADIOCARPAL].flags & SKELFIT_JOINT_FLAG_FEATURE) != 0);
+	CHECK((f.joints[SKELFIT_JOINT_L_SHOULDER].flags & SKELFIT_JOINT_FLAG_FEATURE) != 0);
+	CHECK((f.joints[SKELFIT_JOINT_L_HIP].flags & SKELFIT_JOINT_FLAG_FEATURE) != 0);
+}
+
+TEST_CASE("limbs: a bent elbow is found at its bend (smallest angle on the centroid curve)") {
+	skelfit_synth::Params p;
+	p.arm_abduction_deg = 45;
+	p.elbow_flexion_deg = 60;
+	p.target_triangles = 30000;
+	skelfit_synth::Human h = skelfit_synth::generate(p);
+	skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
+	REQUIRE(f.status == SKELFIT_OK);
+	for (int id : {SKELFIT_JOINT_L_ELBOW, SKELFIT_JOINT_R_ELBOW}) {
+		CAPTURE(id);
+		CHECK((f.joints[id].flags & SKELFIT_JOINT_FLAG_FEATURE) != 0);
+		CHECK(skelfit_test::distance(f.joints[id].position, h.find(skelfit_joint_name(id))->position) < 0.04);
+	}
+	CHECK(f.report.limbs[2].knee_or_elbow_angle_degrees < 150.0f);
+}
+
+TEST_CASE("limbs: thigh and shank lengths do not depend on the pose (legs 0..15 degrees, arms 30..90)") {
+	double lo[2] = {1e9, 1e9}, hi[2] = {-1e9, -1e9};
+	for (double arms : {30.0, 60.0, 90.0})
+		for (double legs : {0.0, 7.0, 15.0}) {
+			skelfit_synth::Human h = synth(arms, legs);
+			skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
+			REQUIRE(f.status == SKELFIT_OK);
+			double thigh = 0.5 * (seg(f, SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_L_KNEE) +
+			                      seg(f, SKELFIT_JOINT_R_HIP, SKELFIT_JOINT_R_KNEE));
+			double shank = 0.5 * (seg(f, SKELFIT_JOINT_L_KNEE, SKELFIT_JOINT_L_TALOCRURAL) +
+			                      seg(f, SKELFIT_JOINT_R_KNEE, SKELFIT_JOINT_R_TALOCRURAL));
+			lo[0] = std::min(lo[0], thigh);
+			hi[0] = std::max(hi[0], thigh);
+			lo[1] = std::min(lo[1], shank);
+			hi[1] = std::max(hi[1], shank);
+		}
+	MESSAGE("thigh spread ", (hi[0] - lo[0]) * 1000, " mm, shank spread ", (hi[1] - lo[1]) * 1000, " mm");
+	// The paper's 9 mm; the generator itself lengthens the legs by up to 7 mm as it spreads them (it keeps the height).
+	CHECK(hi[0] - lo[0] < 0.009);
+	CHECK(hi[1] - lo[1] < 0.009);
+}
+
+TEST_CASE("limbs: left and right limbs of a symmetric body match") {
+	skelfit_synth::Human h = synth(60, 6);
+	skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
+	REQUIRE(f.status == SKELFIT_OK);
+	for (int l : {SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_L_KNEE, SKELFIT_JOINT_L_TALOCRURAL}) {
+		const float* a = f.joints[l].position;
+		const float* b = f.joints[l + 4].position;
+		CHECK(std::fabs(a[0] + b[0]) < 0.002);
+		CHECK(std::fabs(a[1] - b[1]) < 0.002);
+		CHECK(std::fabs(a[2] - b[2]) < 0.002);
+	}
+	for (int l : {SKELFIT_JOINT_L_SHOULDER, SKELFIT_JOINT_L_ELBOW, SKELFIT_JOINT_L_RADIOCARPAL}) {
+		const float* a = f.joints[l].position;
+		const float* b = f.joints[l + 5].position;
+		CHECK(std::fabs(a[0] + b[0]) < 0.003);
+		CHECK(std::fabs(a[1] - b[1]) < 0.003);
+		CHECK(std::fabs(a[2] - b[2]) < 0.003);
+	}
+}
+
+TEST_CASE("limbs: a coarse synthetic human (2k triangles) still gets every limb joint within 6% of height") {
+	skelfit_synth::Human h = synth(45, 4, 2000);
+	skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
+	REQUIRE(f.status == SKELFIT_OK);
+	for (const char* j : kLimbs) {
+		CAPTURE(j);
+		CHECK(skelfit_test::distance(f.joints[skelfit_joint_from_name(j)].position, h.find(j)->position) <
+		      0.06 * h.height);
+	}
+}
