@@ -3443,6 +3443,16 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 			if (report) report->limbs[li].knee_or_elbow_angle_degrees = float(angle);
 		}
 	}
+	// The joints derived from the fitted ones: humanoid_root at the pelvis centre between the hips (where
+	// MakeHuman and most game rigs put it), and the acromioclavicular joints above and medial of the final
+	// shoulders (same rule as the pre-alignment's, now from the fitted shoulder).
+	Vec3 root = (sk.p[SKELFIT_JOINT_L_HIP] + sk.p[SKELFIT_JOINT_R_HIP]) * 0.5;
+	sk.set(SKELFIT_JOINT_HUMANOID_ROOT, root, SKELFIT_JOINT_FLAG_DERIVED, 0.6f);
+	for (int base : {SKELFIT_JOINT_L_STERNOCLAVICULAR, SKELFIT_JOINT_R_STERNOCLAVICULAR}) {
+		Vec3 sh = sk.p[base + 2], sc = sk.p[base];
+		Vec3 ac = lerp(sh, reject(sc, frame.up) + frame.up * dot(sh, frame.up), 0.45) + frame.up * (0.025 * frame.height);
+		sk.set(base + 1, ac, SKELFIT_JOINT_FLAG_DERIVED, 0.3f);
+	}
 	if (report) report->stages_done |= (1u << SKELFIT_STAGE_HIPS) | (1u << SKELFIT_STAGE_LIMBS);
 }
 
