@@ -3450,7 +3450,8 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 	sk.set(SKELFIT_JOINT_HUMANOID_ROOT, root, SKELFIT_JOINT_FLAG_DERIVED, 0.6f);
 	for (int base : {SKELFIT_JOINT_L_STERNOCLAVICULAR, SKELFIT_JOINT_R_STERNOCLAVICULAR}) {
 		Vec3 sh = sk.p[base + 2], sc = sk.p[base];
-		Vec3 ac = lerp(sh, reject(sc, frame.up) + frame.up * dot(sh, frame.up), 0.45) + frame.up * (0.025 * frame.height);
+		Vec3 ac =
+		    lerp(sh, reject(sc, frame.up) + frame.up * dot(sh, frame.up), 0.45) + frame.up * (0.025 * frame.height);
 		sk.set(base + 1, ac, SKELFIT_JOINT_FLAG_DERIVED, 0.3f);
 	}
 	if (report) report->stages_done |= (1u << SKELFIT_STAGE_HIPS) | (1u << SKELFIT_STAGE_LIMBS);

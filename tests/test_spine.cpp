@@ -1,0 +1,126 @@
+// Body frame, head and spine (paper §3.1, §3.2) on synthetic humans: frame axes, skull base, the torso's
+// characteristic points and the vertebral joints against the generator's skeleton.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "skelfit.hpp"
+#include "tests/synth.hpp"
+#include "tests/test_util.hpp"
+
+namespace {
+
+skelfit_synth::Human body(double yaw_deg = 0, int tris = 30000, double arms = 45) {
+	skelfit_synth::Params p;
+	p.target_triangles = tris;
+	p.arm_abduction_deg = arms;
+	double y = yaw_deg * 3.14159265358979 / 180;
+	double R[9] = {std::cos(y), 0, std::sin(y), 0, 1, 0, -std::sin(y), 0, std::cos(y)};
+	for (int i = 0; i < 9; ++i) p.rotation[i] = R[i];
+	return skelfit_synth::generate(p);
+}
+
+double gt_height(const skelfit_synth::Human& h, const char* n) {
+	return h.find(n)->position[1];
+}
+
+} // namespace
+
+TEST_CASE("spine: the body frame from the head slices is within 1 degree on synthetic humans at any yaw") {
+	for (double yaw : {0.0, 30.0, 100.0, -150.0}) {
+		CAPTURE(yaw);
+		skelfit_synth::Human h = body(yaw);
+		skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
+		REQUIRE(f.status == SKELFIT_OK);
+		double y = yaw * 3.14159265358979 / 180;
+		const float* u = f.report.frame.up;
+		const float* fr = f.report.frame.front;
+		CHECK(u[1] > std::cos(1.0 * 3.14159265 / 180));
+		// The front's direction in the transverse plane (its yaw) within 1 degree.
+		double fx = fr[0], fz = fr[2], n = std::sqrt(fx * fx + fz * fz);
+		CHECK((fx * std::sin(y) + fz * std::cos(y)) / n > std::cos(1.0 * 3.14159265 / 180));
+		CHECK(f.report.frame.front_cue == uint32_t(SKELFIT_CUE_FACE));
+		CHECK(f.report.front_votes[0] > 0.15f);
+		CHECK(f.report.head_stop_reason >= 1u);
+		CHECK(f.report.head_slice_count >= 20u);
+	}
+}
+
+TEST_CASE("spine: skull base at nose height in the head, skull tip on the cranial roof") {
+	skelfit_synth::Human h = body();
+	skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
+	REQUIRE(f.status == SKELFIT_OK);
+	// 20 mm: the generator puts the skull base 16 mm below the slice of the nose tip that §3.1 uses.
+	CHECK(skelfit_test::distance(f.joints[SKELFIT_JOINT_SKULLBASE].position, h.find("skullbase")->position) < 0.020);
+	CHECK(f.joints[SKELFIT_JOINT_SKULL_TIP].position[1] == doctest::Approx(h.height).epsilon(0.005));
+	CHECK(std::fabs(f.joints[SKELFIT_JOINT_SKULL_TIP].position[0] - f.joints[SKELFIT_JOINT_SKULLBASE].position[0]) <
+	      1e-4);
+	// The occipital circle's centre lies behind the head centroid and in front of the back of the head.
+	CHECK(f.report.points[SKELFIT_POINT_OCCIPITAL_CENTER].valid == 1u);
+	CHECK(f.report.points[SKELFIT_POINT_OCCIPITAL_CENTER].position[2] <
+	      f.report.points[SKELFIT_POINT_HEAD_CENTROID].position[2]);
+}
+
+TEST_CASE("spine: the back and lumbar points sit at the generator's kyphosis and lordosis (T6/T7, L3/L4)") {
+	skelfit_synth::Human h = body();
+	skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
+	REQUIRE(f.status == SKELFIT_OK);
+	const skelfit_point* p = f.report.points;
+	REQUIRE(p[SKELFIT_POINT_BACK].valid == 1u);
+	REQUIRE(p[SKELFIT_POINT_LUMBAR].valid == 1u);
+	// The generator builds the back bulge exactly behind T6/T7 and the hollow behind L3/L4.
+	CHECK(std::fabs(p[SKELFIT_POINT_BACK].position[1] - gt_height(h, "vt6")) < 0.02);
+	CHECK(std::fabs(p[SKELFIT_POINT_LUMBAR].position[1] - gt_height(h, "vl3")) < 0.01);
+	// Order of the characteristic points from the crotch up.
+	CHECK(p[SKELFIT_POINT_CROTCH].position[1] < p[SKELFIT_POINT_SACROILIAC].position[1]);
+	CHECK(p[SKELFIT_POINT_SACROILIAC].position[1] < p[SKELFIT_POINT_LUMBAR].position[1]);
+	CHECK(p[SKELFIT_POINT_LUMBAR].position[1] < p[SKELFIT_POINT_BACK].position[1]);
+	CHECK(p[SKELFIT_POINT_BACK].position[1] < p[SKELFIT_POINT_NECK].position[1]);
+	// Back points behind, throat in front of the median line.
+	CHECK(p[SKELFIT_POINT_BACK].position[2] < p[SKELFIT_POINT_LUMBAR].position[2]);
+	CHECK(p[SKELFIT_POINT_THROAT].position[2] > p[SKELFIT_POINT_NECK].position[2]);
+	// L3/L4 as a control point: within 10 mm of the generator's joint.
+	CHECK(skelfit_test::distance(f.joints[SKELFIT_JOINT_VL3].position, h.find("vl3")->position) < 0.010);
+	// T6/T7: within 25 mm (the fit's thoracic depth 0.032 H against the generator's 0.040 H).
+	CHECK(skelfit_test::distance(f.joints[SKELFIT_JOINT_VT6].position, h.find("vt6")->position) < 0.025);
+}
+
+TEST_CASE("spine: the 24 vertebral joints descend in the median plane, inside the torso, spaced as Eq. (1) wants") {
+	for (int tris : {2000, 30000, 200000}) {
+		CAPTURE(tris);
+		skelfit_synth::Human h = body(0, tris);
+		skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
+		REQUIRE(f.status == SKELFIT_OK);
+		CHECK(f.report.spine_control_count == 6u);
+		std::vector<double> seg;
+		for (int id = SKELFIT_JOINT_SACROILIAC; id < SKELFIT_JOINT_SKULLBASE; ++id) {
+			CAPTURE(skelfit_joint_name(id));
+			const float* a = f.joints[id].position;
+			const float* b = f.joints[id + 1].position;
+			CHECK(a[1] < b[1]);
+			CHECK(std::fabs(a[0]) < 0.002); // the median plane of a symmetric body is x = 0
+			seg.push_back(skelfit_test::distance(a, b));
+			if (tris == 30000) {
+				double q[3] = {a[0], a[1], a[2]};
+				CHECK(skelfit_test::winding_number(h.positions, h.indices, q) > 0.5);
+			}
+		}
+		// Between fixed joints the spacing varies smoothly: neighbours within a factor 1.6.
+		for (size_t i = 1; i < seg.size(); ++i)
+			CHECK(std::max(seg[i], seg[i - 1]) < 1.6 * std::min(seg[i], seg[i - 1]));
+	}
+}
+
+TEST_CASE("spine: C7/T1 at the cervicale height and a third of the neck's depth from the back") {
+	skelfit_synth::Human h = body();
+	skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
+	REQUIRE(f.status == SKELFIT_OK);
+	// ANSUR II cervicale height 0.856 of stature (the generator puts C7/T1 lower, at 0.838 H).
+	CHECK(f.joints[SKELFIT_JOINT_VC7].position[1] == doctest::Approx(0.856 * h.height).epsilon(0.003));
+	CHECK(skelfit_test::distance(f.joints[SKELFIT_JOINT_VC7].position, h.find("vc7")->position) < 0.035);
+	double q[3] = {f.joints[SKELFIT_JOINT_VC7].position[0], f.joints[SKELFIT_JOINT_VC7].position[1],
+	               f.joints[SKELFIT_JOINT_VC7].position[2]};
+	CHECK(skelfit_test::winding_number(h.positions, h.indices, q) > 0.5);
+}
