@@ -3364,15 +3364,22 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 	if (spine.control_count > 0) {
 		Vec3 lh, rh;
 		double h_used;
+		// Thighs that touch (heavy bodies, legs together) hide the crotch: the median section then runs down
+		// between them and its lowest point lands near the knees. A crotch under 0.40 H is not one (ANSUR II:
+		// crotch height 0.47 H, sd ~0.015 H); the anthropometric height stands in, flagged as a fallback.
+		double h_crotch = spine.points.h[TorsoPoints::CROTCH];
+		bool crotch_ok = h_crotch > 0.40 * frame.height;
+		if (!crotch_ok) h_crotch = 0.47 * frame.height;
 		// The paper's height is the midpoint of crotch and sacroiliac point (0.5); PAPER-NOTES measured it ~19 mm
 		// low on every corpus body. The femoral head centre lies nearer the level of the gluteal prominence (the
 		// sacroiliac point) than the perineum (the crotch): two thirds of the way up (mean error on the corpus
 		// 20 mm against 26 mm at the midpoint).
 		double frac = 2.0 / 3.0;
-		if (fit_hips(arena, mesh, index, frame, lateral, spine.points.h[TorsoPoints::CROTCH],
-		             spine.points.h[TorsoPoints::SACROILIAC], frac, lh, rh, h_used)) {
-			sk.set(SKELFIT_JOINT_L_HIP, lh, feat, 0.8f);
-			sk.set(SKELFIT_JOINT_R_HIP, rh, feat, 0.8f);
+		if (fit_hips(arena, mesh, index, frame, lateral, h_crotch, spine.points.h[TorsoPoints::SACROILIAC], frac, lh, rh,
+		             h_used)) {
+			sk.set(SKELFIT_JOINT_L_HIP, lh, crotch_ok ? feat : fb, crotch_ok ? 0.8f : 0.4f);
+			sk.set(SKELFIT_JOINT_R_HIP, rh, crotch_ok ? feat : fb, crotch_ok ? 0.8f : 0.4f);
+			if (!crotch_ok) warnings |= SKELFIT_WARNING_FALLBACK_USED;
 		} else {
 			fallback(SKELFIT_JOINT_L_HIP);
 			fallback(SKELFIT_JOINT_R_HIP);
