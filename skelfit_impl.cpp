@@ -1437,6 +1437,26 @@ static void blobs_of(const Section& s, Blob* out, uint32_t capacity) {
 		if (out[b].perimeter > 0) out[b].centroid = out[b].centroid * (1 / out[b].perimeter);
 }
 
+// Compressed bucket lists (CSR), shared by the slicing indices: visit(t, emit) calls emit(b) for every bucket b
+// that item t belongs to; afterwards the items of bucket b are items[start[b] .. start[b + 1]).
+template <typename Visit>
+static bool build_buckets(size_t buckets, size_t item_count, Visit visit, Buf<uint32_t>& start, Buf<uint32_t>& items) {
+	if (!start.resize(buckets + 1)) return false;
+	memset(start.data, 0, start.size() * sizeof(uint32_t));
+	for (size_t t = 0; t < item_count; ++t) visit(t, [&](size_t b) { start[b]++; });
+	uint32_t sum = 0;
+	for (size_t b = 0; b <= buckets; ++b) {
+		uint32_t c = start[b];
+		start[b] = sum;
+		sum += c;
+	}
+	if (!items.resize(sum)) return false;
+	for (size_t t = 0; t < item_count; ++t) visit(t, [&](size_t b) { items[start[b]++] = uint32_t(t); });
+	for (size_t b = buckets; b > 0; --b) start[b] = start[b - 1];
+	start[0] = 0;
+	return true;
+}
+
 // Slicing index for many parallel planes along one axis: triangles bucketed by their extent along the axis,
 // so that a plane at height h only visits the triangles of h's bucket (each triangle is in every bucket its
 // extent touches). Build O(n), query O(bucket).
@@ -1453,38 +1473,22 @@ struct AxisIndex {
 		size_t n = m.triangle_count();
 		lo = DBL_MAX;
 		hi = -DBL_MAX;
-		for (size_t i = 0; i < m.vertices.size(); ++i) {
-			double h = dot(m.vertices[i], axis);
+		// The range of the body's triangles (not of unused vertices or dropped parts).
+		for (size_t i = 0; i < m.triangles.size(); ++i) {
+			double h = dot(m.vertices[m.triangles[i]], axis);
 			lo = std::min(lo, h);
 			hi = std::max(hi, h);
 		}
 		buckets = uint32_t(std::min<size_t>(4096, std::max<size_t>(16, n / 8)));
 		bucket_size = std::max((hi - lo) / buckets, 1e-300);
-		if (!start.resize(size_t(buckets) + 1)) return false;
-		for (int pass = 0; pass < 2; ++pass) {
-			if (pass == 1) {
-				uint32_t sum = 0;
-				for (uint32_t b = 0; b <= buckets; ++b) {
-					uint32_t c = start[b];
-					start[b] = sum;
-					sum += c;
-				}
-				if (!items.resize(sum)) return false;
-			}
-			for (size_t t = 0; t < n; ++t) {
-				double a = dot(m.corner(t, 0), axis), b = dot(m.corner(t, 1), axis), c = dot(m.corner(t, 2), axis);
-				uint32_t b0 = bucket_of(std::min(a, std::min(b, c))), b1 = bucket_of(std::max(a, std::max(b, c)));
-				for (uint32_t k = b0; k <= b1; ++k) {
-					if (pass == 0) start[k]++;
-					else items[start[k]++] = uint32_t(t);
-				}
-			}
-			if (pass == 1) {
-				for (uint32_t b = buckets; b > 0; --b) start[b] = start[b - 1];
-				start[0] = 0;
-			}
-		}
-		return true;
+		return build_buckets(
+		    buckets, n,
+		    [&](size_t t, auto emit) {
+			    double a = dot(m.corner(t, 0), axis), b = dot(m.corner(t, 1), axis), c = dot(m.corner(t, 2), axis);
+			    uint32_t b0 = bucket_of(std::min(a, std::min(b, c))), b1 = bucket_of(std::max(a, std::max(b, c)));
+			    for (uint32_t k = b0; k <= b1; ++k) emit(k);
+		    },
+		    start, items);
 	}
 	uint32_t bucket_of(double h) const {
 		double f = (h - lo) / bucket_size;
@@ -2715,38 +2719,22 @@ struct GridIndex {
 		for (int k = 0; k < 3; ++k)
 			n[k] = std::min(256, std::max(1, int(ceil((m.bbox_max[k] - m.bbox_min[k]) / cell)) + 1));
 		size_t cells = size_t(n[0]) * size_t(n[1]) * size_t(n[2]);
-		if (!start.resize(cells + 1) || !stamp.resize(m.triangle_count())) return false;
-		for (int pass = 0; pass < 2; ++pass) {
-			if (pass == 1) {
-				uint32_t sum = 0;
-				for (size_t c = 0; c <= cells; ++c) {
-					uint32_t v = start[c];
-					start[c] = sum;
-					sum += v;
-				}
-				if (!items.resize(sum)) return false;
-			}
-			for (size_t t = 0; t < m.triangle_count(); ++t) {
-				Vec3 a = m.corner(t, 0), b = m.corner(t, 1), c = m.corner(t, 2);
-				int i0[3], i1[3];
-				for (int k = 0; k < 3; ++k) {
-					i0[k] = clampi(std::min(a[k], std::min(b[k], c[k])), k);
-					i1[k] = clampi(std::max(a[k], std::max(b[k], c[k])), k);
-				}
-				for (int z = i0[2]; z <= i1[2]; ++z)
-					for (int y = i0[1]; y <= i1[1]; ++y)
-						for (int x = i0[0]; x <= i1[0]; ++x) {
-							size_t id = (size_t(z) * size_t(n[1]) + size_t(y)) * size_t(n[0]) + size_t(x);
-							if (pass == 0) start[id]++;
-							else items[start[id]++] = uint32_t(t);
-						}
-			}
-			if (pass == 1) {
-				for (size_t c = cells; c > 0; --c) start[c] = start[c - 1];
-				start[0] = 0;
-			}
-		}
-		return true;
+		if (!stamp.resize(m.triangle_count())) return false;
+		return build_buckets(
+		    cells, m.triangle_count(),
+		    [&](size_t t, auto emit) {
+			    Vec3 a = m.corner(t, 0), b = m.corner(t, 1), c = m.corner(t, 2);
+			    int i0[3], i1[3];
+			    for (int k = 0; k < 3; ++k) {
+				    i0[k] = clampi(std::min(a[k], std::min(b[k], c[k])), k);
+				    i1[k] = clampi(std::max(a[k], std::max(b[k], c[k])), k);
+			    }
+			    for (int z = i0[2]; z <= i1[2]; ++z)
+				    for (int y = i0[1]; y <= i1[1]; ++y)
+					    for (int x = i0[0]; x <= i1[0]; ++x)
+						    emit((size_t(z) * size_t(n[1]) + size_t(y)) * size_t(n[0]) + size_t(x));
+		    },
+		    start, items);
 	}
 	// Triangles whose cells overlap the box [c - r, c + r], each once.
 	bool query(Vec3 c, double r, Buf<uint32_t>& out) {
@@ -3375,8 +3363,8 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 		// sacroiliac point) than the perineum (the crotch): two thirds of the way up (mean error on the corpus
 		// 20 mm against 26 mm at the midpoint).
 		double frac = 2.0 / 3.0;
-		if (fit_hips(arena, mesh, index, frame, lateral, h_crotch, spine.points.h[TorsoPoints::SACROILIAC], frac, lh, rh,
-		             h_used)) {
+		if (fit_hips(arena, mesh, index, frame, lateral, h_crotch, spine.points.h[TorsoPoints::SACROILIAC], frac, lh,
+		             rh, h_used)) {
 			sk.set(SKELFIT_JOINT_L_HIP, lh, crotch_ok ? feat : fb, crotch_ok ? 0.8f : 0.4f);
 			sk.set(SKELFIT_JOINT_R_HIP, rh, crotch_ok ? feat : fb, crotch_ok ? 0.8f : 0.4f);
 			if (!crotch_ok) warnings |= SKELFIT_WARNING_FALLBACK_USED;

@@ -2,8 +2,6 @@
 // re-posed MakeHuman bodies, and two third-party meshes. Every case skips, saying so, when the data is absent.
 #include <doctest/doctest.h>
 
-#include <dirent.h>
-
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -32,17 +30,7 @@ const std::vector<Body>& bodies(const std::string& sub) {
 	std::string dir = skelfit_test::data_dir();
 	if (dir.empty()) return out;
 	dir += "/" + sub;
-	std::vector<std::string> names;
-	if (DIR* d = opendir(dir.c_str())) {
-		while (dirent* e = readdir(d)) {
-			std::string n = e->d_name;
-			if (n.size() > 4 && n.compare(n.size() - 4, 4, ".obj") == 0 &&
-			    skelfit_test::file_exists(dir + "/" + n.substr(0, n.size() - 4) + ".hanim.joints"))
-				names.push_back(n.substr(0, n.size() - 4));
-		}
-		closedir(d);
-	}
-	std::sort(names.begin(), names.end());
+	std::vector<std::string> names = skelfit_test::meshes_with_truth(dir);
 	for (const std::string& n : names) {
 		Body b;
 		b.name = n;

@@ -2,8 +2,6 @@
 // issue's bars) and on synthetic humans across poses, tessellations and placements.
 #include <doctest/doctest.h>
 
-#include <dirent.h>
-
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -31,17 +29,7 @@ std::vector<Mesh> load(const char* sub) {
 	std::string dir = skelfit_test::data_dir();
 	if (dir.empty()) return out;
 	dir += std::string("/") + sub;
-	std::vector<std::string> names;
-	if (DIR* d = opendir(dir.c_str())) {
-		while (dirent* e = readdir(d)) {
-			std::string n = e->d_name;
-			if (n.size() > 4 && n.compare(n.size() - 4, 4, ".obj") == 0 &&
-			    skelfit_test::file_exists(dir + "/" + n.substr(0, n.size() - 4) + ".hanim.joints"))
-				names.push_back(n.substr(0, n.size() - 4));
-		}
-		closedir(d);
-	}
-	std::sort(names.begin(), names.end());
+	std::vector<std::string> names = skelfit_test::meshes_with_truth(dir);
 	for (const auto& n : names) {
 		Mesh m;
 		m.name = n;

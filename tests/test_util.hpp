@@ -1,6 +1,9 @@
 // Small helpers shared by the test files: where the shared data lives, distances, fitting a mesh.
 #pragma once
+#include <dirent.h>
 #include <sys/stat.h>
+
+#include <algorithm>
 
 #include <cmath>
 #include <cstdlib>
@@ -34,6 +37,22 @@ inline double distance(const float* a, const double* b) {
 inline double distance(const float* a, const float* b) {
 	double dx = double(a[0]) - b[0], dy = double(a[1]) - b[1], dz = double(a[2]) - b[2];
 	return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+// Names NAME (sorted) of the NAME.obj files in dir that have a NAME.hanim.joints ground truth next to them.
+inline std::vector<std::string> meshes_with_truth(const std::string& dir) {
+	std::vector<std::string> names;
+	if (DIR* d = opendir(dir.c_str())) {
+		while (dirent* e = readdir(d)) {
+			std::string n = e->d_name;
+			if (n.size() > 4 && n.compare(n.size() - 4, 4, ".obj") == 0 &&
+			    file_exists(dir + "/" + n.substr(0, n.size() - 4) + ".hanim.joints"))
+				names.push_back(n.substr(0, n.size() - 4));
+		}
+		closedir(d);
+	}
+	std::sort(names.begin(), names.end());
+	return names;
 }
 
 // Result of one skelfit_fit call with defaults for everything not given.
