@@ -2550,8 +2550,18 @@ static bool hollow(const Silhouette& s, double ha, double hb, int& best) {
 			best = k;
 		}
 	}
-	if (depth == 0) best = (k0 + k1) / 2;
-	return depth > 0;
+	if (depth == 0) {
+		best = (k0 + k1) / 2;
+		return false;
+	}
+	// As for the bulges (plateau_centre): the middle of the run within 0.6% of H of the deepest point.
+	double tol = 0.006 * s.dh / 0.002;
+	auto depth_at = [&](int k) { return s.back[size_t(k)] - (d0 + (d1 - d0) * double(k - k0) / double(k1 - k0)); };
+	int a = best, b = best;
+	while (a > k0 + 1 && depth_at(a - 1) >= depth - tol) --a;
+	while (b < k1 - 1 && depth_at(b + 1) >= depth - tol) ++b;
+	best = (a + b) / 2;
+	return true;
 }
 
 // Characteristic points (§3.2) on the envelopes. On the back (signed distance d, forward positive): neck and
@@ -3443,6 +3453,17 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 	// shoulders (same rule as the pre-alignment's, now from the fitted shoulder).
 	Vec3 root = (sk.p[SKELFIT_JOINT_L_HIP] + sk.p[SKELFIT_JOINT_R_HIP]) * 0.5;
 	sk.set(SKELFIT_JOINT_HUMANOID_ROOT, root, SKELFIT_JOINT_FLAG_DERIVED, 0.6f);
+	// Sternoclavicular joints: at the top of the sternum, 1.7% of H above the shoulders, 1.3% of H either side of
+	// the median plane, just in front of C7/T1 (0.6% of H) — from the fitted spine rather than a torso section.
+	double h_sh = 0.5 * (dot(sk.p[SKELFIT_JOINT_L_SHOULDER], frame.up) + dot(sk.p[SKELFIT_JOINT_R_SHOULDER], frame.up));
+	for (int k = 0; k < 2; ++k) {
+		int base = k == 0 ? SKELFIT_JOINT_L_STERNOCLAVICULAR : SKELFIT_JOINT_R_STERNOCLAVICULAR;
+		Vec3 c7 = sk.p[SKELFIT_JOINT_VC7];
+		Vec3 sc = frame.left * (lateral + (k == 0 ? 1 : -1) * 0.013 * frame.height) +
+		          frame.front * (dot(c7, frame.front) + 0.006 * frame.height) +
+		          frame.up * (h_sh + 0.017 * frame.height);
+		sk.set(base, sc, SKELFIT_JOINT_FLAG_DERIVED, 0.3f);
+	}
 	for (int base : {SKELFIT_JOINT_L_STERNOCLAVICULAR, SKELFIT_JOINT_R_STERNOCLAVICULAR}) {
 		Vec3 sh = sk.p[base + 2], sc = sk.p[base];
 		Vec3 ac =
