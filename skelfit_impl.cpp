@@ -3438,8 +3438,10 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 			double reach_end = DBL_MAX;
 			for (int i = 0; i < limb.count; ++i)
 				reach_end = std::min(reach_end, distance(limb.s[i].centroid, sk.p[end]));
-			if (reach_end < 0.03 * frame.height && fit_wrist(limb, nearest_u(limb, joint), wrist) &&
-			    distance(wrist, sk.p[end]) < 0.08 * frame.height)
+			// ... and gone on into the hand: its last slice lies beyond the wrist seed.
+			double beyond = dot(limb.s[limb.count - 1].centroid - sk.p[end], normalize(sk.p[end] - sk.p[root]));
+			if (reach_end < 0.03 * frame.height && beyond > 0.02 * frame.height &&
+			    fit_wrist(limb, nearest_u(limb, joint), wrist) && distance(wrist, sk.p[end]) < 0.08 * frame.height)
 				sk.set(end, wrist, feat, 0.8f);
 			else fallback(end);
 			// The elbow again, now between the final shoulder and wrist.
