@@ -34,7 +34,7 @@ TEST_OBJ := $(patsubst tests/%.cpp,$(BUILD)/tests/%.o,$(TEST_SRC))
 INTERNAL_INC := $(wildcard tests/internal_*.inl)
 EXAMPLE_HDR := examples/obj_io.hpp examples/svg.hpp
 
-.PHONY: all run test bench eval fuzz shared clean format
+.PHONY: all run test bench eval fuzz shared clean format check-doctest
 all: $(BUILD)/libskelfit.a $(BUILD)/libskelfit.so $(BUILD)/skelfit
 
 shared: $(BUILD)/libskelfit.so
@@ -87,7 +87,12 @@ $(BUILD)/demo_human.obj: $(BUILD)/skelfit_synth
 run: $(BUILD)/skelfit $(BUILD)/demo_human.obj
 	$(BUILD)/skelfit $(BUILD)/demo_human.obj
 
-test: $(BUILD)/skelfit_tests $(BUILD)/skelfit_internal_tests $(BUILD)/c99_check.o $(BUILD)/skelfit $(BUILD)/libskelfit.so
+# The tests use doctest (Debian: doctest-dev); say so in one line instead of a compiler error.
+check-doctest:
+	@echo '#include <doctest/doctest.h>' | $(CXX) -E -x c++ - >/dev/null 2>&1 || \
+	  { echo "make test needs doctest: sudo apt-get install -y doctest-dev"; exit 1; }
+
+test: check-doctest $(BUILD)/skelfit_tests $(BUILD)/skelfit_internal_tests $(BUILD)/c99_check.o $(BUILD)/skelfit $(BUILD)/libskelfit.so
 	@sh tests/run_tests.sh $(BUILD)
 
 eval: $(BUILD)/skelfit_eval
