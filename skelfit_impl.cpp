@@ -2931,14 +2931,10 @@ static bool extract_limb(Arena& arena, const Mesh& m, GridIndex& grid, const Fra
 // humans, 45 mm apart between two tessellations of one body — which put the hips 19 mm low on average and up to
 // 49 mm off (two thirds of the span: 20 / 43 mm). The crotch is a sharp, stable point; the hip joint centre lies
 // kHipAboveCrotch above it (ANSUR II means: trochanterion 0.52 H, crotch 0.47..0.48 H; the femoral head centre
-// is about level with the trochanter's tip): hips 20 mm mean, 30 mm max on the corpus. hip_fraction and h_sacro
-// are kept in the interface for the paper's rule and the report.
+// is about level with the trochanter's tip): hips 20 mm mean, 30 mm max on the corpus.
 static bool fit_hips(Arena& arena, const Mesh& m, const AxisIndex& index, const Frame& f, double lateral,
-                     double h_crotch, double h_sacro, double hip_fraction, Vec3& left_hip, Vec3& right_hip,
-                     double& h_used) {
+                     double h_crotch, Vec3& left_hip, Vec3& right_hip, double& h_used) {
 	const double H = f.height;
-	(void)h_sacro;
-	(void)hip_fraction;
 	double h = h_crotch + kHipAboveCrotch * H;
 	h_used = h;
 	Section s(arena);
@@ -3134,20 +3130,15 @@ static bool fit_wrist(const Limb& limb, double u_elbow, Vec3& wrist) {
 // meshes that point is where the curve bends into the foot, ~40 mm below and ~50 mm in front of the
 // talocrural joint (PAPER-NOTES; the skin shows no malleoli to measure instead). Departure: the centroid curve's
 // point at the talocrural joint's anthropometric height above the sole (Winter: 0.039 H), which the standing
-// pose makes independent of the leg's spread. `paper_point` returns the paper's point for the report.
-static bool fit_ankle(const Limb& limb, const Frame& f, Vec3& ankle, Vec3& paper_point) {
+// pose makes independent of the leg's spread.
+static bool fit_ankle(const Limb& limb, const Frame& f, Vec3& ankle) {
 	const double H = f.height;
 	double h_target = f.h_min + kAnkleHeight * H;
-	double best_k = -1, u_best = -1, bd = DBL_MAX;
+	double u_best = -1, bd = DBL_MAX;
 	int n = limb.count;
 	for (double u = 0.5 * (n - 1); u <= n - 1; u += 0.05) {
-		double k = limb.centroid.curvature(u);
-		if (k > best_k) {
-			best_k = k;
-			paper_point = limb.centroid.evaluate(u);
-		}
 		double d = fabs(dot(limb.centroid.evaluate(u), f.up) - h_target);
-		// the first crossing from above, before the curve turns into the foot
+		// the sample of the lower half of the curve nearest to that height
 		if (d < bd) {
 			bd = d;
 			u_best = u;
@@ -3368,13 +3359,7 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 		double h_crotch = spine.points.h[TorsoPoints::CROTCH];
 		bool crotch_ok = h_crotch > 0.40 * frame.height;
 		if (!crotch_ok) h_crotch = 0.47 * frame.height;
-		// The paper's height is the midpoint of crotch and sacroiliac point (0.5); PAPER-NOTES measured it ~19 mm
-		// low on every corpus body. The femoral head centre lies nearer the level of the gluteal prominence (the
-		// sacroiliac point) than the perineum (the crotch): two thirds of the way up (mean error on the corpus
-		// 20 mm against 26 mm at the midpoint).
-		double frac = 2.0 / 3.0;
-		if (fit_hips(arena, mesh, index, frame, lateral, h_crotch, spine.points.h[TorsoPoints::SACROILIAC], frac, lh,
-		             rh, h_used)) {
+		if (fit_hips(arena, mesh, index, frame, lateral, h_crotch, lh, rh, h_used)) {
 			sk.set(SKELFIT_JOINT_L_HIP, lh, crotch_ok ? feat : fb, crotch_ok ? 0.8f : 0.4f);
 			sk.set(SKELFIT_JOINT_R_HIP, rh, crotch_ok ? feat : fb, crotch_ok ? 0.8f : 0.4f);
 			if (!crotch_ok) warnings |= SKELFIT_WARNING_FALLBACK_USED;
@@ -3406,8 +3391,8 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 			report->limbs[li].length = float(len);
 		}
 		if (leg) {
-			Vec3 ankle, paper;
-			if (fit_ankle(limb, frame, ankle, paper) && distance(ankle, sk.p[end]) < 0.08 * frame.height)
+			Vec3 ankle;
+			if (fit_ankle(limb, frame, ankle) && distance(ankle, sk.p[end]) < 0.08 * frame.height)
 				sk.set(end, ankle, feat, 0.7f);
 			else fallback(end);
 		} else {
