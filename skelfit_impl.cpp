@@ -3066,6 +3066,26 @@ static double fit_middle_joint(const Limb& limb, Vec3 root, Vec3 end, double rat
 	by_angle = best_u >= 0 && best_angle < 150;
 	if (by_angle) {
 		joint = limb.centroid.evaluate(best_u);
+		// Refinement: the centroid curve cuts the corner of the bend, and on sparse slices the smallest angle
+		// falls on a slice beside it. The bone axes — lines fitted to the curve's proximal and distal parts,
+		// away from the bend — meet at the joint: the midpoint of their closest approach (corpus elbows 13.5 ->
+		// 10.5 mm mean).
+		Vec3 pa[48], pb[48];
+		int na = 0, nb = 0;
+		double du = (u1 - u0) / 40, margin = 0.125 * (u1 - u0);
+		for (double u = u0; u <= best_u - margin && na < 48; u += du) pa[na++] = limb.centroid.evaluate(u);
+		for (double u = best_u + margin; u <= u1 && nb < 48; u += du) pb[nb++] = limb.centroid.evaluate(u);
+		if (na >= 3 && nb >= 3) {
+			Line3 l1 = fit_line(pa, nullptr, size_t(na)), l2 = fit_line(pb, nullptr, size_t(nb));
+			Vec3 w = l1.point - l2.point;
+			double b = dot(l1.direction, l2.direction), d = dot(l1.direction, w), e = dot(l2.direction, w);
+			double den = 1 - b * b; // unit directions
+			if (den > 1e-6) {
+				double sc = (b * e - d) / den, tc = (e - b * d) / den;
+				Vec3 q = (l1.point + l1.direction * sc + l2.point + l2.direction * tc) * 0.5;
+				if (distance(q, joint) < 0.1 * distance(root, end)) joint = q;
+			}
+		}
 		return best_angle;
 	}
 	// The curve point whose distance from the root is `ratio` of the root -> end distance.
