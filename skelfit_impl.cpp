@@ -3606,6 +3606,11 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 		if (arena.failed) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_FRAME, report, nullptr);
 		return fail(SKELFIT_ERROR_FRAME, SKELFIT_STAGE_FRAME, report, "no head found at the top of the body");
 	}
+	// A human head is about 0.11 H long (Winter: head and neck 0.182 H); a top wider than 0.2 H is no head
+	// (a table, a box): refuse rather than fit a garbage skeleton.
+	if (head.max_diameter > 0.2 * pa.frame.height)
+		return fail(SKELFIT_ERROR_NOT_HUMAN, SKELFIT_STAGE_FRAME, report,
+		            "the top of the body is too wide to be a head");
 	FrameResult fr;
 	frame_from_head(head, pa.frame, has_front ? &front_hint : nullptr, fr);
 	const Frame& frame = fr.frame;
@@ -3680,6 +3685,37 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 	if (!grid.build(mesh)) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_LIMBS, report, nullptr);
 	fit_limbs(arena, mesh, index, grid, frame, lateral, spine, sk, report, warnings);
 	if (arena.failed) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_LIMBS, report, nullptr);
+
+	// Plausibility (a standing human): along up skull base > C7/T1 > shoulders > hips > knees > ankles on both
+	// sides; the l_ hip and shoulder on the left of the median plane; left and right limbs of similar length.
+	{
+		auto h = [&](int j) { return dot(sk.p[j], frame.up); };
+		auto lat = [&](int j) { return dot(sk.p[j], frame.left) - lateral; };
+		const char* bad = nullptr;
+		for (int side = 0; side < 2 && !bad; ++side) {
+			int hip = side ? SKELFIT_JOINT_R_HIP : SKELFIT_JOINT_L_HIP,
+			    sh = side ? SKELFIT_JOINT_R_SHOULDER : SKELFIT_JOINT_L_SHOULDER;
+			if (!(h(SKELFIT_JOINT_SKULLBASE) > h(SKELFIT_JOINT_VC7) && h(SKELFIT_JOINT_VC7) > h(sh) && h(sh) > h(hip) &&
+			      h(hip) > h(hip + 1) && h(hip + 1) > h(hip + 2)))
+				bad = "joints out of their head-to-foot order";
+			else if ((side == 0) != (lat(hip) > 0) || (side == 0) != (lat(sh) > 0))
+				bad = "left and right limbs on the wrong sides";
+		}
+		double legs[2], arms[2];
+		for (int side = 0; side < 2; ++side) {
+			int hip = side ? SKELFIT_JOINT_R_HIP : SKELFIT_JOINT_L_HIP,
+			    sh = side ? SKELFIT_JOINT_R_SHOULDER : SKELFIT_JOINT_L_SHOULDER;
+			legs[side] = distance(sk.p[hip], sk.p[hip + 1]) + distance(sk.p[hip + 1], sk.p[hip + 2]);
+			arms[side] = distance(sk.p[sh], sk.p[sh + 1]) + distance(sk.p[sh + 1], sk.p[sh + 2]);
+		}
+		if (!bad && (std::max(legs[0], legs[1]) > 1.5 * std::min(legs[0], legs[1]) ||
+		             std::max(arms[0], arms[1]) > 1.5 * std::min(arms[0], arms[1])))
+			bad = "left and right limbs of very different lengths";
+		if (bad) return fail(SKELFIT_ERROR_NOT_HUMAN, SKELFIT_STAGE_JOINTS, report, bad);
+		if (std::max(arms[0], arms[1]) > 1.1 * std::min(arms[0], arms[1]) ||
+		    std::max(legs[0], legs[1]) > 1.1 * std::min(legs[0], legs[1]))
+			warnings |= SKELFIT_WARNING_ASYMMETRIC;
+	}
 
 	// Output: every joint, id order.
 	for (int j = 0; j < SKELFIT_JOINT_COUNT; ++j) {

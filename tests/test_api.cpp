@@ -262,6 +262,32 @@ TEST_CASE("api: non-human shapes give SKELFIT_ERROR_NOT_HUMAN, not a skeleton") 
 	CHECK(call(p3, i3) == SKELFIT_ERROR_NOT_HUMAN);
 }
 
+TEST_CASE("api: a table and an upside-down human are refused, not fitted") {
+	// A table: a top 1.2 m wide on four legs, 0.75 m tall (legs and top as separate closed boxes).
+	std::vector<float> p;
+	std::vector<uint32_t> i;
+	const float top_lo[3] = {-0.6f, 0.70f, -0.4f}, top_hi[3] = {0.6f, 0.75f, 0.4f};
+	skelfit_test::append_box(p, i, top_lo, top_hi);
+	for (float x : {-0.55f, 0.5f})
+		for (float z : {-0.35f, 0.3f}) {
+			const float lo[3] = {x, 0.0f, z}, hi[3] = {x + 0.05f, 0.71f, z + 0.05f};
+			skelfit_test::append_box(p, i, lo, hi);
+		}
+	skelfit_options o = {};
+	o.up[1] = 1;
+	skelfit_report r = {};
+	CHECK(call(p, i, 12, SKELFIT_JOINT_COUNT, &o, nullptr, 0, &r) == SKELFIT_ERROR_NOT_HUMAN);
+	CHECK(std::strlen(r.message) > 0);
+	CHECK(call(p, i) == SKELFIT_ERROR_NOT_HUMAN);
+	// The synthetic human with a wrong up hint (its head down).
+	const auto& h = default_human();
+	skelfit_options down = {};
+	down.up[1] = -1;
+	skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices, &down);
+	CHECK(f.status == SKELFIT_ERROR_NOT_HUMAN);
+	CHECK(f.count == 0u);
+}
+
 TEST_CASE("api: on failure the outputs are zeroed and the report names the stage") {
 	Tetra t;
 	skelfit_joint joints[SKELFIT_JOINT_COUNT + 2];

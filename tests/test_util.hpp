@@ -147,3 +147,17 @@ inline double winding_number(const std::vector<float>& pos, const std::vector<ui
 }
 
 } // namespace skelfit_test
+
+namespace skelfit_test {
+
+// A closed axis-aligned box (12 outward triangles) from lo to hi.
+inline void append_box(std::vector<float>& pos, std::vector<uint32_t>& idx, const float* lo, const float* hi) {
+	uint32_t b = uint32_t(pos.size() / 3);
+	for (int k = 0; k < 8; ++k)
+		pos.insert(pos.end(), {(k & 1) ? hi[0] : lo[0], (k & 2) ? hi[1] : lo[1], (k & 4) ? hi[2] : lo[2]});
+	const uint32_t f[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+	                           {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+	for (const auto& t : f) idx.insert(idx.end(), {b + t[0], b + t[1], b + t[2]});
+}
+
+} // namespace skelfit_test
