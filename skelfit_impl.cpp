@@ -1022,46 +1022,71 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 	// Temporarily expose all triangles through mesh for ray_inside.
 	mesh.triangles = static_cast<Buf<uint32_t>&&>(tris);
 	double margin = 0.01 * length(body_hi - body_lo);
+	// Up to eight sample triangles per component for the enclosure probes, in one pass.
+	struct Samples {
+		uint32_t t[8];
+		uint32_t n, seen;
+	};
+	Buf<Samples> samples(arena);
+	if (!samples.resize(comps.size())) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	for (size_t t = 0; t < tri_count; ++t) {
+		Samples& sm = samples[tri_comp[t]];
+		uint32_t step = std::max<uint32_t>(1, comps[tri_comp[t]].triangles / 8);
+		if (sm.seen++ % step == 0 && sm.n < 8) sm.t[sm.n++] = uint32_t(t);
+	}
+	// Small parts join the body when they touch it or a part already joined (a hand modelled as pieces chains
+	// on from the arm), in passes until nothing changes. keep: 0 undecided, 1 body, 2 dropped.
 	int tested = 0;
-	for (size_t i = 0; i < comps.size(); ++i) {
-		Comp& c = comps[i];
-		if (c.keep) continue;
-		bool touches = true;
-		for (int ax = 0; ax < 3; ++ax)
-			if (c.lo[ax] > body_hi[ax] + margin || c.hi[ax] < body_lo[ax] - margin) touches = false;
-		// Parts under 0.5% of the area are details, not limbs (a separately modelled hand is ~2.5% of the
-		// skin, Lund & Browder's chart): eyeballs in their sockets, teeth, buttons, debris.
-		if (!touches || c.area < 0.005 * total_area || tested >= 64) {
-			stats.parts_dropped = true;
-			continue;
-		}
-		++tested;
-		// Probes: the box centre and eight of the part's vertices, each moved a quarter of the way to the
-		// centre (just under its surface); a probe is inside when two of three rays say so.
-		Vec3 centre = (c.lo + c.hi) * 0.5;
-		static const double dirs[3][3] = {
-		    {0.5773, 0.5774, 0.5775}, {-0.6011, 0.4987, -0.6245}, {0.3121, -0.8123, 0.4925}};
-		int inside = 0, probes = 0;
-		uint32_t step = std::max<uint32_t>(1, c.triangles / 8);
-		for (uint32_t k = 0; k <= c.triangles && probes < 9; k += step) {
-			Vec3 probe = centre;
-			if (probes > 0) {
-				// the k-th triangle of this component
-				size_t seen = 0, t = 0;
-				for (t = 0; t < tri_count; ++t)
-					if (tri_comp[t] == i && seen++ == k) break;
-				if (t == tri_count) break;
-				probe = lerp(mesh.vertices[mesh.triangles[t * 3]], centre, 0.25);
+	for (bool changed = true; changed;) {
+		changed = false;
+		for (size_t i = 0; i < comps.size(); ++i) {
+			Comp& c = comps[i];
+			if (c.keep) continue;
+			// Parts under 0.5% of the area are details, not limbs (a separately modelled hand is ~2.5% of the
+			// skin, Lund & Browder's chart): eyeballs in their sockets, teeth, buttons, debris.
+			if (c.area < 0.005 * total_area || tested >= 64) {
+				c.keep = 2;
+				continue;
 			}
-			int votes = 0;
-			for (int r = 0; r < 3; ++r)
-				votes += ray_inside(mesh, big_tris, probe, normalize(Vec3(dirs[r][0], dirs[r][1], dirs[r][2]))) ? 1 : 0;
-			inside += votes >= 2 ? 1 : 0;
-			++probes;
+			bool touches = true;
+			for (int ax = 0; ax < 3; ++ax)
+				if (c.lo[ax] > body_hi[ax] + margin || c.hi[ax] < body_lo[ax] - margin) touches = false;
+			if (!touches) continue;
+			++tested;
+			// Probes: the box centre and the part's sample vertices, each moved a quarter of the way to the
+			// centre (just under its surface); a probe is inside when two of three rays say so.
+			Vec3 centre = (c.lo + c.hi) * 0.5;
+			static const double dirs[3][3] = {
+			    {0.5773, 0.5774, 0.5775}, {-0.6011, 0.4987, -0.6245}, {0.3121, -0.8123, 0.4925}};
+			int inside = 0, probes = 0;
+			for (uint32_t k = 0; k <= samples[i].n; ++k) {
+				Vec3 probe = k == 0
+				                 ? centre
+				                 : lerp(mesh.vertices[mesh.triangles[size_t(samples[i].t[k - 1]) * 3]], centre, 0.25);
+				int votes = 0;
+				for (int r = 0; r < 3; ++r)
+					votes +=
+					    ray_inside(mesh, big_tris, probe, normalize(Vec3(dirs[r][0], dirs[r][1], dirs[r][2]))) ? 1 : 0;
+				inside += votes >= 2 ? 1 : 0;
+				++probes;
+			}
+			if (2 * inside > probes) {
+				c.keep = 2;
+				continue;
+			}
+			c.keep = 1;
+			changed = true;
+			for (int ax = 0; ax < 3; ++ax) {
+				body_lo[ax] = std::min(body_lo[ax], c.lo[ax]);
+				body_hi[ax] = std::max(body_hi[ax], c.hi[ax]);
+			}
 		}
-		inside = 2 * inside > probes ? 2 : 0;
-		if (inside >= 2) stats.parts_dropped = true;
-		else c.keep = 1;
+	}
+	for (size_t i = 0; i < comps.size(); ++i) {
+		if (comps[i].keep != 1) {
+			comps[i].keep = 0;
+			stats.parts_dropped = true;
+		}
 	}
 	// Final triangle list: kept components only.
 	Buf<uint32_t> body(arena);
@@ -1797,6 +1822,7 @@ static bool trace_arm(Arena& arena, const Mesh& m, const Frame& f, Vec3 tip, Vec
 	Section s(arena);
 	out.count = 0;
 	double travelled = 0;
+	int gaps = 0;
 	for (int k = 0; k < 96; ++k) {
 		s.clear();
 		PlaneCut cut{dir, dot(dir, pred)};
@@ -1819,7 +1845,13 @@ static bool trace_arm(Arena& arena, const Mesh& m, const Frame& f, Vec3 tip, Vec
 				largest = std::max(largest, l.perimeter);
 			}
 		}
-		if (!(per > 0)) break;
+		if (!(per > 0)) {
+			// A gap between separately modelled pieces (a hand in parts): step over it, up to three steps.
+			if (++gaps > 3) break;
+			pred = pred + dir * step;
+			continue;
+		}
+		gaps = 0;
 		c = c * (1 / per);
 		// Merged with the torso: the section around the arm's axis suddenly is much longer than the arm's.
 		if (out.count >= 6) {
