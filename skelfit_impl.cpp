@@ -2397,6 +2397,22 @@ static bool fit_skull(Arena& arena, const HeadResult& hr, const Frame& f, SkullR
 			}
 		}
 	}
+	// The nose is blunt on coarse meshes: several slices come within 0.4% of H of the largest forward extent.
+	// Take the middle one of that run (stable under tessellation) rather than the single extreme.
+	{
+		double ext_best = best;
+		size_t lo = out.nose_slice, hi = out.nose_slice;
+		auto ext = [&](size_t k) {
+			double e = -DBL_MAX;
+			const HeadSlice& hs = hr.slices[k];
+			for (uint32_t q = hs.first_point; q < hs.first_point + hs.point_count; ++q)
+				e = std::max(e, dot(hr.points[q], front2));
+			return e;
+		};
+		while (lo > 0 && ext(lo - 1) >= ext_best - 0.004 * f.height) --lo;
+		while (hi + 1 < hr.slices.size() && ext(hi + 1) >= ext_best - 0.004 * f.height) ++hi;
+		out.nose_slice = uint32_t((lo + hi) / 2);
+	}
 	const HeadSlice& ns = hr.slices[out.nose_slice];
 	out.projected = reject(out.centroid, f.up) + f.up * (f.h_min + ns.h);
 	Vec2 pc = plane_coords(out.projected, hr.u, hr.w);
