@@ -2831,6 +2831,17 @@ struct LimbSlice {
 
 static const int kMaxSlices = 160;
 
+static LimbSlice slice_of(const Loop& l) {
+	LimbSlice s;
+	s.centroid = l.centroid;
+	s.perimeter = l.perimeter;
+	for (int k = 0; k < 2; ++k) {
+		s.diameter[k] = l.diameter[k];
+		s.axis[k] = l.axis[k];
+	}
+	return s;
+}
+
 struct Limb {
 	LimbSlice s[kMaxSlices];
 	int count = 0; // slices ordered proximal -> distal
@@ -2903,13 +2914,7 @@ static bool march(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, 
 			// Past the root seed along the march: the limb ends there.
 			if (dot(l.centroid - *stop, dir0) > 0.02 * H) break;
 		}
-		LimbSlice& sl = out[count++];
-		sl.centroid = l.centroid;
-		sl.perimeter = l.perimeter;
-		sl.diameter[0] = l.diameter[0];
-		sl.diameter[1] = l.diameter[1];
-		sl.axis[0] = l.axis[0];
-		sl.axis[1] = l.axis[1];
+		out[count++] = slice_of(l);
 		Vec3 nd = normalize(l.centroid - c);
 		dir = normalize(dir * 0.4 + nd * 0.6);
 		c = l.centroid;
@@ -2940,13 +2945,7 @@ static bool extract_limb(Arena& arena, const Mesh& m, GridIndex& grid, const Fra
 			best = int(i);
 	if (best < 0 || distance(s.loops[size_t(best)].centroid, mid) > 0.08 * H) return false;
 	const Loop& l0 = s.loops[size_t(best)];
-	LimbSlice first;
-	first.centroid = l0.centroid;
-	first.perimeter = l0.perimeter;
-	first.diameter[0] = l0.diameter[0];
-	first.diameter[1] = l0.diameter[1];
-	first.axis[0] = l0.axis[0];
-	first.axis[1] = l0.axis[1];
+	LimbSlice first = slice_of(l0);
 	double r0 = l0.perimeter / (2 * kPi);
 	Vec3 start = l0.centroid;
 	if (!march(arena, m, grid, f, start, normalize(end - mid), r0, nullptr, kMaxSlices / 2 - 1, down, nd, end_d))
