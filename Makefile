@@ -65,7 +65,7 @@ $(BUILD)/skelfit_eval: examples/eval.cpp $(EXAMPLE_HDR) skelfit.hpp $(SYNTH_OBJ)
 $(BUILD)/skelfit_bench: examples/bench.cpp $(EXAMPLE_HDR) skelfit.hpp $(SYNTH_OBJ) $(BUILD)/libskelfit.a
 	$(CXX) $(CXXFLAGS) -I. $< $(SYNTH_OBJ) $(BUILD)/libskelfit.a $(LDFLAGS) -o $@
 
-$(BUILD)/tests/%.o: tests/%.cpp tests/synth.hpp tests/test_util.hpp $(EXAMPLE_HDR) skelfit.hpp
+$(BUILD)/tests/%.o: tests/%.cpp tests/synth.hpp tests/test_util.hpp tests/test_data.hpp $(EXAMPLE_HDR) skelfit.hpp
 	@mkdir -p $(BUILD)/tests
 	$(CXX) $(CXXFLAGS) -I. -DSKELFIT_TOOL='"$(abspath $(BUILD)/skelfit)"' -c $< -o $@
 

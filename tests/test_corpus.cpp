@@ -10,44 +10,15 @@
 
 #include "examples/obj_io.hpp"
 #include "skelfit.hpp"
+#include "tests/test_data.hpp"
 #include "tests/test_util.hpp"
 
 namespace {
 
-struct Body {
-	std::string name;
-	skelfit_io::ObjMesh mesh;
-	std::map<std::string, std::vector<double>> truth;
-	double height = 0;
-};
+using Body = skelfit_test::TruthMesh;
 
-// Every NAME.obj of a folder with a NAME.hanim.joints next to it, sorted by name; loaded once.
 const std::vector<Body>& bodies(const std::string& sub) {
-	static std::map<std::string, std::vector<Body>> cache;
-	auto it = cache.find(sub);
-	if (it != cache.end()) return it->second;
-	std::vector<Body>& out = cache[sub];
-	std::string dir = skelfit_test::data_dir();
-	if (dir.empty()) return out;
-	dir += "/" + sub;
-	std::vector<std::string> names = skelfit_test::meshes_with_truth(dir);
-	for (const std::string& n : names) {
-		Body b;
-		b.name = n;
-		std::string err;
-		REQUIRE_MESSAGE(skelfit_io::read_obj_file((dir + "/" + n + ".obj").c_str(), b.mesh, err), err);
-		std::vector<skelfit_io::NamedJoint> joints;
-		REQUIRE_MESSAGE(skelfit_io::read_joints_file((dir + "/" + n + ".hanim.joints").c_str(), joints, err), err);
-		for (const auto& j : joints) b.truth[j.name] = {j.position[0], j.position[1], j.position[2]};
-		double lo = 1e30, hi = -1e30;
-		for (size_t v = 1; v < b.mesh.positions.size(); v += 3) {
-			lo = std::min(lo, double(b.mesh.positions[v]));
-			hi = std::max(hi, double(b.mesh.positions[v]));
-		}
-		b.height = hi - lo;
-		out.push_back(std::move(b));
-	}
-	return out;
+	return skelfit_test::truth_meshes(sub);
 }
 
 bool have_data(const char* what) {

@@ -11,6 +11,7 @@
 #include "examples/obj_io.hpp"
 #include "skelfit.hpp"
 #include "tests/synth.hpp"
+#include "tests/test_data.hpp"
 #include "tests/test_util.hpp"
 
 namespace {
@@ -18,29 +19,10 @@ namespace {
 const char* const kLimbs[] = {"l_hip",      "r_hip",      "l_knee",  "r_knee",  "l_talocrural",  "r_talocrural",
                               "l_shoulder", "r_shoulder", "l_elbow", "r_elbow", "l_radiocarpal", "r_radiocarpal"};
 
-struct Mesh {
-	std::string name;
-	skelfit_io::ObjMesh obj;
-	std::map<std::string, std::vector<double>> truth;
-};
+using Mesh = skelfit_test::TruthMesh;
 
 std::vector<Mesh> load(const char* sub) {
-	std::vector<Mesh> out;
-	std::string dir = skelfit_test::data_dir();
-	if (dir.empty()) return out;
-	dir += std::string("/") + sub;
-	std::vector<std::string> names = skelfit_test::meshes_with_truth(dir);
-	for (const auto& n : names) {
-		Mesh m;
-		m.name = n;
-		std::string err;
-		REQUIRE_MESSAGE(skelfit_io::read_obj_file((dir + "/" + n + ".obj").c_str(), m.obj, err), err);
-		std::vector<skelfit_io::NamedJoint> js;
-		REQUIRE_MESSAGE(skelfit_io::read_joints_file((dir + "/" + n + ".hanim.joints").c_str(), js, err), err);
-		for (const auto& j : js) m.truth[j.name] = {j.position[0], j.position[1], j.position[2]};
-		out.push_back(std::move(m));
-	}
-	return out;
+	return skelfit_test::truth_meshes(sub);
 }
 
 skelfit_synth::Human synth(double arms, double legs, int tris = 30000, double girth = 1.0) {
@@ -78,7 +60,7 @@ TEST_CASE("limbs: MakeHuman corpus and posed bodies within 20 mm mean and 45 mm 
 				o.up[1] = 1;
 				o.front[2] = 1;
 			}
-			skelfit_test::Fit f = skelfit_test::fit(m.obj.positions, m.obj.indices, &o);
+			skelfit_test::Fit f = skelfit_test::fit(m.mesh.positions, m.mesh.indices, &o);
 			REQUIRE(f.status == SKELFIT_OK);
 			for (const char* j : kLimbs) {
 				CAPTURE(j);
@@ -91,7 +73,7 @@ TEST_CASE("limbs: MakeHuman corpus and posed bodies within 20 mm mean and 45 mm 
 			// The limbs were sliced (Plumber) and the report says how.
 			for (int l = 0; l < 4; ++l) CHECK(f.report.limbs[l].slice_count >= 5u);
 			// The 1.5k proxy's armpit is a single coarse corner; from 3k triangles up it is found.
-			if (m.obj.indices.size() / 3 >= 2500) {
+			if (m.mesh.indices.size() / 3 >= 2500) {
 				CHECK(f.report.points[SKELFIT_POINT_L_ARMPIT].valid == 1u);
 				CHECK(f.report.points[SKELFIT_POINT_R_ARMPIT].valid == 1u);
 			}
@@ -118,13 +100,13 @@ TEST_CASE("limbs: tessellation moves the limb joints little (paper Table 1, male
 	skelfit_options o = {};
 	o.up[1] = 1;
 	o.front[2] = 1;
-	skelfit_test::Fit ref = skelfit_test::fit(base->obj.positions, base->obj.indices, &o);
+	skelfit_test::Fit ref = skelfit_test::fit(base->mesh.positions, base->mesh.indices, &o);
 	REQUIRE(ref.status == SKELFIT_OK);
 	for (const char* other : {"male_average__male1591", "male_average__sub1"}) {
 		const Mesh* m = find(other);
 		REQUIRE(m != nullptr);
 		CAPTURE(other);
-		skelfit_test::Fit f = skelfit_test::fit(m->obj.positions, m->obj.indices, &o);
+		skelfit_test::Fit f = skelfit_test::fit(m->mesh.positions, m->mesh.indices, &o);
 		REQUIRE(f.status == SKELFIT_OK);
 		double sum = 0;
 		for (const char* j : kLimbs) {
