@@ -3178,12 +3178,24 @@ static bool fit_wrist(const Limb& limb, double u_elbow, Vec3& wrist) {
 			u_width = u;
 		}
 	}
-	double best_u = -1, best_d = DBL_MAX;
+	// Thickness sampled along the window; a local minimum counts only with a prominence of at least 5% of its
+	// value on both sides (~2 mm at a wrist). The spline through sparse slices wiggles by a fraction of a
+	// millimetre on a flat run, and such a wiggle must not win by lying nearer the width minimum: on synthetic
+	// arms it moved the wrist by two slices (45 mm) between near-identical meshes; corpus wrists 4.4 -> 3.9 mm.
 	const double du = 0.05;
-	for (double u = ua + du; u <= ub - du; u += du) {
-		double t0 = limb.measures.evaluate(u - du).z, t1 = limb.measures.evaluate(u).z,
-		       t2 = limb.measures.evaluate(u + du).z;
-		if (t1 <= t0 && t1 < t2 && fabs(u - u_width) < best_d) {
+	const int kMax = 2048;
+	double tk[kMax];
+	int nt = 0;
+	for (double u = ua; u <= ub && nt < kMax; u += du) tk[nt++] = limb.measures.evaluate(u).z;
+	double best_u = -1, best_d = DBL_MAX;
+	for (int i = 1; i + 1 < nt; ++i) {
+		if (!(tk[i] <= tk[i - 1] && tk[i] < tk[i + 1])) continue;
+		double lmax = tk[i], rmax = tk[i];
+		for (int j = i - 1; j >= 0 && tk[j] >= tk[i]; --j) lmax = std::max(lmax, tk[j]);
+		for (int j = i + 1; j < nt && tk[j] >= tk[i]; ++j) rmax = std::max(rmax, tk[j]);
+		double prom = std::min(lmax, rmax) - tk[i];
+		double u = ua + i * du;
+		if (prom >= 0.05 * tk[i] && fabs(u - u_width) < best_d) {
 			best_d = fabs(u - u_width);
 			best_u = u;
 		}
@@ -3216,43 +3228,67 @@ static bool fit_ankle(const Limb& limb, const Frame& f, Vec3& ankle) {
 	return true;
 }
 
-// Shoulder (§3.3): the armpit on the frontal outline; the upper-arm direction from a line fitted to the upper
-// part of the arm's centroid curve (slices within 60% of the shoulder -> elbow distance from the shoulder seed).
-// The paper intersects that line with a sagittal plane through the armpit, turned "half-way" into the arm's
-// direction. Departure, measured: on the corpus the turned plane gives 32 mm mean error (a quarter turn 26, the
-// unturned plane 20), and any plane through the armpit moves the joint along the arm by the armpit's lateral
-// offset / sin(abduction) — at 30 degrees of abduction the 3..5 cm by which the axilla lies medial of the
-// glenohumeral centre become 6..10 cm (synthetic humans: 73..92 mm). The glenohumeral centre lies about one
-// upper-arm radius above the axilla's apex (the humeral head fills the top of the axilla), so the shoulder is
-// the point of the arm line nearest to armpit + r up, r = the mean radius (perimeter / 2 pi) of the fitted
-// slices: 22 mm mean on the corpus, 11..36 mm on synthetic humans from 30 to 90 degrees.
-static bool fit_shoulder(Arena& arena, const Limb& limb, const Frame& f, Vec3 armpit, Vec3 seed, Vec3 elbow,
-                         Vec3& shoulder) {
-	// Weights fall linearly to zero at the reach, so that a slice near its end cannot flip the line.
+// Highest point of the body over the vertical line at `lat` (a frame.left coordinate) within the band of heights
+// [h_lo, h_hi] above the sole: the top of the frontal outline there.
+static bool outline_top(Arena& arena, const Mesh& m, const Frame& f, double lat, double h_lo, double h_hi,
+                        double& top) {
+	Section s(arena);
+	PlaneCut cut{f.left, lat};
+	if (!section_mesh(arena, m, nullptr, 0, cut, s)) return false;
+	bool found = false;
+	for (size_t i = 0; i < s.points.size(); ++i) {
+		double h = dot(s.points[i], f.up) - f.h_min;
+		if (h >= h_lo && h <= h_hi && (!found || h > top)) {
+			top = h;
+			found = true;
+		}
+	}
+	return found;
+}
+
+// Shoulder (§3.3). The paper: the armpit on the frontal outline; the upper-arm direction from a line fitted to the
+// arm's centroid curve; a sagittal plane through the armpit, turned "half-way" into the arm's direction, cuts that
+// line at the joint. Measured departures:
+// - Any plane through the armpit moves the joint along the arm by the armpit's lateral offset from the joint
+//   divided by sin(abduction), and that offset itself changes with the pose (MakeHuman: +4 mm at 42 degrees,
+//   -19 mm in the T-pose): the turned plane gave 32 mm mean error on the corpus, the unturned one 20 mm, and
+//   the upper-arm length changed by 24 mm between the rest and T-pose of one body.
+// - The armpit's height changes with the abduction too (the arm's underside meets the chest wall lower the more
+//   the arm hangs), so "armpit + one arm radius up" (22 mm mean) let the upper arm of one synthetic body vary by
+//   30..43 mm over arms at 30..90 degrees.
+// What stays put on the torso is the top of the shoulder: the skin over the humeral head. Its height above the
+// glenohumeral centre measured 1.1..1.27 x the upper arm's half-width on the MakeHuman corpus in rest, 65-degree
+// and T-pose alike (the deltoid cap is a little thicker than the arm below it). So the shoulder is the point of
+// the upper-arm line nearest to (lateral: the armpit's, height: the outline's top there - 1.2 x the half-width).
+// The line is fitted to the middle of the upper arm (35..90% of the way to the elbow seed, weighted by girth),
+// where the slices are clean tubes: nearer the armpit they take in skin folds of the axilla and tilt it.
+static bool fit_shoulder(Arena& arena, const Mesh& m, const Limb& limb, const Frame& f, Vec3 armpit, Vec3 seed,
+                         Vec3 elbow, Vec3& shoulder) {
+	const double H = f.height;
 	Buf<Vec3> pts(arena);
 	Buf<double> wts(arena);
-	double reach = 0.6 * distance(seed, elbow);
+	double L = distance(seed, elbow), half_width = 0, n_width = 0;
+	if (L <= 0) return false;
+	Vec3 axis = (elbow - seed) * (1 / L);
 	for (int i = 0; i < limb.count; ++i) {
-		double d = distance(limb.s[i].centroid, seed);
-		if (d < reach && dot(limb.s[i].centroid - seed, normalize(elbow - seed)) > -0.5 * reach) {
+		double t = dot(limb.s[i].centroid - seed, axis);
+		if (t > 0.35 * L && t < 0.9 * L) {
 			pts.push_back(limb.s[i].centroid);
-			wts.push_back(1 - d / reach);
+			wts.push_back(limb.s[i].perimeter);
+		}
+		if (t > 0.2 * L && t < 0.5 * L) {
+			half_width += 0.5 * limb.s[i].diameter[0];
+			n_width += 1;
 		}
 	}
-	if (arena.failed || pts.size() < 2) return false;
+	if (arena.failed || pts.size() < 2 || n_width == 0) return false;
+	half_width /= n_width;
 	Line3 line = fit_line(pts.data, wts.data, pts.size());
 	Vec3 a = line.direction;
-	if (dot(a, elbow - seed) < 0) a = -a;
-	double per = 0, wsum = 0;
-	for (int i = 0; i < limb.count; ++i) {
-		double d = distance(limb.s[i].centroid, seed);
-		if (d < reach) {
-			per += limb.s[i].perimeter * (1 - d / reach);
-			wsum += 1 - d / reach;
-		}
-	}
-	double r = wsum > 0 ? per / wsum / (2 * kPi) : 0;
-	Vec3 target = armpit + f.up * r;
+	if (dot(a, axis) < 0) a = -a;
+	double lat = dot(armpit, f.left), h_armpit = dot(armpit, f.up) - f.h_min, top;
+	if (!outline_top(arena, m, f, lat, h_armpit, h_armpit + 0.25 * H, top)) return false;
+	Vec3 target = f.left * lat + f.front * dot(armpit, f.front) + f.up * (f.h_min + top - 1.2 * half_width);
 	shoulder = line.point + a * dot(target - line.point, a);
 	return true;
 }
@@ -3465,7 +3501,7 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 		} else {
 			Vec3 armpit, shoulder;
 			if (find_armpit(arena, mesh, frame, lateral, sk.p[root], side, armpit) &&
-			    fit_shoulder(arena, limb, frame, armpit, sk.p[root], sk.p[mid], shoulder) &&
+			    fit_shoulder(arena, mesh, limb, frame, armpit, sk.p[root], sk.p[mid], shoulder) &&
 			    distance(shoulder, sk.p[root]) < 0.08 * frame.height) {
 				sk.set(root, shoulder, feat, 0.8f);
 				if (report) {

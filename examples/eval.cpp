@@ -557,7 +557,7 @@ PoseSummary summarise(const std::vector<Pose>& poses, int mode) {
 void print_pose_table(const std::vector<Pose>& poses, int mode) {
 	printf("\n== pose, %s: segment lengths in mm (mean of left and right) fitted on the synthetic human\n",
 	       mode_names[mode]);
-	printf("(height 1.75 m, 30k triangles, elbows straight) per pose, the generator's true lengths, and the\n");
+	printf("(stature 1.75 m, 30k triangles, elbows straight) per pose, the generator's true lengths, and the\n");
 	printf("fallback joints (count: names) of each fit\n\n");
 	printf("%4s %4s |", "arms", "legs");
 	for (int k = 0; k < segment_count; k++) printf(" %9.9s", segments[k].name);
@@ -603,7 +603,7 @@ void print_pose_table(const std::vector<Pose>& poses, int mode) {
 void print_pose_summary(const std::vector<Pose>* shapes[], const char* const labels[], int shape_count) {
 	printf("\n== pose, summary per body shape, mode and segment over the 20 poses (mm): spread = max - min over the\n");
 	printf("poses; fitted - true: mean, largest |fitted - true| and the pose where it is (arms/legs deg). The\n");
-	printf("generator keeps the height exact, so the true lengths change a little with the legs' spread.\n");
+	printf("body is the same in every pose (stature 1.75 m with the legs together; a spread lowers the head).\n");
 	printf("bar = fitted spread <= %.0f mm with every fit ok; fits = ok fits, fb = fallback joints in all fits\n\n",
 	       pose_bar_mm);
 	printf("%-34s %4s %5s %4s %-9s | %-15s | %-23s | %-23s |\n", "", "", "", "", "", "mean length", "spread",
@@ -885,6 +885,7 @@ int main(int argc, char** argv) {
 	if (do_pose) {
 		skelfit_synth::Params average;
 		average.height = 1.75;
+		average.height_is_stature = true; // one body in every pose: spreading the legs lowers the head
 		average.target_triangles = 30000;
 		average.elbow_flexion_deg = 0;
 		skelfit_synth::Params heavy = average;

@@ -348,9 +348,10 @@ inline void build_body(const Params& P, Body& B) {
 	const double deg = kPi / 180;
 	double g = P.girth, sg = std::sqrt(g), sw = P.shoulder_width, hw = P.hip_width, ll = P.leg_length;
 	double th = P.leg_spread_deg * deg;
-	// Stature Hs so that the spread pose is exactly P.height tall; Hu scales everything above the hips.
+	// Stature Hs so that the spread pose is exactly P.height tall (or Hs = P.height); Hu scales everything above
+	// the hips.
 	double leg = 0.491 * ll; // hip to ankle, fraction of stature (0.245 + 0.246)
-	double Hs = P.height / (1 - leg * (1 - std::cos(th)));
+	double Hs = P.height_is_stature ? P.height : P.height / (1 - leg * (1 - std::cos(th)));
 	double Hu = Hs * (1 - 0.039 - leg) / 0.47;
 	double y_hip = Hs * (0.039 + leg * std::cos(th));
 	auto Y = [&](double f) { return y_hip + (f - 0.53) * Hu; };

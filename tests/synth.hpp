@@ -14,6 +14,8 @@ namespace skelfit_synth {
 // left, x = 0 is the sagittal plane.
 struct Params {
 	double height = 1.75;            // sole to top of head, metres, before `scale` (exact for every pose)
+	bool height_is_stature = false;  // true: `height` is the stature with the legs together, so a leg spread
+	                                 // lowers the head and the body stays the same in every pose
 	double girth = 1.0;              // 1 = average; 0.8 slim .. 1.5 heavy (torso/limb radii)
 	double shoulder_width = 1.0;     // relative
 	double hip_width = 1.0;          // relative

@@ -25,8 +25,9 @@ std::vector<Mesh> load(const char* sub) {
 	return skelfit_test::truth_meshes(sub);
 }
 
-skelfit_synth::Human synth(double arms, double legs, int tris = 30000, double girth = 1.0) {
+skelfit_synth::Human synth(double arms, double legs, int tris = 30000, double girth = 1.0, bool one_body = false) {
 	skelfit_synth::Params p;
+	p.height_is_stature = one_body;
 	p.arm_abduction_deg = arms;
 	p.leg_spread_deg = legs;
 	p.target_triangles = tris;
@@ -183,26 +184,61 @@ TEST_CASE("limbs: a bent elbow is found at its bend (smallest angle on the centr
 	CHECK(f.report.limbs[2].knee_or_elbow_angle_degrees < 150.0f);
 }
 
-TEST_CASE("limbs: thigh and shank lengths do not depend on the pose (legs 0..15 degrees, arms 30..90)") {
-	double lo[2] = {1e9, 1e9}, hi[2] = {-1e9, -1e9};
+// Segment lengths (mean of left and right) over arms 30..90 degrees x legs 0..15 degrees of one body (the stature
+// stays fixed, a spread lowers the head): spread = max - min, per segment.
+struct PoseSpread {
+	double lo[4] = {1e9, 1e9, 1e9, 1e9}, hi[4] = {-1e9, -1e9, -1e9, -1e9};
+	double spread(int k) const {
+		return hi[k] - lo[k];
+	}
+};
+
+PoseSpread pose_spread(double girth, double shoulders) {
+	static const int seg_joints[4][4] = {
+	    {SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_L_KNEE, SKELFIT_JOINT_R_HIP, SKELFIT_JOINT_R_KNEE},
+	    {SKELFIT_JOINT_L_KNEE, SKELFIT_JOINT_L_TALOCRURAL, SKELFIT_JOINT_R_KNEE, SKELFIT_JOINT_R_TALOCRURAL},
+	    {SKELFIT_JOINT_L_SHOULDER, SKELFIT_JOINT_L_ELBOW, SKELFIT_JOINT_R_SHOULDER, SKELFIT_JOINT_R_ELBOW},
+	    {SKELFIT_JOINT_L_ELBOW, SKELFIT_JOINT_L_RADIOCARPAL, SKELFIT_JOINT_R_ELBOW, SKELFIT_JOINT_R_RADIOCARPAL}};
+	PoseSpread ps;
 	for (double arms : {30.0, 60.0, 90.0})
 		for (double legs : {0.0, 7.0, 15.0}) {
-			skelfit_synth::Human h = synth(arms, legs);
+			skelfit_synth::Params p;
+			p.height_is_stature = true;
+			p.arm_abduction_deg = arms;
+			p.leg_spread_deg = legs;
+			p.girth = girth;
+			p.shoulder_width = shoulders;
+			skelfit_synth::Human h = skelfit_synth::generate(p);
 			skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
 			REQUIRE(f.status == SKELFIT_OK);
-			double thigh = 0.5 * (seg(f, SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_L_KNEE) +
-			                      seg(f, SKELFIT_JOINT_R_HIP, SKELFIT_JOINT_R_KNEE));
-			double shank = 0.5 * (seg(f, SKELFIT_JOINT_L_KNEE, SKELFIT_JOINT_L_TALOCRURAL) +
-			                      seg(f, SKELFIT_JOINT_R_KNEE, SKELFIT_JOINT_R_TALOCRURAL));
-			lo[0] = std::min(lo[0], thigh);
-			hi[0] = std::max(hi[0], thigh);
-			lo[1] = std::min(lo[1], shank);
-			hi[1] = std::max(hi[1], shank);
+			for (int k = 0; k < 4; ++k) {
+				const int* j = seg_joints[k];
+				double len = 0.5 * (seg(f, j[0], j[1]) + seg(f, j[2], j[3]));
+				ps.lo[k] = std::min(ps.lo[k], len);
+				ps.hi[k] = std::max(ps.hi[k], len);
+			}
 		}
-	MESSAGE("thigh spread ", (hi[0] - lo[0]) * 1000, " mm, shank spread ", (hi[1] - lo[1]) * 1000, " mm");
-	// The paper's 9 mm; the generator itself lengthens the legs by up to 7 mm as it spreads them (it keeps the height).
-	CHECK(hi[0] - lo[0] < 0.009);
-	CHECK(hi[1] - lo[1] < 0.009);
+	MESSAGE("girth ", girth, ": thigh spread ", ps.spread(0) * 1000, " mm, shank ", ps.spread(1) * 1000,
+	        " mm, upper arm ", ps.spread(2) * 1000, " mm, forearm ", ps.spread(3) * 1000, " mm");
+	return ps;
+}
+
+TEST_CASE("limbs: segment lengths do not depend on the pose (legs 0..15 degrees, arms 30..90)") {
+	// The paper's 9 mm, on one body.
+	PoseSpread ps = pose_spread(1.0, 1.0);
+	for (int k = 0; k < 4; ++k) CHECK(ps.spread(k) < 0.009);
+}
+
+TEST_CASE("limbs: segment lengths of a heavy body across poses") {
+	// Not yet within the paper's 9 mm (issue 4): over the 20 poses of `make eval` the heavy body's legs measured
+	// 8..10 mm (with the legs together its thighs touch and hide the crotch, so the hips fall back to the
+	// anthropometric height, 12 mm higher) and its arms 12..14 mm (its armpit moves 13 mm outwards from 30 to 60
+	// degrees). Regression guards, not the bar.
+	PoseSpread ps = pose_spread(1.3, 1.1);
+	CHECK(ps.spread(0) < 0.012);
+	CHECK(ps.spread(1) < 0.012);
+	CHECK(ps.spread(2) < 0.016);
+	CHECK(ps.spread(3) < 0.016);
 }
 
 TEST_CASE("limbs: left and right limbs of a symmetric body match") {
