@@ -25,9 +25,11 @@ std::vector<Mesh> load(const char* sub) {
 	return skelfit_test::truth_meshes(sub);
 }
 
-skelfit_synth::Human synth(double arms, double legs, int tris = 30000, double girth = 1.0, bool one_body = false) {
+skelfit_synth::Human synth(double arms, double legs, int tris = 30000, double girth = 1.0, bool one_body = false,
+                           double shoulders = 1.0) {
 	skelfit_synth::Params p;
 	p.height_is_stature = one_body;
+	p.shoulder_width = shoulders;
 	p.arm_abduction_deg = arms;
 	p.leg_spread_deg = legs;
 	p.target_triangles = tris;
@@ -202,13 +204,7 @@ PoseSpread pose_spread(double girth, double shoulders) {
 	PoseSpread ps;
 	for (double arms : {30.0, 60.0, 90.0})
 		for (double legs : {0.0, 7.0, 15.0}) {
-			skelfit_synth::Params p;
-			p.height_is_stature = true;
-			p.arm_abduction_deg = arms;
-			p.leg_spread_deg = legs;
-			p.girth = girth;
-			p.shoulder_width = shoulders;
-			skelfit_synth::Human h = skelfit_synth::generate(p);
+			skelfit_synth::Human h = synth(arms, legs, 30000, girth, true, shoulders);
 			skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
 			REQUIRE(f.status == SKELFIT_OK);
 			for (int k = 0; k < 4; ++k) {
