@@ -3018,6 +3018,51 @@ static bool fit_hips(Arena& arena, const Mesh& m, const AxisIndex& index, const 
 	return true;
 }
 
+// The crotch where the thighs touch (heavy bodies, legs together): the median section then runs down between the
+// thighs and its lowest point is no crotch. Below the crotch the transverse section is the two thighs' figure 8,
+// and the median plane crosses only their contact strip; above it, the pelvis, crossed over most of its depth.
+// The crotch is the lowest height from which the median crossing spans at least half the depth of the section
+// near the median plane (the two lobes' front-to-back extent), interpolated between samples 0.2% of H apart.
+// On synthetic heavy bodies it lands within a few millimetres of the crotch of the same body with the legs apart.
+static bool hidden_crotch(Arena& arena, const Mesh& m, const AxisIndex& index, const Frame& f, double lateral,
+                          double& h_crotch) {
+	const double H = f.height, dh = 0.002 * H;
+	Section s(arena);
+	double prev_ratio = -1, prev_h = 0;
+	bool strip = false; // seen the contact strip (a median crossing much shorter than the depth)
+	for (double h = 0.36 * H; h <= 0.56 * H; h += dh) {
+		if (!index.section(arena, m, f.h_min + h, s)) return false;
+		double lo = DBL_MAX, hi = -DBL_MAX, mlo = DBL_MAX, mhi = -DBL_MAX;
+		for (size_t i = 0; i < s.loops.size(); ++i) {
+			const Loop& l = s.loops[i];
+			if (fabs(dot(l.centroid, f.left) - lateral) > 0.2 * H) continue;
+			size_t segs = l.closed ? l.count : l.count - 1;
+			for (size_t k = 0; k < segs; ++k) {
+				Vec3 a = s.points[l.first + k], b = s.points[l.first + (k + 1) % l.count];
+				double da = dot(a, f.left) - lateral, db = dot(b, f.left) - lateral;
+				if (fabs(da) < 0.1 * H) {
+					lo = std::min(lo, dot(a, f.front));
+					hi = std::max(hi, dot(a, f.front));
+				}
+				if ((da >= 0) != (db >= 0)) {
+					double z = dot(lerp(a, b, da / (da - db)), f.front);
+					mlo = std::min(mlo, z);
+					mhi = std::max(mhi, z);
+				}
+			}
+		}
+		double ratio = (hi > lo && mhi > mlo) ? (mhi - mlo) / (hi - lo) : 0;
+		if (ratio > 0 && ratio < 0.3) strip = true;
+		if (strip && ratio >= 0.5 && prev_ratio >= 0 && prev_ratio < 0.5) {
+			h_crotch = prev_h + dh * (0.5 - prev_ratio) / (ratio - prev_ratio);
+			return true;
+		}
+		prev_ratio = ratio;
+		prev_h = h;
+	}
+	return false;
+}
+
 // Resampled outline of a plane section in 2D (lateral, height) at uniform arc length ds.
 static bool resample_loop(Arena& arena, const Section& s, const Loop& l, Vec3 ax, Vec3 ay, double ds, Buf<Vec2>& out) {
 	out.clear();
@@ -3458,9 +3503,11 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 		double h_used;
 		// Thighs that touch (heavy bodies, legs together) hide the crotch: the median section then runs down
 		// between them and its lowest point lands near the knees. A crotch under 0.40 H is not one (ANSUR II:
-		// crotch height 0.47 H, sd ~0.015 H); the anthropometric height stands in, flagged as a fallback.
+		// crotch height 0.47 H, sd ~0.015 H): the top of the thighs' contact strip is (hidden_crotch); failing
+		// that, the anthropometric height stands in, flagged as a fallback.
 		double h_crotch = spine.points.h[TorsoPoints::CROTCH];
 		bool crotch_ok = h_crotch > 0.40 * frame.height;
+		if (!crotch_ok) crotch_ok = hidden_crotch(arena, mesh, index, frame, lateral, h_crotch);
 		if (!crotch_ok) h_crotch = 0.47 * frame.height;
 		if (fit_hips(arena, mesh, index, frame, lateral, h_crotch, lh, rh, h_used)) {
 			sk.set(SKELFIT_JOINT_L_HIP, lh, crotch_ok ? feat : fb, crotch_ok ? 0.8f : 0.4f);

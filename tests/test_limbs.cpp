@@ -226,15 +226,34 @@ TEST_CASE("limbs: segment lengths do not depend on the pose (legs 0..15 degrees,
 }
 
 TEST_CASE("limbs: segment lengths of a heavy body across poses") {
-	// Not yet within the paper's 9 mm (issue 4): over the 20 poses of `make eval` the heavy body's legs measured
-	// 8..10 mm (with the legs together its thighs touch and hide the crotch, so the hips fall back to the
-	// anthropometric height, 12 mm higher) and its arms 12..14 mm (its armpit moves 13 mm outwards from 30 to 60
-	// degrees). Regression guards, not the bar.
+	// Legs within the paper's 9 mm (4.4..5.0 mm over the 20 poses of `make eval`). The arms are not yet (issue 4):
+	// 12..14 mm, the heavy body's armpit moving 13 mm outwards from 30 to 60 degrees; regression guards there.
 	PoseSpread ps = pose_spread(1.3, 1.1);
-	CHECK(ps.spread(0) < 0.012);
-	CHECK(ps.spread(1) < 0.012);
+	CHECK(ps.spread(0) < 0.009);
+	CHECK(ps.spread(1) < 0.009);
 	CHECK(ps.spread(2) < 0.016);
 	CHECK(ps.spread(3) < 0.016);
+}
+
+TEST_CASE("limbs: touching thighs still give the crotch, and the hips of the same body with the legs apart") {
+	// Heavy body, legs together: the thighs touch, the median section runs down between them.
+	skelfit_synth::Human together = synth(45, 0, 30000, 1.3, true, 1.1);
+	skelfit_synth::Human apart = synth(45, 5, 30000, 1.3, true, 1.1);
+	skelfit_test::Fit a = skelfit_test::fit(together.positions, together.indices);
+	skelfit_test::Fit b = skelfit_test::fit(apart.positions, apart.indices);
+	REQUIRE(a.status == SKELFIT_OK);
+	REQUIRE(b.status == SKELFIT_OK);
+	for (int id : {SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_R_HIP}) {
+		CHECK((a.joints[id].flags & SKELFIT_JOINT_FLAG_FEATURE) != 0);
+		CHECK((a.joints[id].flags & SKELFIT_JOINT_FLAG_FALLBACK) == 0);
+		// Same body: the hip heights move as the truth does (spreading the legs lowers the pelvis by 3 mm) within
+		// 5 mm (the anthropometric fallback was 12 mm off).
+		const char* name = skelfit_joint_name(id);
+		double fitted = a.joints[id].position[1] - b.joints[id].position[1];
+		double truth = together.find(name)->position[1] - apart.find(name)->position[1];
+		MESSAGE(std::string(name), " height, legs together - apart: fitted ", fitted * 1000, " mm, truth ", truth * 1000, " mm");
+		CHECK(std::fabs(fitted - truth) < 0.005);
+	}
 }
 
 TEST_CASE("limbs: left and right limbs of a symmetric body match") {
