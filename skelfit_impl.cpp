@@ -2035,11 +2035,20 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 	sk.set(SKELFIT_JOINT_SACROILIAC, pc + f.up * (0.02 * H), pre, 0.3f);
 
 	// Head: the topmost blob; skull base at about nose height, 8.5% of H below the top (Winter: head and
-	// neck 0.182 H, chin at 0.870 H).
+	// neck 0.182 H, chin at 0.870 H). The top must be a head above the pelvis: with the hands raised over the
+	// head the top of the body is a hand, and the height, the frame and every proportion would be read off the
+	// wrong part — refused rather than fitted (the method covers arms from hanging to horizontal).
 	double h_skull = H - 0.085 * H;
 	int hl = sw.level_at(h_skull, H);
 	const Level& HL = sw.levels[size_t(hl)];
-	Vec3 top_centroid = sw.levels[size_t(sw.level_at(H - 0.02 * H, H))].blobs[0].centroid;
+	const Level& TL = sw.levels[size_t(sw.level_at(H - 0.02 * H, H))];
+	int top_blob = nearest_blob(TL, pc, f.up, DBL_MAX);
+	if (top_blob < 0 || length(reject(TL.blobs[top_blob].centroid - pc, f.up)) > 0.12 * H) {
+		snprintf(message, message_size,
+		         "the top of the body is not a head above the pelvis (arms raised over the head are not supported)");
+		return SKELFIT_ERROR_NOT_HUMAN;
+	}
+	Vec3 top_centroid = TL.blobs[top_blob].centroid;
 	int hb = nearest_blob(HL, top_centroid, f.up, 0.1 * H);
 	Vec3 head = hb >= 0 ? HL.blobs[hb].centroid : top_centroid;
 	head = reject(head, f.up) + f.up * (f.h_min + h_skull);

@@ -251,8 +251,30 @@ TEST_CASE("limbs: touching thighs still give the crotch, and the hips of the sam
 		const char* name = skelfit_joint_name(id);
 		double fitted = a.joints[id].position[1] - b.joints[id].position[1];
 		double truth = together.find(name)->position[1] - apart.find(name)->position[1];
-		MESSAGE(std::string(name), " height, legs together - apart: fitted ", fitted * 1000, " mm, truth ", truth * 1000, " mm");
+		MESSAGE(std::string(name), " height, legs together - apart: fitted ", fitted * 1000, " mm, truth ",
+		        truth * 1000, " mm");
 		CHECK(std::fabs(fitted - truth) < 0.005);
+	}
+}
+
+TEST_CASE("limbs: arms above horizontal: fitted up to where the hands stay below the head, refused beyond") {
+	// 110 degrees: the hands are still below the top of the head; frame, head and arms as in the T-pose.
+	skelfit_synth::Human raised = synth(110, 5);
+	skelfit_test::Fit a = skelfit_test::fit(raised.positions, raised.indices);
+	REQUIRE(a.status == SKELFIT_OK);
+	CHECK(a.report.frame.front[2] > 0.99f);
+	CHECK(skelfit_test::distance(a.joints[SKELFIT_JOINT_SKULLBASE].position, raised.find("skullbase")->position) <
+	      0.025);
+	for (int id : {SKELFIT_JOINT_L_SHOULDER, SKELFIT_JOINT_L_ELBOW, SKELFIT_JOINT_L_RADIOCARPAL})
+		CHECK(skelfit_test::distance(a.joints[id].position, raised.find(skelfit_joint_name(id))->position) < 0.045);
+	// 135 and 180 degrees: the top of the body is a hand (or both hands beside the head); no skeleton.
+	for (double arms : {135.0, 180.0}) {
+		skelfit_synth::Human up = synth(arms, 5);
+		skelfit_test::Fit b = skelfit_test::fit(up.positions, up.indices);
+		CAPTURE(arms);
+		CHECK(b.status == SKELFIT_ERROR_NOT_HUMAN);
+		CHECK(b.report.status == SKELFIT_ERROR_NOT_HUMAN);
+		CHECK(b.count == 0);
 	}
 }
 
