@@ -2855,7 +2855,8 @@ struct Limb {
 	LimbSlice s[kMaxSlices];
 	int count = 0; // slices ordered proximal -> distal
 	bool reached_end = false;
-	BSpline centroid, measures; // over the shared parameter u = slice index; measures = (perimeter, d0, d1)
+	int distal_plane_slices = 0; // slices past the middle joint cut by the march's plane fallback (coarse mesh)
+	BSpline centroid, measures;  // over the shared parameter u = slice index; measures = (perimeter, d0, d1)
 };
 
 // Plumber (Mortara et al. 2004) along one limb, as §3.3 uses it: spheres centred on the limb's axis cut its
@@ -2867,7 +2868,7 @@ struct Limb {
 // the other leg. It stops at the end of the limb (no loop ahead), at a merge (the loop ahead is much longer:
 // torso) or at `stop` (a point past which the limb does not continue, e.g. the other side of the hip).
 static bool march(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, Vec3 start, Vec3 dir, double radius,
-                  const Vec3* stop, int max_slices, LimbSlice* out, int& count, bool& reached_end) {
+                  const Vec3* stop, int max_slices, LimbSlice* out, int& count, bool& reached_end, int& plane_slices) {
 	const Vec3 dir0 = dir;
 	const double H = f.height;
 	Buf<uint32_t> cand(arena);
@@ -2876,6 +2877,7 @@ static bool march(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, 
 	double rho = radius;
 	count = 0;
 	reached_end = false;
+	plane_slices = 0;
 	double ref_perimeter = 2 * kPi * radius;
 	for (int k = 0; k < max_slices; ++k) {
 		double R = std::max(1.3 * rho, 0.008 * H);
@@ -2903,6 +2905,29 @@ static bool march(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, 
 					best = int(i);
 				}
 			}
+		}
+		if (best < 0) {
+			// A sphere finds a crossing only where a mesh edge has one end inside it: on a coarse mesh (a 3k
+			// proxy's forearm is a few long rings) a sphere can sit between the rings and cut nothing even at 2.25x.
+			// A plane across the limb, one sphere radius ahead, cuts every edge that spans it: the loop of the
+			// limb's girth nearest the axis there continues the march (else the limb has ended).
+			double R0 = std::max(1.3 * rho, 0.008 * H);
+			Vec3 p = c + dir * R0;
+			if (!grid.query(p, 3 * R0, cand)) return false;
+			s.clear();
+			PlaneCut pc{dir, dot(dir, p)};
+			if (!section_mesh(arena, m, cand.data, cand.size(), pc, s)) return false;
+			double bd = 2 * R0;
+			for (size_t i = 0; i < s.loops.size(); ++i) {
+				const Loop& q = s.loops[i];
+				if (!q.closed || q.perimeter < 0.4 * ref_perimeter || q.perimeter > 1.6 * ref_perimeter) continue;
+				double d = distance(q.centroid, p);
+				if (d < bd) {
+					bd = d;
+					best = int(i);
+				}
+			}
+			if (best >= 0) ++plane_slices;
 		}
 		if (best < 0) {
 			reached_end = true;
@@ -2957,9 +2982,12 @@ static bool extract_limb(Arena& arena, const Mesh& m, GridIndex& grid, const Fra
 	LimbSlice first = slice_of(l0);
 	double r0 = l0.perimeter / (2 * kPi);
 	Vec3 start = l0.centroid;
-	if (!march(arena, m, grid, f, start, normalize(end - mid), r0, nullptr, kMaxSlices / 2 - 1, down, nd, end_d))
+	int planes_up = 0;
+	if (!march(arena, m, grid, f, start, normalize(end - mid), r0, nullptr, kMaxSlices / 2 - 1, down, nd, end_d,
+	           limb.distal_plane_slices))
 		return false;
-	if (!march(arena, m, grid, f, start, normalize(root - mid), r0, &root, kMaxSlices / 2 - 1, up, nu, end_u))
+	if (!march(arena, m, grid, f, start, normalize(root - mid), r0, &root, kMaxSlices / 2 - 1, up, nu, end_u,
+	           planes_up))
 		return false;
 	limb.count = 0;
 	for (int i = nu - 1; i >= 0; --i) limb.s[limb.count++] = up[i];
@@ -3584,7 +3612,10 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 				reach_end = std::min(reach_end, distance(limb.s[i].centroid, sk.p[end]));
 			// ... and gone on into the hand: its last slice lies beyond the wrist seed.
 			double beyond = dot(limb.s[limb.count - 1].centroid - sk.p[end], normalize(sk.p[end] - sk.p[root]));
-			if (reach_end < 0.03 * frame.height && beyond > 0.02 * frame.height &&
+			// ... and resolved the hand with its spheres: where a coarse forearm or hand needed the march's plane
+			// fallback, the slices there are too sparse for the wrist's thickness minimum (3k corpus proxies:
+			// 14..27 mm off, against 5..9 mm for the pre-alignment's narrowest plane section, which then stays).
+			if (reach_end < 0.03 * frame.height && beyond > 0.02 * frame.height && limb.distal_plane_slices == 0 &&
 			    fit_wrist(limb, nearest_u(limb, joint), wrist) && distance(wrist, sk.p[end]) < 0.08 * frame.height)
 				sk.set(end, wrist, feat, 0.8f);
 			else fallback(end);
