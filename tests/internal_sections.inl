@@ -201,6 +201,38 @@ TEST_CASE("sections: a sphere around a long cylinder's axis cuts two circles of 
 	CHECK(none.loops.size() == 0);
 }
 
+TEST_CASE("sections: the Plumber march follows a tube to its end, on a coarse tube through its plane fallback") {
+	// A tube of radius 3 cm and 60 cm, as limbs are. With 3 rings (20 cm apart) no mesh vertex lies inside a
+	// sphere of 1.3..2.9 x the radius centred between them, so sphere cuts find nothing there; the plane across
+	// the tube one radius ahead does.
+	for (int rings : {3, 60}) {
+		CAPTURE(rings);
+		Prepared p(cylinder(0.03, 0, 0.6, 12, rings));
+		REQUIRE(p.status == SKELFIT_OK);
+		Frame f;
+		f.up = Vec3(0, 1, 0), f.front = Vec3(0, 0, 1), f.left = Vec3(1, 0, 0);
+		f.h_min = -0.03, f.h_max = 1.72, f.height = 1.75;
+		GridIndex grid(p.arena);
+		REQUIRE(grid.build(p.mesh));
+		LimbSlice out[40];
+		int count = 0, planes = 0;
+		bool end = false;
+		REQUIRE(march(p.arena, p.mesh, grid, f, Vec3(0, 0, 0.3), Vec3(0, 0, 1), 0.03, nullptr, 40, out, count, end,
+		              planes));
+		REQUIRE(count >= 2);
+		CHECK(end);
+		// Every slice is the tube's: centred on its axis, of its girth (an inscribed 12-gon).
+		for (int i = 0; i < count; ++i) {
+			CHECK(length(reject(out[i].centroid, Vec3(0, 0, 1))) < 0.003);
+			CHECK(out[i].perimeter == doctest::Approx(ngon_perimeter(0.03, 12)).epsilon(0.08));
+		}
+		// The march gets within two radii of the tube's end, either way.
+		CHECK(out[count - 1].centroid.z > 0.6 - 0.06);
+		if (rings == 3) CHECK(planes > 0);
+		else CHECK(planes == 0);
+	}
+}
+
 TEST_CASE("sections: a sphere centred on the pole of a sphere mesh cuts a circle at the expected height") {
 	const int slices = 64, stacks = 32;
 	Prepared p(uv_sphere(1, slices, stacks));
