@@ -3544,7 +3544,16 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 		// that, the anthropometric height stands in, flagged as a fallback.
 		double h_crotch = spine.points.h[TorsoPoints::CROTCH];
 		bool crotch_ok = h_crotch > 0.40 * frame.height;
-		if (!crotch_ok) crotch_ok = hidden_crotch(arena, mesh, index, frame, lateral, h_crotch);
+		if (!crotch_ok) {
+			crotch_ok = hidden_crotch(arena, mesh, index, frame, lateral, h_crotch);
+			// The report shows the crotch the hips were built on, or none.
+			if (report) {
+				skelfit_point& cp = report->points[SKELFIT_POINT_CROTCH];
+				Vec3 median = spine.point3[TorsoPoints::CROTCH];
+				store(cp.position, reject(median, frame.up) + frame.up * (frame.h_min + h_crotch));
+				cp.valid = crotch_ok ? 1 : 0;
+			}
+		}
 		if (!crotch_ok) h_crotch = 0.47 * frame.height;
 		if (fit_hips(arena, mesh, index, frame, lateral, h_crotch, lh, rh, h_used)) {
 			sk.set(SKELFIT_JOINT_L_HIP, lh, crotch_ok ? feat : fb, crotch_ok ? 0.8f : 0.4f);

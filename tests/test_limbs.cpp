@@ -243,6 +243,13 @@ TEST_CASE("limbs: touching thighs still give the crotch, and the hips of the sam
 	skelfit_test::Fit b = skelfit_test::fit(apart.positions, apart.indices);
 	REQUIRE(a.status == SKELFIT_OK);
 	REQUIRE(b.status == SKELFIT_OK);
+	// The report's crotch is the one the hips were built on: at the top of the contact strip, level with the
+	// crotch of the legs apart (their spread lowers it by ~2 mm).
+	const skelfit_point &ca = a.report.points[SKELFIT_POINT_CROTCH], &cb = b.report.points[SKELFIT_POINT_CROTCH];
+	CHECK(ca.valid == 1);
+	CHECK(cb.valid == 1);
+	MESSAGE("crotch height, legs together - apart: ", (ca.position[1] - cb.position[1]) * 1000, " mm");
+	CHECK(std::fabs(ca.position[1] - cb.position[1]) < 0.008);
 	for (int id : {SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_R_HIP}) {
 		CHECK((a.joints[id].flags & SKELFIT_JOINT_FLAG_FEATURE) != 0);
 		CHECK((a.joints[id].flags & SKELFIT_JOINT_FLAG_FALLBACK) == 0);
