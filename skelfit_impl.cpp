@@ -946,6 +946,44 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 		tris.push_back(c);
 	}
 	if (arena.failed) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	// Repeats: a triangle with the same three corners as an earlier one, in either orientation (double-sided
+	// exports, merged copies). Each copy would count its area twice and, flipped, cancel the inside/outside of
+	// every section through it; the first of each set stays.
+	{
+		size_t n = tris.size() / 3;
+		Buf<uint32_t> ord(arena);
+		Buf<uint8_t> drop(arena);
+		if (!ord.resize(n) || !drop.resize(n)) return SKELFIT_ERROR_OUT_OF_MEMORY;
+		auto key = [&](uint32_t t, uint32_t k[3]) {
+			k[0] = tris[t * 3], k[1] = tris[t * 3 + 1], k[2] = tris[t * 3 + 2];
+			if (k[0] > k[1]) std::swap(k[0], k[1]);
+			if (k[1] > k[2]) std::swap(k[1], k[2]);
+			if (k[0] > k[1]) std::swap(k[0], k[1]);
+		};
+		for (size_t t = 0; t < n; ++t) ord[t] = uint32_t(t), drop[t] = 0;
+		std::sort(ord.begin(), ord.end(), [&](uint32_t a, uint32_t b) {
+			uint32_t ka[3], kb[3];
+			key(a, ka), key(b, kb);
+			for (int i = 0; i < 3; ++i)
+				if (ka[i] != kb[i]) return ka[i] < kb[i];
+			return a < b;
+		});
+		for (size_t i = 1; i < n; ++i) {
+			uint32_t ka[3], kb[3];
+			key(ord[i - 1], ka), key(ord[i], kb);
+			if (ka[0] == kb[0] && ka[1] == kb[1] && ka[2] == kb[2]) drop[ord[i]] = 1;
+		}
+		size_t w = 0;
+		for (size_t t = 0; t < n; ++t) {
+			if (drop[t]) {
+				++stats.degenerate_triangles;
+				continue;
+			}
+			for (int k = 0; k < 3; ++k) tris[w * 3 + size_t(k)] = tris[t * 3 + size_t(k)];
+			++w;
+		}
+		tris.resize(w * 3);
+	}
 	size_t tri_count = tris.size() / 3;
 	if (tri_count == 0) return SKELFIT_ERROR_EMPTY_MESH;
 

@@ -448,6 +448,28 @@ TEST_CASE("api: seams, degenerate triangles and unused vertices do not change th
 	CHECK(max_joint_difference(ref, f) < 1e-6);
 }
 
+TEST_CASE("api: repeated triangles (double-sided exports, merged copies) do not change the skeleton") {
+	const auto& h = default_human();
+	Fit ref = skelfit_test::fit(h.positions, h.indices);
+	REQUIRE(ref.status == SKELFIT_OK);
+	size_t n = h.indices.size() / 3;
+	for (bool flipped : {false, true}) {
+		CAPTURE(flipped);
+		// Every triangle twice: the copy as it is, or with the opposite winding (a double-sided mesh).
+		std::vector<uint32_t> idx = h.indices;
+		for (size_t t = 0; t < n; ++t) {
+			const uint32_t* c = &h.indices[t * 3];
+			if (flipped) idx.insert(idx.end(), {c[0], c[2], c[1]});
+			else idx.insert(idx.end(), {c[1], c[2], c[0]});
+		}
+		Fit f = skelfit_test::fit(h.positions, idx);
+		REQUIRE(f.status == SKELFIT_OK);
+		CHECK(f.report.degenerate_triangles == ref.report.degenerate_triangles + uint32_t(n));
+		CHECK(f.report.body_triangles == ref.report.body_triangles);
+		CHECK(max_joint_difference(ref, f) < 1e-6);
+	}
+}
+
 TEST_CASE("api: small detached parts (eyes, debris) are left out of the body") {
 	const auto& h = default_human();
 	Fit ref = skelfit_test::fit(h.positions, h.indices);
