@@ -3063,9 +3063,24 @@ static bool fit_hips(Arena& arena, const Mesh& m, const AxisIndex& index, const 
 	if (!index.section(arena, m, f.h_min + h, s)) return false;
 	Vec3 sum[2];
 	double w[2] = {0, 0};
+	// The pelvis is the loop the median plane crosses; hands hanging beside the hips (arms at 10..20 degrees)
+	// are loops of their own within reach and must not pull the halves' centroids outwards (probe: hips 80..90
+	// mm off). Only where no loop crosses the median plane do all loops near it count.
+	auto crosses = [&](const Loop& l) {
+		size_t segs = l.closed ? l.count : l.count - 1;
+		for (size_t k = 0; k < segs; ++k) {
+			double da = dot(s.points[l.first + k], f.left) - lateral;
+			double db = dot(s.points[l.first + (k + 1) % l.count], f.left) - lateral;
+			if ((da >= 0) != (db >= 0)) return true;
+		}
+		return false;
+	};
+	bool any_crossing = false;
+	for (size_t i = 0; i < s.loops.size() && !any_crossing; ++i) any_crossing = crosses(s.loops[i]);
 	for (size_t i = 0; i < s.loops.size(); ++i) {
 		const Loop& l = s.loops[i];
 		if (fabs(dot(l.centroid, f.left) - lateral) > 0.2 * H) continue;
+		if (any_crossing && !crosses(l)) continue;
 		size_t segs = l.closed ? l.count : l.count - 1;
 		for (size_t k = 0; k < segs; ++k) {
 			Vec3 a = s.points[l.first + k], b = s.points[l.first + (k + 1) % l.count];

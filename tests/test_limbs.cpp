@@ -285,6 +285,18 @@ TEST_CASE("limbs: arms above horizontal: fitted up to where the hands stay below
 	}
 }
 
+TEST_CASE("limbs: hands hanging beside the hips do not move the hip joints") {
+	// Arms at 12 degrees put the hands beside the hips in the hips' transverse section; the hips must come out
+	// where they do with the arms at 45 degrees (same body, same legs).
+	skelfit_synth::Human near = synth(12, 4), away = synth(45, 4);
+	skelfit_test::Fit a = skelfit_test::fit(near.positions, near.indices);
+	skelfit_test::Fit b = skelfit_test::fit(away.positions, away.indices);
+	REQUIRE(a.status == SKELFIT_OK);
+	REQUIRE(b.status == SKELFIT_OK);
+	for (int id : {SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_R_HIP})
+		CHECK(skelfit_test::distance(a.joints[id].position, b.joints[id].position) < 0.003);
+}
+
 TEST_CASE("limbs: left and right limbs of a symmetric body match") {
 	skelfit_synth::Human h = synth(60, 6);
 	skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
