@@ -1428,35 +1428,83 @@ static void cluster_loops(Arena& arena, Section& s, Vec3 n) {
 	if (nl == 0) return;
 	Vec3 u = any_orthogonal(n), w = cross(n, u);
 	UnionFind uf(arena);
-	Buf<Vec2> lo(arena), hi(arena);
-	if (!uf.init(nl) || !lo.resize(nl) || !hi.resize(nl)) return;
-	// In-plane bounding boxes: along the normal every loop is flat, so 3D boxes would compare rounding noise.
+	Buf<Vec2> lo(arena), hi(arena), pc(arena);
+	if (!uf.init(nl) || !lo.resize(nl) || !hi.resize(nl) || !pc.resize(s.points.size())) return;
+	// In-plane coordinates and bounding boxes: along the normal every loop is flat, so 3D boxes would compare
+	// rounding noise.
+	for (size_t i = 0; i < s.points.size(); ++i) pc[i] = plane_coords(s.points[i], u, w);
+	Vec2 all_lo(DBL_MAX, DBL_MAX), all_hi(-DBL_MAX, -DBL_MAX);
 	for (size_t i = 0; i < nl; ++i) {
 		const Loop& l = s.loops[i];
 		lo[i] = Vec2(DBL_MAX, DBL_MAX);
 		hi[i] = Vec2(-DBL_MAX, -DBL_MAX);
 		for (uint32_t q = 0; q < l.count; ++q) {
-			Vec2 c = plane_coords(s.points[l.first + q], u, w);
+			Vec2 c = pc[l.first + q];
 			lo[i] = Vec2(std::min(lo[i].x, c.x), std::min(lo[i].y, c.y));
 			hi[i] = Vec2(std::max(hi[i].x, c.x), std::max(hi[i].y, c.y));
 		}
+		all_lo = Vec2(std::min(all_lo.x, lo[i].x), std::min(all_lo.y, lo[i].y));
+		all_hi = Vec2(std::max(all_hi.x, hi[i].x), std::max(all_hi.y, hi[i].y));
 	}
+	// Containment: a loop inside a closed one (a hole, a piece within another).
 	for (size_t i = 0; i < nl; ++i)
 		for (size_t j = i + 1; j < nl; ++j) {
 			const Loop &a = s.loops[i], &b = s.loops[j];
 			if (lo[i].x > hi[j].x || lo[j].x > hi[i].x || lo[i].y > hi[j].y || lo[j].y > hi[i].y) continue;
-			bool joined = (b.closed && point_in_loop(s, b, plane_coords(s.points[a.first], u, w), u, w)) ||
-			              (a.closed && point_in_loop(s, a, plane_coords(s.points[b.first], u, w), u, w));
-			// Every edge, the closing one of closed loops included.
-			uint32_t na = a.closed ? a.count : a.count - 1, nb = b.closed ? b.count : b.count - 1;
-			for (uint32_t p = 0; p < na && !joined; ++p)
-				for (uint32_t q = 0; q < nb && !joined; ++q)
-					joined = segments_cross(plane_coords(s.points[a.first + p], u, w),
-					                        plane_coords(s.points[a.first + (p + 1) % a.count], u, w),
-					                        plane_coords(s.points[b.first + q], u, w),
-					                        plane_coords(s.points[b.first + (q + 1) % b.count], u, w));
-			if (joined) uf.unite(uint32_t(i), uint32_t(j));
+			if ((b.closed && point_in_loop(s, b, pc[a.first], u, w)) ||
+			    (a.closed && point_in_loop(s, a, pc[b.first], u, w)))
+				uf.unite(uint32_t(i), uint32_t(j));
 		}
+	// Crossings: every edge (the closing one of closed loops included) goes into the cells of a uniform grid
+	// over the section that its box touches; only edges sharing a cell are tested. Testing all pairs of edges
+	// of overlapping loops was quadratic: on a mesh with holes a section falls into dozens of open chains whose
+	// boxes overlap, and that took seconds per section.
+	if (nl > 1) {
+		size_t edges = 0;
+		for (size_t i = 0; i < nl; ++i) edges += s.loops[i].closed ? s.loops[i].count : s.loops[i].count - 1;
+		int g = int(std::min(256.0, std::max(1.0, std::sqrt(double(edges)))));
+		double ex = std::max(all_hi.x - all_lo.x, 1e-300), ey = std::max(all_hi.y - all_lo.y, 1e-300);
+		auto cell = [&](double v, double o, double e) { return std::min(g - 1, std::max(0, int((v - o) / e * g))); };
+		struct Edge {
+			uint32_t loop, p;
+		};
+		Buf<uint32_t> start(arena), count(arena);
+		Buf<Edge> items(arena);
+		size_t cells = size_t(g) * size_t(g);
+		if (!start.resize(cells + 1) || !count.resize(cells)) return;
+		for (size_t c = 0; c < cells; ++c) count[c] = 0;
+		auto each_cell = [&](uint32_t li, uint32_t p, auto&& fn) {
+			const Loop& l = s.loops[li];
+			Vec2 e0 = pc[l.first + p], e1 = pc[l.first + (p + 1) % l.count];
+			int x0 = cell(std::min(e0.x, e1.x), all_lo.x, ex), x1 = cell(std::max(e0.x, e1.x), all_lo.x, ex);
+			int y0 = cell(std::min(e0.y, e1.y), all_lo.y, ey), y1 = cell(std::max(e0.y, e1.y), all_lo.y, ey);
+			for (int y = y0; y <= y1; ++y)
+				for (int x = x0; x <= x1; ++x) fn(size_t(y) * size_t(g) + size_t(x));
+		};
+		for (uint32_t li = 0; li < nl; ++li) {
+			uint32_t ne = s.loops[li].closed ? s.loops[li].count : s.loops[li].count - 1;
+			for (uint32_t p = 0; p < ne; ++p) each_cell(li, p, [&](size_t c) { ++count[c]; });
+		}
+		start[0] = 0;
+		for (size_t c = 0; c < cells; ++c) start[c + 1] = start[c] + count[c];
+		if (!items.resize(start[cells])) return;
+		for (size_t c = 0; c < cells; ++c) count[c] = 0;
+		for (uint32_t li = 0; li < nl; ++li) {
+			uint32_t ne = s.loops[li].closed ? s.loops[li].count : s.loops[li].count - 1;
+			for (uint32_t p = 0; p < ne; ++p)
+				each_cell(li, p, [&](size_t c) { items[start[c] + count[c]++] = Edge{li, p}; });
+		}
+		for (size_t c = 0; c < cells; ++c)
+			for (uint32_t x = start[c]; x < start[c + 1]; ++x)
+				for (uint32_t y = x + 1; y < start[c + 1]; ++y) {
+					Edge ea = items[x], eb = items[y];
+					if (ea.loop == eb.loop || uf.find(ea.loop) == uf.find(eb.loop)) continue;
+					const Loop &a = s.loops[ea.loop], &b = s.loops[eb.loop];
+					if (segments_cross(pc[a.first + ea.p], pc[a.first + (ea.p + 1) % a.count], pc[b.first + eb.p],
+					                   pc[b.first + (eb.p + 1) % b.count]))
+						uf.unite(ea.loop, eb.loop);
+				}
+	}
 	Buf<uint32_t> id(arena);
 	if (!id.resize(nl)) return;
 	for (size_t i = 0; i < nl; ++i) id[i] = UINT32_MAX;
@@ -3121,6 +3169,7 @@ static bool hidden_crotch(Arena& arena, const Mesh& m, const AxisIndex& index, c
 	double prev_ratio = -1, prev_h = 0;
 	bool strip = false; // seen the contact strip (a median crossing much shorter than the depth)
 	for (double h = 0.36 * H; h <= 0.56 * H; h += dh) {
+		s.clear();
 		if (!index.section(arena, m, f.h_min + h, s)) return false;
 		double lo = DBL_MAX, hi = -DBL_MAX, mlo = DBL_MAX, mhi = -DBL_MAX;
 		for (size_t i = 0; i < s.loops.size(); ++i) {
