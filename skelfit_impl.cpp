@@ -2444,7 +2444,11 @@ static void frame_from_head(const HeadResult& hr, const Frame& pre, const Vec3* 
 	if (front_hint) {
 		sign = dot(*front_hint, major) >= 0 ? 1 : -1;
 		f.front_cue = SKELFIT_CUE_HINT;
-	} else if (fabs(out.face_vote) > 0.15) {
+	} else if (fabs(out.face_vote) > 0.15 && !(out.face_vote * out.feet_vote < 0 && fabs(out.feet_vote) >= 0.9 &&
+	                                            fabs(out.face_vote) < 0.5)) {
+		// The face decides, unless feet pointing clearly (within 25 degrees of the head's axis) the other way
+		// meet a weak face: intact heads give 0.52..0.69 (corpus, posed, assimp), a head cut short by holes in the
+		// mesh 0.37 with the wrong sign (probe: 2% of the triangles removed).
 		sign = out.face_vote > 0 ? 1 : -1;
 		f.front_cue = SKELFIT_CUE_FACE;
 	} else if (out.feet_vote != 0) {
