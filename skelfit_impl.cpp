@@ -1909,28 +1909,35 @@ static bool trace_arm(Arena& arena, const Mesh& m, const Frame& f, Vec3 tip, Vec
 	out.count = 0;
 	double travelled = 0;
 	int gaps = 0;
-	for (int k = 0; k < 96; ++k) {
+	// The arm's section across `d` at `p`: the loop around p, and all loops whose centroid lies near it (a hand
+	// cut across the fingers gives several small loops), perimeter-weighted.
+	auto cut_at = [&](Vec3 p, Vec3 d, Vec3& c, double& per, double& largest) {
 		s.clear();
-		PlaneCut cut{dir, dot(dir, pred)};
+		PlaneCut cut{d, dot(d, p)};
 		if (!section_mesh(arena, m, tris.data, tris.size(), cut, s)) return false;
-		// The arm's section: the loop around the predicted point, and all loops whose centroid lies near it
-		// (a hand cut across the fingers gives several small loops), perimeter-weighted.
 		double radius = 0.06 * H;
-		Vec3 u = any_orthogonal(dir), w = cross(dir, u);
-		Vec2 pp = plane_coords(pred, u, w);
+		Vec3 u = any_orthogonal(d), w = cross(d, u);
+		Vec2 pp = plane_coords(p, u, w);
 		int around = -1;
 		for (size_t i = 0; i < s.loops.size() && around < 0; ++i)
 			if (s.loops[i].closed && point_in_loop(s, s.loops[i], pp, u, w)) around = int(i);
-		Vec3 c;
-		double per = 0, largest = 0;
+		c = Vec3();
+		per = 0, largest = 0;
 		for (size_t i = 0; i < s.loops.size(); ++i) {
 			const Loop& l = s.loops[i];
-			if (int(i) == around || distance(l.centroid, pred) < radius) {
+			if (int(i) == around || distance(l.centroid, p) < radius) {
 				c += l.centroid * l.perimeter;
 				per += l.perimeter;
 				largest = std::max(largest, l.perimeter);
 			}
 		}
+		if (per > 0) c = c * (1 / per);
+		return true;
+	};
+	for (int k = 0; k < 96; ++k) {
+		Vec3 c;
+		double per, largest;
+		if (!cut_at(pred, dir, c, per, largest)) return false;
 		if (!(per > 0)) {
 			// A gap between separately modelled pieces (a hand in parts): step over it, up to three steps.
 			if (++gaps > 3) break;
@@ -1938,19 +1945,35 @@ static bool trace_arm(Arena& arena, const Mesh& m, const Frame& f, Vec3 tip, Vec
 			continue;
 		}
 		gaps = 0;
-		c = c * (1 / per);
 		// Merged with the torso: the section around the arm's axis suddenly is much longer than the arm's.
 		if (out.count >= 6) {
 			double ref = 0;
 			for (int j = out.count - 4; j < out.count; ++j) ref += out.perimeter[j];
 			ref /= 4;
-			if (largest > 1.8 * ref && travelled > 0.2 * H) break;
-			// A gradual merge (T-pose: deltoid into chest): much longer than the arm's median section.
 			double sorted[96];
 			int ns = 0;
 			for (int j = 0; j < out.count; ++j) sorted[ns++] = out.perimeter[j];
 			std::sort(sorted, sorted + ns);
-			if (largest > 1.6 * sorted[ns / 2] && travelled > 0.25 * H) break;
+			// A gradual merge (T-pose: deltoid into chest): much longer than the arm's median section.
+			bool merged = (largest > 1.8 * ref && travelled > 0.2 * H) ||
+			              (largest > 1.6 * sorted[ns / 2] && travelled > 0.25 * H);
+			if (merged) {
+				// Or a bent elbow: the plane across the forearm cuts the upper arm lengthwise (arms at 90 degrees,
+				// elbows at 60: the shoulder seed landed on the elbow). Aimed from the last centre at the torso
+				// instead, a plane cuts an arm-sized section again if it is a bend (the upper arm), the torso if
+				// the arm has really ended.
+				Vec3 last = out.c[out.count - 1], d2 = normalize(toward - last);
+				Vec3 c2;
+				double per2, largest2;
+				// Only where an elbow can be: a hand and forearm from the tip (Winter: 0.108 + 0.146 H; up to
+				// 0.30 H), not most of the arm (the armpit of an arm hanging at 30 degrees: 0.35 H).
+				if (travelled < 0.30 * H && dot(d2, dir) < cos(30.0 * kPi / 180) &&
+				    cut_at(last + d2 * step, d2, c2, per2, largest2) && per2 > 0 && largest2 < 1.4 * ref) {
+					dir = d2, c = c2, per = per2;
+				} else {
+					break;
+				}
+			}
 		}
 		out.c[out.count] = c;
 		out.perimeter[out.count] = per;
@@ -2444,8 +2467,8 @@ static void frame_from_head(const HeadResult& hr, const Frame& pre, const Vec3* 
 	if (front_hint) {
 		sign = dot(*front_hint, major) >= 0 ? 1 : -1;
 		f.front_cue = SKELFIT_CUE_HINT;
-	} else if (fabs(out.face_vote) > 0.15 && !(out.face_vote * out.feet_vote < 0 && fabs(out.feet_vote) >= 0.9 &&
-	                                            fabs(out.face_vote) < 0.5)) {
+	} else if (fabs(out.face_vote) > 0.15 &&
+	           !(out.face_vote * out.feet_vote < 0 && fabs(out.feet_vote) >= 0.9 && fabs(out.face_vote) < 0.5)) {
 		// The face decides, unless feet pointing clearly (within 25 degrees of the head's axis) the other way
 		// meet a weak face: intact heads give 0.52..0.69 (corpus, posed, assimp), a head cut short by holes in the
 		// mesh 0.37 with the wrong sign (probe: 2% of the triangles removed).

@@ -171,19 +171,29 @@ TEST_CASE("limbs: knees, ankles and wrists on synthetic humans are found by thei
 }
 
 TEST_CASE("limbs: a bent elbow is found at its bend (smallest angle on the centroid curve)") {
-	skelfit_synth::Params p;
-	p.arm_abduction_deg = 45;
-	p.elbow_flexion_deg = 60;
-	p.target_triangles = 30000;
-	skelfit_synth::Human h = skelfit_synth::generate(p);
-	skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
-	REQUIRE(f.status == SKELFIT_OK);
-	for (int id : {SKELFIT_JOINT_L_ELBOW, SKELFIT_JOINT_R_ELBOW}) {
-		CAPTURE(id);
-		CHECK((f.joints[id].flags & SKELFIT_JOINT_FLAG_FEATURE) != 0);
-		CHECK(skelfit_test::distance(f.joints[id].position, h.find(skelfit_joint_name(id))->position) < 0.04);
-	}
-	CHECK(f.report.limbs[2].knee_or_elbow_angle_degrees < 150.0f);
+	// Arms at 45 degrees and in the T-pose, forearms bent forward by 30..75 degrees. In the T-pose with the
+	// elbows at 60 degrees the arm trace once stopped at the elbow and took it for the shoulder (293 mm off).
+	for (double arms : {45.0, 90.0})
+		for (double elbows : {30.0, 60.0, 75.0}) {
+			CAPTURE(arms);
+			CAPTURE(elbows);
+			skelfit_synth::Params p;
+			p.arm_abduction_deg = arms;
+			p.elbow_flexion_deg = elbows;
+			p.target_triangles = 30000;
+			skelfit_synth::Human h = skelfit_synth::generate(p);
+			skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
+			REQUIRE(f.status == SKELFIT_OK);
+			for (int id : {SKELFIT_JOINT_L_ELBOW, SKELFIT_JOINT_R_ELBOW}) {
+				CAPTURE(id);
+				CHECK((f.joints[id].flags & SKELFIT_JOINT_FLAG_FEATURE) != 0);
+				CHECK(skelfit_test::distance(f.joints[id].position, h.find(skelfit_joint_name(id))->position) < 0.025);
+			}
+			for (int id : {SKELFIT_JOINT_L_SHOULDER, SKELFIT_JOINT_R_SHOULDER, SKELFIT_JOINT_L_RADIOCARPAL,
+			               SKELFIT_JOINT_R_RADIOCARPAL})
+				CHECK(skelfit_test::distance(f.joints[id].position, h.find(skelfit_joint_name(id))->position) < 0.040);
+			CHECK(f.report.limbs[2].knee_or_elbow_angle_degrees < 150.0f);
+		}
 }
 
 // Segment lengths (mean of left and right) over arms 30..90 degrees x legs 0..15 degrees of one body (the stature
