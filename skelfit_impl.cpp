@@ -816,7 +816,7 @@ struct Mesh {
 
 struct PrepareStats {
 	uint32_t welded_vertices = 0, degenerate_triangles = 0, component_count = 0, body_component_count = 0;
-	uint32_t body_triangles = 0, open_edges = 0;
+	uint32_t body_triangles = 0, open_edges = 0, filled_holes = 0;
 	bool parts_dropped = false;
 };
 
@@ -881,6 +881,85 @@ static bool ray_inside(const Mesh& m, const Buf<uint32_t>& tris, Vec3 p, Vec3 d)
 // probes along three directions, majority), details under 0.5% (eyeballs, which in MakeHuman-style heads
 // sit outside the skin in their sockets; teeth; tongue) and parts far from the body (debris, props) are left
 // out: they would add false loops to every section.
+// Small holes closed by a fan of triangles: boundary loops of at most 16 edges and under 10% of the bounding box's
+// diagonal around (a missing triangle or a few, a scanner's drop-out), found by following each boundary
+// vertex's one outgoing boundary edge. Scattered holes open every section through them, and the stages that read
+// closed section curves (head slices, envelopes, Plumber loops) then fail or mislead: the probe with 1..2% of a
+// mesh's triangles removed gave wrong skeletons in 197 of 480 runs. Eyes, mouth and larger openings stay open.
+static bool fill_small_holes(Arena& arena, Mesh& mesh, double diag, PrepareStats& stats) {
+	const size_t kMaxEdges = 16;
+	size_t nt = mesh.triangle_count(), nv = mesh.vertices.size();
+	struct HalfEdge {
+		uint64_t key; // undirected edge
+		uint32_t from, to;
+	};
+	Buf<HalfEdge> he(arena);
+	if (!he.resize(nt * 3)) return false;
+	for (size_t t = 0; t < nt; ++t)
+		for (int k = 0; k < 3; ++k) {
+			uint32_t a = mesh.triangles[t * 3 + size_t(k)], b = mesh.triangles[t * 3 + size_t((k + 1) % 3)];
+			he[t * 3 + size_t(k)] = HalfEdge{(uint64_t(std::min(a, b)) << 32) | std::max(a, b), a, b};
+		}
+	std::sort(he.begin(), he.end(), [](const HalfEdge& x, const HalfEdge& y) { return x.key < y.key; });
+	Buf<uint32_t> next(arena), outs(arena);
+	if (!next.resize(nv) || !outs.resize(nv)) return false;
+	for (size_t v = 0; v < nv; ++v) next[v] = UINT32_MAX, outs[v] = 0;
+	for (size_t i = 0; i < he.size();) {
+		size_t j = i;
+		while (j < he.size() && he[j].key == he[i].key) ++j;
+		if (j - i == 1) {
+			++outs[he[i].from];
+			next[he[i].from] = he[i].to;
+		}
+		i = j;
+	}
+	// Sorted corner triples of the triangles: a three-edge "hole" whose corners already form a triangle is that
+	// triangle standing alone (a sliver left by decimation or clustering), not a missing one. (Hashed: a collision
+	// only leaves a hole open.)
+	Buf<uint64_t> tri_keys(arena);
+	if (!tri_keys.resize(nt)) return false;
+	auto triple = [](uint32_t a, uint32_t b, uint32_t c) {
+		if (a > b) std::swap(a, b);
+		if (b > c) std::swap(b, c);
+		if (a > b) std::swap(a, b);
+		return (uint64_t(a) * 0x9E3779B97F4A7C15ull) ^ (uint64_t(b) << 21) ^ uint64_t(c) ^ (uint64_t(c) << 42);
+	};
+	for (size_t t = 0; t < nt; ++t)
+		tri_keys[t] = triple(mesh.triangles[t * 3], mesh.triangles[t * 3 + 1], mesh.triangles[t * 3 + 2]);
+	std::sort(tri_keys.begin(), tri_keys.end());
+	Buf<uint32_t> loop(arena), added(arena);
+	for (size_t v0 = 0; v0 < nv; ++v0) {
+		if (outs[v0] != 1 || next[v0] == UINT32_MAX) continue;
+		loop.clear();
+		uint32_t v = uint32_t(v0);
+		bool closed = false;
+		double perimeter = 0;
+		while (loop.size() <= kMaxEdges) {
+			if (outs[v] != 1 || next[v] == UINT32_MAX) break;
+			loop.push_back(v);
+			perimeter += distance(mesh.vertices[v], mesh.vertices[next[v]]);
+			v = next[v];
+			if (v == v0) {
+				closed = true;
+				break;
+			}
+		}
+		// Consume the walked boundary either way, so that no loop is tried twice.
+		for (size_t i = 0; i < loop.size(); ++i) next[loop[i]] = UINT32_MAX;
+		if (!closed || loop.size() < 3 || perimeter > 0.1 * diag) continue;
+		if (loop.size() == 3 && std::binary_search(tri_keys.begin(), tri_keys.end(), triple(loop[0], loop[1], loop[2])))
+			continue;
+		for (size_t i = 1; i + 1 < loop.size(); ++i) {
+			added.push_back(loop[0]);
+			added.push_back(loop[i + 1]);
+			added.push_back(loop[i]);
+		}
+		++stats.filled_holes;
+	}
+	for (size_t i = 0; i < added.size(); ++i) mesh.triangles.push_back(added[i]);
+	return !arena.failed;
+}
+
 static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_count, const float* positions,
                             size_t vertex_count, size_t stride, Mesh& mesh, PrepareStats& stats) {
 	// Weld: sort vertex ids by position (ties by id: deterministic), map each to its first equal.
@@ -946,9 +1025,12 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 		tris.push_back(c);
 	}
 	if (arena.failed) return SKELFIT_ERROR_OUT_OF_MEMORY;
-	// Repeats: a triangle with the same three corners as an earlier one, in either orientation (double-sided
-	// exports, merged copies). Each copy would count its area twice and, flipped, cancel the inside/outside of
-	// every section through it; the first of each set stays.
+	// Repeats: triangles with the same three corners as an earlier one, in either orientation. Where they pair
+	// up a large part of the mesh (a double-sided export, the whole mesh merged twice) every section through them
+	// doubles — a flipped copy cancels inside and outside — and the later copies are dropped. A few repeats are
+	// left alone: they are slivers of no thickness where decimation or vertex clustering collapsed a thin part,
+	// and the sections read them as closed curves as they are (dropping them moved the clustered corpus meshes'
+	// skull base by 17 mm).
 	{
 		size_t n = tris.size() / 3;
 		Buf<uint32_t> ord(arena);
@@ -968,14 +1050,19 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 				if (ka[i] != kb[i]) return ka[i] < kb[i];
 			return a < b;
 		});
+		size_t repeats = 0;
 		for (size_t i = 1; i < n; ++i) {
 			uint32_t ka[3], kb[3];
 			key(ord[i - 1], ka), key(ord[i], kb);
-			if (ka[0] == kb[0] && ka[1] == kb[1] && ka[2] == kb[2]) drop[ord[i]] = 1;
+			if (ka[0] == kb[0] && ka[1] == kb[1] && ka[2] == kb[2]) {
+				drop[ord[i]] = 1;
+				++repeats;
+			}
 		}
+		bool doubled = 4 * repeats > n; // at least half the triangles are copies of the other half
 		size_t w = 0;
 		for (size_t t = 0; t < n; ++t) {
-			if (drop[t]) {
+			if (drop[t] && doubled) {
 				++stats.degenerate_triangles;
 				continue;
 			}
@@ -1138,6 +1225,7 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 	mesh.triangles = static_cast<Buf<uint32_t>&&>(body);
 	for (size_t i = 0; i < comps.size(); ++i) stats.body_component_count += comps[i].keep;
 	stats.body_triangles = uint32_t(mesh.triangle_count());
+	if (!fill_small_holes(arena, mesh, diag, stats)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 
 	// Bounding box of the body; open edges (used by one triangle) of the body.
 	mesh.bbox_min = Vec3(DBL_MAX, DBL_MAX, DBL_MAX);

@@ -470,6 +470,40 @@ TEST_CASE("api: repeated triangles (double-sided exports, merged copies) do not 
 	}
 }
 
+TEST_CASE("api: small holes (1% of the triangles missing at random) are closed before the fit") {
+	const auto& h = default_human();
+	Fit ref = skelfit_test::fit(h.positions, h.indices);
+	REQUIRE(ref.status == SKELFIT_OK);
+	// Drop every triangle whose (deterministic) hash falls under 1%.
+	std::vector<uint32_t> idx;
+	size_t dropped = 0;
+	for (size_t t = 0; t < h.indices.size() / 3; ++t) {
+		uint32_t x = uint32_t(t) * 2654435761u;
+		x ^= x >> 15;
+		if (x % 100 == 0) {
+			++dropped;
+			continue;
+		}
+		idx.insert(idx.end(), {h.indices[t * 3], h.indices[t * 3 + 1], h.indices[t * 3 + 2]});
+	}
+	REQUIRE(dropped > 100);
+	Fit f = skelfit_test::fit(h.positions, idx);
+	REQUIRE(f.status == SKELFIT_OK);
+	int worst = 0;
+	for (int j = 0; j < SKELFIT_JOINT_COUNT; ++j)
+		if (skelfit_test::distance(ref.joints[j].position, f.joints[j].position) >
+		    skelfit_test::distance(ref.joints[worst].position, f.joints[worst].position))
+			worst = j;
+	MESSAGE(dropped, " triangles dropped; open edges left ", f.report.open_edges, "; largest joint change ",
+	        max_joint_difference(ref, f) * 1000, " mm (", std::string(skelfit_joint_name(worst)), ")");
+	// Single missing triangles and small clusters of them are filled: of the ~3 open edges per dropped triangle
+	// under a tenth is left (holes that touch at a vertex stay open: measured 36 of 507).
+	CHECK(f.report.open_edges < 3 * dropped / 10);
+	// Measured: 28 mm at most (a shoulder, whose armpit outline crosses a hole left open); the other joints
+	// within a few millimetres. Without the filling the fit of such meshes went wrong in most runs.
+	CHECK(max_joint_difference(ref, f) < 0.035);
+}
+
 TEST_CASE("api: small detached parts (eyes, debris) are left out of the body") {
 	const auto& h = default_human();
 	Fit ref = skelfit_test::fit(h.positions, h.indices);
