@@ -1091,6 +1091,9 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 		uint32_t triangles;
 		uint32_t first_vertex;
 		uint8_t keep;
+		Vec3 m1;   // area-weighted sum of triangle centroids
+		Mat3 m2;   // area-weighted sum of their outer products
+		bool flat; // no thickness: a ground plane, a card, a backdrop
 	};
 	Buf<Comp> comps(arena);
 	Buf<uint32_t> tri_comp(arena);
@@ -1106,6 +1109,9 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 			c.triangles = 0;
 			c.first_vertex = tris[t * 3];
 			c.keep = 0;
+			c.m1 = Vec3();
+			c.m2 = Mat3();
+			c.flat = false;
 			comp_of_root[root] = uint32_t(comps.size());
 			if (!comps.push_back(c)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 		}
@@ -1116,6 +1122,12 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 		c.area += area;
 		total_area += area;
 		c.triangles++;
+		// Second moments of the corners (a triangle's own spread counts: a single big quad is flat too).
+		for (const Vec3& q : {a, b, d}) {
+			c.m1 += q * (area / 3);
+			for (int r = 0; r < 3; ++r)
+				for (int k = 0; k < 3; ++k) c.m2.m[r][k] += (area / 3) * q[r] * q[k];
+		}
 		for (int k = 0; k < 3; ++k) {
 			Vec3 p = mesh.vertices[tris[t * 3 + size_t(k)]];
 			for (int ax = 0; ax < 3; ++ax) {
@@ -1126,13 +1138,31 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 	}
 	stats.component_count = uint32_t(comps.size());
 
-	// Large parts first; the largest always counts.
+	// Flat parts are no part of a body, however large: a ground plane under the feet (a scan's floor, 9 m^2 in
+	// the probe) would otherwise be the largest part and the sweep find no legs. Flat: the smallest principal
+	// spread of the part's surface under 1% of its largest (a limb or a head is 30..100%, a shirt's sheet 5%+).
+	size_t round_parts = 0;
+	for (size_t i = 0; i < comps.size(); ++i) {
+		Comp& c = comps[i];
+		if (!(c.area > 0)) continue;
+		Vec3 mean = c.m1 * (1 / c.area);
+		Mat3 cov;
+		for (int r = 0; r < 3; ++r)
+			for (int k = 0; k < 3; ++k) cov.m[r][k] = c.m2.m[r][k] / c.area - mean[r] * mean[k];
+		Eigen3 e = eigen_symmetric3(cov);
+		c.flat = !(e.values[2] > 1e-4 * e.values[0]); // spreads: sqrt of the variances, 1% ratio
+		round_parts += c.flat ? 0 : 1;
+	}
+	// Large parts first; the largest (round one, if there is any) always counts.
 	size_t largest = 0;
-	for (size_t i = 0; i < comps.size(); ++i)
-		if (comps[i].area > comps[largest].area) largest = i;
+	for (size_t i = 0; i < comps.size(); ++i) {
+		bool better = round_parts > 0 ? (!comps[i].flat && (comps[largest].flat || comps[i].area > comps[largest].area))
+		                              : comps[i].area > comps[largest].area;
+		if (better) largest = i;
+	}
 	Vec3 body_lo = comps[largest].lo, body_hi = comps[largest].hi;
 	for (size_t i = 0; i < comps.size(); ++i) {
-		if (i == largest || comps[i].area >= 0.02 * total_area) {
+		if (i == largest || (comps[i].area >= 0.02 * total_area && !comps[i].flat)) {
 			comps[i].keep = 1;
 			for (int ax = 0; ax < 3; ++ax) {
 				body_lo[ax] = std::min(body_lo[ax], comps[i].lo[ax]);
@@ -1169,7 +1199,7 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 			if (c.keep) continue;
 			// Parts under 0.5% of the area are details, not limbs (a separately modelled hand is ~2.5% of the
 			// skin, Lund & Browder's chart): eyeballs in their sockets, teeth, buttons, debris.
-			if (c.area < 0.005 * total_area || tested >= 64) {
+			if (c.area < 0.005 * total_area || tested >= 64 || c.flat) {
 				c.keep = 2;
 				continue;
 			}

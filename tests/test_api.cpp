@@ -504,6 +504,25 @@ TEST_CASE("api: small holes (1% of the triangles missing at random) are closed b
 	CHECK(max_joint_difference(ref, f) < 0.035);
 }
 
+TEST_CASE("api: a ground plane under the feet, larger than the body, is left out") {
+	const auto& h = default_human();
+	Fit ref = skelfit_test::fit(h.positions, h.indices);
+	REQUIRE(ref.status == SKELFIT_OK);
+	// A 3 x 3 m floor quad 1 mm under the soles (the generator's up is +Y, soles at y = 0), as scans bring it.
+	std::vector<float> pos = h.positions;
+	std::vector<uint32_t> idx = h.indices;
+	uint32_t base = uint32_t(pos.size() / 3);
+	for (float x : {-1.5f, 1.5f})
+		for (float z : {-1.5f, 1.5f}) pos.insert(pos.end(), {x, -0.001f, z});
+	idx.insert(idx.end(), {base, base + 1, base + 3, base, base + 3, base + 2});
+	Fit f = skelfit_test::fit(pos, idx);
+	REQUIRE(f.status == SKELFIT_OK);
+	CHECK(f.report.component_count == ref.report.component_count + 1);
+	CHECK(f.report.body_component_count == ref.report.body_component_count);
+	CHECK((f.report.warnings & SKELFIT_WARNING_PARTS_DROPPED) != 0);
+	CHECK(max_joint_difference(ref, f) < 1e-6);
+}
+
 TEST_CASE("api: small detached parts (eyes, debris) are left out of the body") {
 	const auto& h = default_human();
 	Fit ref = skelfit_test::fit(h.positions, h.indices);
