@@ -1162,7 +1162,14 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 	}
 	Vec3 body_lo = comps[largest].lo, body_hi = comps[largest].hi;
 	for (size_t i = 0; i < comps.size(); ++i) {
-		if (i == largest || (comps[i].area >= 0.02 * total_area && !comps[i].flat)) {
+		// A large part counts where it reaches the largest one (a head, clothes, hands modelled apart), not
+		// standing apart from it (a prop or a second figure beside the body: refused as "not human" before).
+		double reach = 0.05 * length(comps[largest].hi - comps[largest].lo);
+		bool near = true;
+		for (int ax = 0; ax < 3; ++ax)
+			near = near && comps[i].lo[ax] <= comps[largest].hi[ax] + reach &&
+			       comps[i].hi[ax] >= comps[largest].lo[ax] - reach;
+		if (i == largest || (comps[i].area >= 0.02 * total_area && !comps[i].flat && near)) {
 			comps[i].keep = 1;
 			for (int ax = 0; ax < 3; ++ax) {
 				body_lo[ax] = std::min(body_lo[ax], comps[i].lo[ax]);

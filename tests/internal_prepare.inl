@@ -119,10 +119,11 @@ TEST_CASE("prepare: empty and degenerate-only meshes give SKELFIT_ERROR_EMPTY_ME
 	CHECK_FALSE(arena.failed);
 }
 
-TEST_CASE("prepare: two disjoint equal spheres are two components, both kept") {
+TEST_CASE("prepare: two disjoint equal spheres side by side are two components, both kept") {
 	Arena arena(nullptr);
-	Soup s = uv_sphere(1, 24, 12, Vec3(-3, 0, 0));
-	s.append(uv_sphere(1, 24, 12, Vec3(3, 0, 0)));
+	// 10 cm apart: within reach of each other (5% of the first one's box diagonal, 17 cm).
+	Soup s = uv_sphere(1, 24, 12, Vec3(-1.05, 0, 0));
+	s.append(uv_sphere(1, 24, 12, Vec3(1.05, 0, 0)));
 	Mesh m;
 	PrepareStats st;
 	REQUIRE(prepare(arena, s, m, st) == SKELFIT_OK);
@@ -130,8 +131,39 @@ TEST_CASE("prepare: two disjoint equal spheres are two components, both kept") {
 	CHECK(st.body_component_count == 2);
 	CHECK(st.body_triangles == uint32_t(2 * 24 * 22));
 	CHECK_FALSE(st.parts_dropped);
+	CHECK(m.bbox_min.x == doctest::Approx(-2.05).epsilon(1e-7));
+	CHECK(m.bbox_max.x == doctest::Approx(2.05).epsilon(1e-7));
+}
+
+TEST_CASE("prepare: a large part standing apart and a flat part are not body parts") {
+	Arena arena(nullptr);
+	// A second sphere 4 m from the first (a prop beside the figure), and a 10 x 10 plane under it (a floor):
+	// both larger than 2% of the area, neither is kept.
+	Soup s = uv_sphere(1, 24, 12, Vec3(-3, 0, 0));
+	s.append(uv_sphere(1, 24, 12, Vec3(3, 0, 0)));
+	uint32_t a = s.add_vertex(-5, -1.01, -5), b = s.add_vertex(5, -1.01, -5), c = s.add_vertex(5, -1.01, 5),
+	         d = s.add_vertex(-5, -1.01, 5);
+	s.add_triangle(a, c, b);
+	s.add_triangle(a, d, c);
+	Mesh m;
+	PrepareStats st;
+	REQUIRE(prepare(arena, s, m, st) == SKELFIT_OK);
+	CHECK(st.component_count == 3);
+	CHECK(st.body_component_count == 1);
+	CHECK(st.body_triangles == uint32_t(24 * 22));
+	CHECK(st.parts_dropped);
 	CHECK(m.bbox_min.x == doctest::Approx(-4).epsilon(1e-7));
-	CHECK(m.bbox_max.x == doctest::Approx(4).epsilon(1e-7));
+	CHECK(m.bbox_max.x == doctest::Approx(-2).epsilon(1e-7));
+	// The plane alone is all there is: then it is the body (the fit refuses it later), not an empty mesh.
+	Soup plane;
+	a = plane.add_vertex(-5, 0, -5), b = plane.add_vertex(5, 0, -5), c = plane.add_vertex(5, 0, 5),
+	d = plane.add_vertex(-5, 0, 5);
+	plane.add_triangle(a, c, b);
+	plane.add_triangle(a, d, c);
+	Mesh m2;
+	PrepareStats st2;
+	REQUIRE(prepare(arena, plane, m2, st2) == SKELFIT_OK);
+	CHECK(st2.body_triangles == 2u);
 }
 
 TEST_CASE("prepare: a small sphere inside a large one is dropped as an enclosed part") {

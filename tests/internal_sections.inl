@@ -76,8 +76,8 @@ TEST_CASE("sections: a plane exactly through a ring of sphere vertices still giv
 }
 
 TEST_CASE("sections: two disjoint spheres give two loops and two blobs") {
-	Soup s = uv_sphere(1, 48, 24, Vec3(-2.5, 0, 0));
-	s.append(uv_sphere(0.5, 48, 24, Vec3(2.5, 1, 0.2)));
+	Soup s = uv_sphere(1, 48, 24, Vec3(-1.1, 0, 0)); // 15 cm apart: one body of two parts
+	s.append(uv_sphere(0.5, 48, 24, Vec3(0.55, 1, 0.2)));
 	Prepared p(s);
 	REQUIRE(p.status == SKELFIT_OK);
 	Section sec(p.arena);
@@ -88,7 +88,7 @@ TEST_CASE("sections: two disjoint spheres give two loops and two blobs") {
 	double total = sec.loops[0].perimeter + sec.loops[1].perimeter;
 	CHECK(total == doctest::Approx(2 * kPi * (sqrt(1 - 0.01) + sqrt(0.25 - 0.01))).epsilon(0.01));
 	int big = sec.loops[0].perimeter > sec.loops[1].perimeter ? 0 : 1;
-	CHECK(sec.loops[size_t(big)].centroid.x == doctest::Approx(-2.5).epsilon(1e-3));
+	CHECK(sec.loops[size_t(big)].centroid.x == doctest::Approx(-1.1).epsilon(1e-3));
 	CHECK(sec.loops[size_t(1 - big)].centroid.y == doctest::Approx(1).epsilon(1e-3));
 	Blob blobs[2];
 	blobs_of(sec, blobs, 2);
@@ -280,7 +280,7 @@ TEST_CASE("sections: overlapping pieces cut through their overlap form one blob 
 TEST_CASE("sections: nested loops form one blob; blob ids are dense in order of the first loop") {
 	Soup s = uv_sphere(1, 48, 24);
 	s.append(uv_sphere(0.6, 48, 24, Vec3(0.1, 0, 0))); // 36% of the outer area: a body part, not dropped
-	s.append(uv_sphere(0.5, 48, 24, Vec3(4, 0, 0)));   // separate
+	s.append(uv_sphere(0.5, 48, 24, Vec3(1.6, 0, 0))); // separate, 10 cm beside
 	Prepared p(s);
 	REQUIRE(p.status == SKELFIT_OK);
 	REQUIRE(p.stats.body_component_count == 3);
@@ -300,7 +300,7 @@ TEST_CASE("sections: nested loops form one blob; blob ids are dense in order of 
 	// The blob's area is the outer outline's, not the sum.
 	double ro = sqrt(1 - 0.15 * 0.15);
 	CHECK(b[nested].area == doctest::Approx(kPi * ro * ro).epsilon(0.02));
-	CHECK(b[1 - nested].centroid.x == doctest::Approx(4).epsilon(1e-3));
+	CHECK(b[1 - nested].centroid.x == doctest::Approx(1.6).epsilon(1e-3));
 	// A capacity of one keeps the first blob only.
 	Blob one[1];
 	blobs_of(sec, one, 1);

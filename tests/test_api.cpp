@@ -523,6 +523,26 @@ TEST_CASE("api: a ground plane under the feet, larger than the body, is left out
 	CHECK(max_joint_difference(ref, f) < 1e-6);
 }
 
+TEST_CASE("api: a large object standing apart from the body is left out") {
+	const auto& h = default_human();
+	Fit ref = skelfit_test::fit(h.positions, h.indices);
+	REQUIRE(ref.status == SKELFIT_OK);
+	// A closed 0.5 m cube (its area ~80% of the body's) 3 m to the side.
+	std::vector<float> pos = h.positions;
+	std::vector<uint32_t> idx = h.indices;
+	uint32_t b = uint32_t(pos.size() / 3);
+	for (int k = 0; k < 8; ++k)
+		pos.insert(pos.end(), {3.0f + 0.5f * float(k & 1), 0.5f * float((k >> 1) & 1), 0.5f * float((k >> 2) & 1)});
+	static const uint32_t quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+	                                     {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+	for (const auto& q : quads) idx.insert(idx.end(), {b + q[0], b + q[1], b + q[2], b + q[0], b + q[2], b + q[3]});
+	Fit f = skelfit_test::fit(pos, idx);
+	REQUIRE(f.status == SKELFIT_OK);
+	CHECK(f.report.body_component_count == ref.report.body_component_count);
+	CHECK((f.report.warnings & SKELFIT_WARNING_PARTS_DROPPED) != 0);
+	CHECK(max_joint_difference(ref, f) < 1e-6);
+}
+
 TEST_CASE("api: small detached parts (eyes, debris) are left out of the body") {
 	const auto& h = default_human();
 	Fit ref = skelfit_test::fit(h.positions, h.indices);
