@@ -1153,23 +1153,53 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 		c.flat = !(e.values[2] > 1e-4 * e.values[0]); // spreads: sqrt of the variances, 1% ratio
 		round_parts += c.flat ? 0 : 1;
 	}
-	// Large parts first; the largest (round one, if there is any) always counts.
+	// Large parts first. The anchor always counts: the round part of the most triangles (a body is tessellated
+	// finely, a prop as big as the body may be a box of twelve triangles), or the largest part if all are flat.
 	size_t largest = 0;
 	for (size_t i = 0; i < comps.size(); ++i) {
-		bool better = round_parts > 0 ? (!comps[i].flat && (comps[largest].flat || comps[i].area > comps[largest].area))
-		                              : comps[i].area > comps[largest].area;
+		bool better = round_parts > 0
+		                  ? (!comps[i].flat && (comps[largest].flat || comps[i].triangles > comps[largest].triangles))
+		                  : comps[i].area > comps[largest].area;
 		if (better) largest = i;
 	}
 	Vec3 body_lo = comps[largest].lo, body_hi = comps[largest].hi;
-	for (size_t i = 0; i < comps.size(); ++i) {
-		// A large part counts where it reaches the largest one (a head, clothes, hands modelled apart), not
-		// standing apart from it (a prop or a second figure beside the body: refused as "not human" before).
-		double reach = 0.05 * length(comps[largest].hi - comps[largest].lo);
-		bool near = true;
+	// A large part counts where it reaches the largest one (a head, clothes, hands modelled apart), not where
+	// it stands apart (a prop or a second figure beside the body, refused as "not human" before): one of its
+	// corners in the same or a neighbouring cell as a corner of the largest part, cells 5% of the largest part's
+	// box diagonal wide (sorted keys; built only when there is a second large part).
+	double reach = 0.05 * length(comps[largest].hi - comps[largest].lo);
+	Buf<uint64_t> cells(arena);
+	bool grid_built = false;
+	auto cell_key = [&](Vec3 p, int dx, int dy, int dz) {
+		auto q = [&](double v, double o, int d) { return uint64_t(int64_t(floor((v - o) / reach)) + d + (1 << 20)); };
+		return (q(p.x, comps[largest].lo.x, dx) << 42) | (q(p.y, comps[largest].lo.y, dy) << 21) |
+		       q(p.z, comps[largest].lo.z, dz);
+	};
+	auto reaches = [&](size_t i) {
 		for (int ax = 0; ax < 3; ++ax)
-			near = near && comps[i].lo[ax] <= comps[largest].hi[ax] + reach &&
-			       comps[i].hi[ax] >= comps[largest].lo[ax] - reach;
-		if (i == largest || (comps[i].area >= 0.02 * total_area && !comps[i].flat && near)) {
+			if (comps[i].lo[ax] > comps[largest].hi[ax] + reach || comps[i].hi[ax] < comps[largest].lo[ax] - reach)
+				return false;
+		if (!grid_built) {
+			for (size_t t = 0; t < tri_count; ++t)
+				if (tri_comp[t] == largest)
+					for (int k = 0; k < 3; ++k)
+						cells.push_back(cell_key(mesh.vertices[tris[t * 3 + size_t(k)]], 0, 0, 0));
+			std::sort(cells.begin(), cells.end());
+			grid_built = true;
+		}
+		for (size_t t = 0; t < tri_count; ++t) {
+			if (tri_comp[t] != i) continue;
+			Vec3 p = mesh.vertices[tris[t * 3]];
+			// A corner within reach lies in one of the 27 cells around p's (a cell is `reach` wide).
+			for (int dz = -1; dz <= 1; ++dz)
+				for (int dy = -1; dy <= 1; ++dy)
+					for (int dx = -1; dx <= 1; ++dx)
+						if (std::binary_search(cells.begin(), cells.end(), cell_key(p, dx, dy, dz))) return true;
+		}
+		return false;
+	};
+	for (size_t i = 0; i < comps.size(); ++i) {
+		if (i == largest || (comps[i].area >= 0.02 * total_area && !comps[i].flat && reaches(i))) {
 			comps[i].keep = 1;
 			for (int ax = 0; ax < 3; ++ax) {
 				body_lo[ax] = std::min(body_lo[ax], comps[i].lo[ax]);

@@ -76,8 +76,8 @@ TEST_CASE("sections: a plane exactly through a ring of sphere vertices still giv
 }
 
 TEST_CASE("sections: two disjoint spheres give two loops and two blobs") {
-	Soup s = uv_sphere(1, 48, 24, Vec3(-1.1, 0, 0)); // 15 cm apart: one body of two parts
-	s.append(uv_sphere(0.5, 48, 24, Vec3(0.55, 1, 0.2)));
+	Soup s = uv_sphere(1, 48, 24, Vec3(-1.1, 0, 0)); // 14 cm apart: one body of two parts
+	s.append(uv_sphere(0.5, 48, 24, Vec3(0.5, 0.3, 0.2)));
 	Prepared p(s);
 	REQUIRE(p.status == SKELFIT_OK);
 	Section sec(p.arena);
@@ -89,7 +89,7 @@ TEST_CASE("sections: two disjoint spheres give two loops and two blobs") {
 	CHECK(total == doctest::Approx(2 * kPi * (sqrt(1 - 0.01) + sqrt(0.25 - 0.01))).epsilon(0.01));
 	int big = sec.loops[0].perimeter > sec.loops[1].perimeter ? 0 : 1;
 	CHECK(sec.loops[size_t(big)].centroid.x == doctest::Approx(-1.1).epsilon(1e-3));
-	CHECK(sec.loops[size_t(1 - big)].centroid.y == doctest::Approx(1).epsilon(1e-3));
+	CHECK(sec.loops[size_t(1 - big)].centroid.y == doctest::Approx(0.3).epsilon(1e-3));
 	Blob blobs[2];
 	blobs_of(sec, blobs, 2);
 	CHECK(blobs[0].loops == 1);
