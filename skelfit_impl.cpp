@@ -4174,6 +4174,20 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 		if (!bad && (std::max(legs[0], legs[1]) > 1.5 * std::min(legs[0], legs[1]) ||
 		             std::max(arms[0], arms[1]) > 1.5 * std::min(arms[0], arms[1])))
 			bad = "left and right limbs of very different lengths";
+		// Each long bone between 0.07 and 0.30 of the height (joint-centre lengths 0.15..0.25 H, de Leva; the
+		// corpus fits 0.127..0.26 H, the stylised assimp mannequin's arms 0.097..0.10 H), the forearm between
+		// half and twice the upper arm: arms traced the wrong way (forearms folded back past 90 degrees) gave
+		// 0.057 H or 2.2..2.3 x.
+		for (int side = 0; side < 2 && !bad; ++side) {
+			int hip = side ? SKELFIT_JOINT_R_HIP : SKELFIT_JOINT_L_HIP,
+			    sh = side ? SKELFIT_JOINT_R_SHOULDER : SKELFIT_JOINT_L_SHOULDER;
+			double bones[4] = {distance(sk.p[hip], sk.p[hip + 1]), distance(sk.p[hip + 1], sk.p[hip + 2]),
+			                   distance(sk.p[sh], sk.p[sh + 1]), distance(sk.p[sh + 1], sk.p[sh + 2])};
+			for (double b : bones)
+				if (!(b > 0.07 * frame.height && b < 0.30 * frame.height)) bad = "a limb segment of implausible length";
+			if (!bad && !(bones[3] > 0.5 * bones[2] && bones[3] < 2.0 * bones[2]))
+				bad = "forearm and upper arm of implausible proportions";
+		}
 		if (bad) return fail(SKELFIT_ERROR_NOT_HUMAN, SKELFIT_STAGE_JOINTS, report, bad);
 		if (std::max(arms[0], arms[1]) > 1.1 * std::min(arms[0], arms[1]) ||
 		    std::max(legs[0], legs[1]) > 1.1 * std::min(legs[0], legs[1]))

@@ -307,6 +307,21 @@ TEST_CASE("limbs: hands hanging beside the hips do not move the hip joints") {
 		CHECK(skelfit_test::distance(a.joints[id].position, b.joints[id].position) < 0.003);
 }
 
+TEST_CASE("limbs: forearms folded back past 90 degrees are refused, not fitted") {
+	// The arm trace takes the elbow for the hand there; the skeleton's proportions give it away.
+	for (double elbows : {105.0, 120.0}) {
+		CAPTURE(elbows);
+		skelfit_synth::Params p;
+		p.arm_abduction_deg = 45;
+		p.elbow_flexion_deg = elbows;
+		skelfit_synth::Human h = skelfit_synth::generate(p);
+		skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
+		CHECK(f.status == SKELFIT_ERROR_NOT_HUMAN);
+		CHECK(f.report.failed_stage == SKELFIT_STAGE_JOINTS);
+		CHECK(f.count == 0);
+	}
+}
+
 TEST_CASE("limbs: left and right limbs of a symmetric body match") {
 	skelfit_synth::Human h = synth(60, 6);
 	skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
