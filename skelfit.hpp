@@ -49,7 +49,8 @@ enum skelfit_status_code {
 	SKELFIT_ERROR_INVALID_INDEX_COUNT = 3, /* index_count is 0 or not a multiple of 3 */
 	SKELFIT_ERROR_INDEX_OUT_OF_RANGE = 4,  /* an index >= vertex_count */
 	SKELFIT_ERROR_NON_FINITE = 5,          /* a NaN or infinite coordinate (mesh, rough skeleton, hints) */
-	SKELFIT_ERROR_COORDINATE_RANGE = 6,    /* |coordinate| > SKELFIT_MAX_COORDINATE */
+	SKELFIT_ERROR_COORDINATE_RANGE = 6,    /* |coordinate| > SKELFIT_MAX_COORDINATE, or the body is so far from
+	                                          the origin that float precision cannot resolve it (> 2e4 x its size) */
 	SKELFIT_ERROR_EMPTY_MESH = 7,          /* no non-degenerate triangle, or the body has no extent */
 	SKELFIT_ERROR_MESH_TOO_LARGE = 8,      /* more than SKELFIT_MAX_VERTICES vertices or SKELFIT_MAX_TRIANGLES */
 	SKELFIT_ERROR_CAPACITY = 9,            /* joint_capacity < SKELFIT_JOINT_COUNT */

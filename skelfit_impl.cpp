@@ -1004,6 +1004,12 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 	}
 	double diag = length(hi - lo);
 	if (!(diag > 0)) return SKELFIT_ERROR_EMPTY_MESH;
+	// Single-precision input resolves ~6e-8 of a coordinate's magnitude: a body far from the origin for its size
+	// (a 1.75 m body at 1e5 m, a 1.75 mm one at 10 m) comes in steps of 1/1000 of its height or coarser, and the
+	// skeleton would be wrong by centimetres without any sign of it.
+	double magnitude = 0;
+	for (int a = 0; a < 3; ++a) magnitude = std::max({magnitude, fabs(lo[a]), fabs(hi[a])});
+	if (magnitude > 2e4 * diag) return SKELFIT_ERROR_COORDINATE_RANGE;
 
 	// Triangles: drop repeated corners and zero area (relative to the bounding box).
 	Buf<uint32_t> tris(arena);
@@ -4007,6 +4013,9 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 	Mesh mesh;
 	PrepareStats ps;
 	st = prepare_mesh(arena, indices, index_count, positions, vertex_count, stride, mesh, ps);
+	if (st == SKELFIT_ERROR_COORDINATE_RANGE)
+		return fail(st, SKELFIT_STAGE_PREPARE, report,
+		            "the body is too far from the origin for its size (float precision): move it near the origin");
 	if (st != SKELFIT_OK) return fail(st, SKELFIT_STAGE_PREPARE, report, nullptr);
 	uint32_t warnings = 0;
 	if (ps.parts_dropped) warnings |= SKELFIT_WARNING_PARTS_DROPPED;
@@ -4246,7 +4255,7 @@ SKELFIT_API const char* skelfit_status_string(int32_t status) {
 	case SKELFIT_ERROR_NON_FINITE:
 		return "a coordinate is NaN or infinite";
 	case SKELFIT_ERROR_COORDINATE_RANGE:
-		return "a coordinate exceeds the supported magnitude (1e7)";
+		return "a coordinate exceeds the supported magnitude (1e7), or float precision cannot resolve the body";
 	case SKELFIT_ERROR_EMPTY_MESH:
 		return "the mesh has no non-degenerate triangle or no extent";
 	case SKELFIT_ERROR_MESH_TOO_LARGE:

@@ -543,6 +543,25 @@ TEST_CASE("api: a large object standing apart from the body is left out") {
 	CHECK(max_joint_difference(ref, f) < 1e-6);
 }
 
+TEST_CASE("api: a body too far from the origin for float precision gives SKELFIT_ERROR_COORDINATE_RANGE") {
+	const auto& h = default_human();
+	for (float offset : {1e3f, 1e5f}) {
+		CAPTURE(offset);
+		std::vector<float> pos = h.positions;
+		for (size_t i = 0; i < pos.size(); i += 3) pos[i] += offset;
+		Fit f = skelfit_test::fit(pos, h.indices);
+		if (offset < 1e4f) {
+			// 1 km away: floats still resolve 0.06 mm there.
+			CHECK(f.status == SKELFIT_OK);
+		} else {
+			// 100 km away the body comes in 8 mm steps: refused, saying why.
+			CHECK(f.status == SKELFIT_ERROR_COORDINATE_RANGE);
+			CHECK(f.report.failed_stage == SKELFIT_STAGE_PREPARE);
+			CHECK(std::string(f.report.message).find("origin") != std::string::npos);
+		}
+	}
+}
+
 TEST_CASE("api: small detached parts (eyes, debris) are left out of the body") {
 	const auto& h = default_human();
 	Fit ref = skelfit_test::fit(h.positions, h.indices);
