@@ -1039,29 +1039,31 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 	// skull base by 17 mm).
 	{
 		size_t n = tris.size() / 3;
-		Buf<uint32_t> ord(arena);
+		struct TriKey {
+			uint32_t k[3], t;
+		};
+		Buf<TriKey> ord(arena);
 		Buf<uint8_t> drop(arena);
 		if (!ord.resize(n) || !drop.resize(n)) return SKELFIT_ERROR_OUT_OF_MEMORY;
-		auto key = [&](uint32_t t, uint32_t k[3]) {
-			k[0] = tris[t * 3], k[1] = tris[t * 3 + 1], k[2] = tris[t * 3 + 2];
-			if (k[0] > k[1]) std::swap(k[0], k[1]);
-			if (k[1] > k[2]) std::swap(k[1], k[2]);
-			if (k[0] > k[1]) std::swap(k[0], k[1]);
-		};
-		for (size_t t = 0; t < n; ++t) ord[t] = uint32_t(t), drop[t] = 0;
-		std::sort(ord.begin(), ord.end(), [&](uint32_t a, uint32_t b) {
-			uint32_t ka[3], kb[3];
-			key(a, ka), key(b, kb);
-			for (int i = 0; i < 3; ++i)
-				if (ka[i] != kb[i]) return ka[i] < kb[i];
-			return a < b;
+		for (size_t t = 0; t < n; ++t) {
+			uint32_t k0 = tris[t * 3], k1 = tris[t * 3 + 1], k2 = tris[t * 3 + 2];
+			if (k0 > k1) std::swap(k0, k1);
+			if (k1 > k2) std::swap(k1, k2);
+			if (k0 > k1) std::swap(k0, k1);
+			ord[t] = TriKey{{k0, k1, k2}, uint32_t(t)};
+			drop[t] = 0;
+		}
+		std::sort(ord.begin(), ord.end(), [](const TriKey& x, const TriKey& y) {
+			if (x.k[0] != y.k[0]) return x.k[0] < y.k[0];
+			if (x.k[1] != y.k[1]) return x.k[1] < y.k[1];
+			if (x.k[2] != y.k[2]) return x.k[2] < y.k[2];
+			return x.t < y.t;
 		});
 		size_t repeats = 0;
 		for (size_t i = 1; i < n; ++i) {
-			uint32_t ka[3], kb[3];
-			key(ord[i - 1], ka), key(ord[i], kb);
-			if (ka[0] == kb[0] && ka[1] == kb[1] && ka[2] == kb[2]) {
-				drop[ord[i]] = 1;
+			const TriKey &ka = ord[i - 1], &kb = ord[i];
+			if (ka.k[0] == kb.k[0] && ka.k[1] == kb.k[1] && ka.k[2] == kb.k[2]) {
+				drop[kb.t] = 1;
 				++repeats;
 			}
 		}
@@ -1298,7 +1300,6 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 	mesh.triangles = static_cast<Buf<uint32_t>&&>(body);
 	for (size_t i = 0; i < comps.size(); ++i) stats.body_component_count += comps[i].keep;
 	stats.body_triangles = uint32_t(mesh.triangle_count());
-	if (!fill_small_holes(arena, mesh, diag, stats)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 
 	// Bounding box of the body; open edges (used by one triangle) of the body.
 	mesh.bbox_min = Vec3(DBL_MAX, DBL_MAX, DBL_MAX);
@@ -1315,12 +1316,28 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 				mesh.bbox_max[ax] = std::max(mesh.bbox_max[ax], p[ax]);
 			}
 		}
-	std::sort(edges.begin(), edges.end());
-	for (size_t i = 0; i < edges.size();) {
-		size_t j = i;
-		while (j < edges.size() && edges[j] == edges[i]) ++j;
-		if (j - i == 1) ++stats.open_edges;
-		i = j;
+	auto count_open = [&]() {
+		std::sort(edges.begin(), edges.end());
+		stats.open_edges = 0;
+		for (size_t i = 0; i < edges.size();) {
+			size_t j = i;
+			while (j < edges.size() && edges[j] == edges[i]) ++j;
+			if (j - i == 1) ++stats.open_edges;
+			i = j;
+		}
+	};
+	count_open();
+	// Holes: the small ones are closed (closed meshes skip this), then the open edges counted again.
+	if (stats.open_edges > 0) {
+		size_t before = mesh.triangle_count();
+		if (!fill_small_holes(arena, mesh, diag, stats)) return SKELFIT_ERROR_OUT_OF_MEMORY;
+		for (size_t t = before; t < mesh.triangle_count(); ++t)
+			for (int k = 0; k < 3; ++k) {
+				uint32_t a = mesh.triangles[t * 3 + size_t(k)], b = mesh.triangles[t * 3 + size_t((k + 1) % 3)];
+				edges.push_back((uint64_t(std::min(a, b)) << 32) | std::max(a, b));
+			}
+		if (arena.failed) return SKELFIT_ERROR_OUT_OF_MEMORY;
+		if (mesh.triangle_count() > before) count_open();
 	}
 	mesh.diagonal = length(mesh.bbox_max - mesh.bbox_min);
 	if (!(mesh.diagonal > 0)) return SKELFIT_ERROR_EMPTY_MESH;
