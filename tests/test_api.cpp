@@ -49,11 +49,24 @@ bool all_zero(const void* p, size_t n) {
 	return true;
 }
 
+// The default human's fit, once: the reference of the tests that alter its mesh.
+const Fit& default_fit() {
+	static const Fit f = skelfit_test::fit(default_human().positions, default_human().indices);
+	return f;
+}
+
 double max_joint_difference(const Fit& a, const Fit& b) {
 	double m = 0;
 	for (int j = 0; j < SKELFIT_JOINT_COUNT; ++j)
 		m = std::max(m, skelfit_test::distance(a.joints[j].position, b.joints[j].position));
 	return m;
+}
+
+// A fit of an altered mesh that must come out as the reference: the same body triangles, the same joints.
+void check_same_body_and_skeleton(const Fit& ref, const Fit& f) {
+	REQUIRE(f.status == SKELFIT_OK);
+	CHECK(f.report.body_triangles == ref.report.body_triangles);
+	CHECK(max_joint_difference(ref, f) < 1e-6);
 }
 
 } // namespace
@@ -428,7 +441,7 @@ TEST_CASE("api: interleaved vertex buffers (stride 32) give the same skeleton as
 
 TEST_CASE("api: seams, degenerate triangles and unused vertices do not change the skeleton") {
 	const auto& h = default_human();
-	Fit ref = skelfit_test::fit(h.positions, h.indices);
+	const Fit& ref = default_fit();
 	REQUIRE(ref.status == SKELFIT_OK);
 	// Triangle soup: every triangle with its own three vertices (a mesh split at every edge).
 	std::vector<float> soup;
@@ -441,16 +454,14 @@ TEST_CASE("api: seams, degenerate triangles and unused vertices do not change th
 	soup.insert(soup.end(), {1000.f, -500.f, 3.f});
 	for (uint32_t t = 0; t < 30; ++t) soup_idx.insert(soup_idx.end(), {t * 3, t * 3, t * 3 + 1});
 	Fit f = skelfit_test::fit(soup, soup_idx);
-	REQUIRE(f.status == SKELFIT_OK);
+	check_same_body_and_skeleton(ref, f);
 	CHECK(f.report.welded_vertices == ref.report.welded_vertices + 1);
 	CHECK(f.report.degenerate_triangles == 30u);
-	CHECK(f.report.body_triangles == ref.report.body_triangles);
-	CHECK(max_joint_difference(ref, f) < 1e-6);
 }
 
 TEST_CASE("api: repeated triangles (double-sided exports, merged copies) do not change the skeleton") {
 	const auto& h = default_human();
-	Fit ref = skelfit_test::fit(h.positions, h.indices);
+	const Fit& ref = default_fit();
 	REQUIRE(ref.status == SKELFIT_OK);
 	size_t n = h.indices.size() / 3;
 	for (bool flipped : {false, true}) {
@@ -463,16 +474,14 @@ TEST_CASE("api: repeated triangles (double-sided exports, merged copies) do not 
 			else idx.insert(idx.end(), {c[1], c[2], c[0]});
 		}
 		Fit f = skelfit_test::fit(h.positions, idx);
-		REQUIRE(f.status == SKELFIT_OK);
+		check_same_body_and_skeleton(ref, f);
 		CHECK(f.report.degenerate_triangles == ref.report.degenerate_triangles + uint32_t(n));
-		CHECK(f.report.body_triangles == ref.report.body_triangles);
-		CHECK(max_joint_difference(ref, f) < 1e-6);
 	}
 }
 
 TEST_CASE("api: small holes (1% of the triangles missing at random) are closed before the fit") {
 	const auto& h = default_human();
-	Fit ref = skelfit_test::fit(h.positions, h.indices);
+	const Fit& ref = default_fit();
 	REQUIRE(ref.status == SKELFIT_OK);
 	// Drop every triangle whose (deterministic) hash falls under 1%.
 	std::vector<uint32_t> idx;
@@ -504,43 +513,30 @@ TEST_CASE("api: small holes (1% of the triangles missing at random) are closed b
 	CHECK(max_joint_difference(ref, f) < 0.035);
 }
 
-TEST_CASE("api: a ground plane under the feet, larger than the body, is left out") {
+TEST_CASE("api: a ground plane and a large object standing apart are not body parts") {
 	const auto& h = default_human();
-	Fit ref = skelfit_test::fit(h.positions, h.indices);
+	const Fit& ref = default_fit();
 	REQUIRE(ref.status == SKELFIT_OK);
-	// A 3 x 3 m floor quad 1 mm under the soles (the generator's up is +Y, soles at y = 0), as scans bring it.
 	std::vector<float> pos = h.positions;
 	std::vector<uint32_t> idx = h.indices;
 	uint32_t base = uint32_t(pos.size() / 3);
-	for (float x : {-1.5f, 1.5f})
-		for (float z : {-1.5f, 1.5f}) pos.insert(pos.end(), {x, -0.001f, z});
-	idx.insert(idx.end(), {base, base + 1, base + 3, base, base + 3, base + 2});
+	SUBCASE("a 3 x 3 m floor quad 1 mm under the soles (as scans bring it; the generator's soles are at y = 0)") {
+		for (float x : {-1.5f, 1.5f})
+			for (float z : {-1.5f, 1.5f}) pos.insert(pos.end(), {x, -0.001f, z});
+		idx.insert(idx.end(), {base, base + 1, base + 3, base, base + 3, base + 2});
+	}
+	SUBCASE("a closed 0.5 m cube (its area ~80% of the body's) 3 m to the side") {
+		for (int k = 0; k < 8; ++k)
+			pos.insert(pos.end(), {3.0f + 0.5f * float(k & 1), 0.5f * float((k >> 1) & 1), 0.5f * float((k >> 2) & 1)});
+		static const uint32_t quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+		                                     {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+		for (const auto& q : quads)
+			idx.insert(idx.end(), {base + q[0], base + q[1], base + q[2], base + q[0], base + q[2], base + q[3]});
+	}
 	Fit f = skelfit_test::fit(pos, idx);
-	REQUIRE(f.status == SKELFIT_OK);
+	check_same_body_and_skeleton(ref, f);
 	CHECK(f.report.component_count == ref.report.component_count + 1);
-	CHECK(f.report.body_component_count == ref.report.body_component_count);
 	CHECK((f.report.warnings & SKELFIT_WARNING_PARTS_DROPPED) != 0);
-	CHECK(max_joint_difference(ref, f) < 1e-6);
-}
-
-TEST_CASE("api: a large object standing apart from the body is left out") {
-	const auto& h = default_human();
-	Fit ref = skelfit_test::fit(h.positions, h.indices);
-	REQUIRE(ref.status == SKELFIT_OK);
-	// A closed 0.5 m cube (its area ~80% of the body's) 3 m to the side.
-	std::vector<float> pos = h.positions;
-	std::vector<uint32_t> idx = h.indices;
-	uint32_t b = uint32_t(pos.size() / 3);
-	for (int k = 0; k < 8; ++k)
-		pos.insert(pos.end(), {3.0f + 0.5f * float(k & 1), 0.5f * float((k >> 1) & 1), 0.5f * float((k >> 2) & 1)});
-	static const uint32_t quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-	                                     {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-	for (const auto& q : quads) idx.insert(idx.end(), {b + q[0], b + q[1], b + q[2], b + q[0], b + q[2], b + q[3]});
-	Fit f = skelfit_test::fit(pos, idx);
-	REQUIRE(f.status == SKELFIT_OK);
-	CHECK(f.report.body_component_count == ref.report.body_component_count);
-	CHECK((f.report.warnings & SKELFIT_WARNING_PARTS_DROPPED) != 0);
-	CHECK(max_joint_difference(ref, f) < 1e-6);
 }
 
 TEST_CASE("api: a body too far from the origin for float precision gives SKELFIT_ERROR_COORDINATE_RANGE") {
@@ -585,7 +581,7 @@ TEST_CASE("api: small detached parts (eyes, debris) are left out of the body") {
 
 TEST_CASE("api: translating, rotating and scaling the mesh moves the skeleton exactly alike") {
 	const auto& h = default_human();
-	Fit ref = skelfit_test::fit(h.positions, h.indices);
+	const Fit& ref = default_fit();
 	REQUIRE(ref.status == SKELFIT_OK);
 	struct Case {
 		double axis[3], angle, scale, t[3];
