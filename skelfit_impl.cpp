@@ -3652,7 +3652,7 @@ static bool outline_top(Arena& arena, const Mesh& m, const Frame& f, double lat,
 // The line is fitted to the middle of the upper arm (35..90% of the way to the elbow seed, weighted by girth),
 // where the slices are clean tubes: nearer the armpit they take in skin folds of the axilla and tilt it.
 static bool fit_shoulder(Arena& arena, const Mesh& m, const Limb& limb, const Frame& f, Vec3 armpit, Vec3 seed,
-                         Vec3 elbow, Vec3& shoulder) {
+                         Vec3 elbow, Vec3& shoulder, Vec3& on_line) {
 	const double H = f.height;
 	Buf<Vec3> pts(arena);
 	Buf<double> wts(arena);
@@ -3679,6 +3679,25 @@ static bool fit_shoulder(Arena& arena, const Mesh& m, const Limb& limb, const Fr
 	if (!outline_top(arena, m, f, lat, h_armpit, h_armpit + 0.25 * H, top)) return false;
 	Vec3 target = f.left * lat + f.front * dot(armpit, f.front) + f.up * (f.h_min + top - 1.2 * half_width);
 	shoulder = line.point + a * dot(target - line.point, a);
+	on_line = shoulder; // the upper arm's axis ends here: the elbow's angle is measured from it
+	// Front to back, the line extrapolated from the arm's middle misses the joint wherever the arm hangs a little
+	// forwards or back (corpus: 10..32 mm behind it). The glenohumeral centre lies in the middle of the shoulder's
+	// depth: the midpoint of the body's front-back extent in the sagittal section at the armpit's lateral
+	// position, within 1% of H of the joint's height (corpus shoulders 16.8 -> 12.9 mm mean, 34.8 -> 24.3 max).
+	{
+		Section s(arena);
+		PlaneCut cut{f.left, lat};
+		if (!section_mesh(arena, m, nullptr, 0, cut, s)) return false;
+		double hs = dot(shoulder, f.up), lo = DBL_MAX, hi = -DBL_MAX;
+		for (size_t i = 0; i < s.points.size(); ++i)
+			if (fabs(dot(s.points[i], f.up) - hs) < 0.01 * H) {
+				lo = std::min(lo, dot(s.points[i], f.front));
+				hi = std::max(hi, dot(s.points[i], f.front));
+			}
+		// A depth under the arm's own width is a section that missed the shoulder (a coarse mesh's few points in
+		// the band): the line's depth stays.
+		if (hi - lo > 1.5 * half_width) shoulder = reject(shoulder, f.front) + f.front * (0.5 * (lo + hi));
+	}
 	return true;
 }
 
@@ -3893,17 +3912,19 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 			for (int i = 1; i < limb.count; ++i) len += distance(limb.s[i].centroid, limb.s[i - 1].centroid);
 			report->limbs[li].length = float(len);
 		}
+		Vec3 arm_root = sk.p[root]; // the shoulder on the upper arm's axis, once fitted
 		if (leg) {
 			Vec3 ankle;
 			if (fit_ankle(limb, frame, ankle) && distance(ankle, sk.p[end]) < 0.08 * frame.height)
 				sk.set(end, ankle, feat, 0.7f);
 			else fallback(end);
 		} else {
-			Vec3 armpit, shoulder;
+			Vec3 armpit, shoulder, on_line;
 			if (find_armpit(arena, mesh, frame, lateral, sk.p[root], side, armpit) &&
-			    fit_shoulder(arena, mesh, limb, frame, armpit, sk.p[root], sk.p[mid], shoulder) &&
+			    fit_shoulder(arena, mesh, limb, frame, armpit, sk.p[root], sk.p[mid], shoulder, on_line) &&
 			    distance(shoulder, sk.p[root]) < 0.08 * frame.height) {
 				sk.set(root, shoulder, feat, 0.8f);
+				arm_root = on_line;
 				if (report) {
 					int pid = li == 2 ? SKELFIT_POINT_L_ARMPIT : SKELFIT_POINT_R_ARMPIT;
 					store(report->points[pid].position, armpit);
@@ -3917,7 +3938,7 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 		Vec3 joint;
 		bool by_angle;
 		double ratio = leg ? kThighRatio : kUpperArmRatio;
-		double angle = fit_middle_joint(limb, sk.p[root], sk.p[end], ratio, joint, by_angle);
+		double angle = fit_middle_joint(limb, leg ? sk.p[root] : arm_root, sk.p[end], ratio, joint, by_angle);
 		sk.set(mid, joint, by_angle ? feat : fb, by_angle ? 0.8f : 0.6f);
 		if (report) report->limbs[li].knee_or_elbow_angle_degrees = float(angle);
 		if (!leg) {
@@ -3936,7 +3957,7 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 				sk.set(end, wrist, feat, 0.8f);
 			else fallback(end);
 			// The elbow again, now between the final shoulder and wrist.
-			angle = fit_middle_joint(limb, sk.p[root], sk.p[end], ratio, joint, by_angle);
+			angle = fit_middle_joint(limb, arm_root, sk.p[end], ratio, joint, by_angle);
 			sk.set(mid, joint, by_angle ? feat : fb, by_angle ? 0.8f : 0.6f);
 			if (report) report->limbs[li].knee_or_elbow_angle_degrees = float(angle);
 		}
