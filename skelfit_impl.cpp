@@ -3617,13 +3617,9 @@ static bool fit_ankle(const Limb& limb, const Frame& f, Vec3& ankle) {
 	return true;
 }
 
-// Highest point of the body over the vertical line at `lat` (a frame.left coordinate) within the band of heights
-// [h_lo, h_hi] above the sole: the top of the frontal outline there.
-static bool outline_top(Arena& arena, const Mesh& m, const Frame& f, double lat, double h_lo, double h_hi,
-                        double& top) {
-	Section s(arena);
-	PlaneCut cut{f.left, lat};
-	if (!section_mesh(arena, m, nullptr, 0, cut, s)) return false;
+// Highest point of a sagittal section's points (heights above the sole) within the band [h_lo, h_hi]: the top
+// of the frontal outline over that section's lateral position.
+static bool outline_top(const Section& s, const Frame& f, double h_lo, double h_hi, double& top) {
 	bool found = false;
 	for (size_t i = 0; i < s.points.size(); ++i) {
 		double h = dot(s.points[i], f.up) - f.h_min;
@@ -3675,8 +3671,11 @@ static bool fit_shoulder(Arena& arena, const Mesh& m, const Limb& limb, const Fr
 	Line3 line = fit_line(pts.data, wts.data, pts.size());
 	Vec3 a = line.direction;
 	if (dot(a, axis) < 0) a = -a;
-	double lat = dot(armpit, f.left), h_armpit = dot(armpit, f.up) - f.h_min, top;
-	if (!outline_top(arena, m, f, lat, h_armpit, h_armpit + 0.25 * H, top)) return false;
+	double lat = dot(armpit, f.left), h_armpit = dot(armpit, f.up) - f.h_min, top = 0;
+	// One sagittal section at the armpit's lateral position serves the shoulder's top and its depth.
+	Section sag(arena);
+	if (!section_mesh(arena, m, nullptr, 0, PlaneCut{f.left, lat}, sag)) return false;
+	if (!outline_top(sag, f, h_armpit, h_armpit + 0.25 * H, top)) return false;
 	Vec3 target = f.left * lat + f.front * dot(armpit, f.front) + f.up * (f.h_min + top - 1.2 * half_width);
 	shoulder = line.point + a * dot(target - line.point, a);
 	on_line = shoulder; // the upper arm's axis ends here: the elbow's angle is measured from it
@@ -3685,14 +3684,11 @@ static bool fit_shoulder(Arena& arena, const Mesh& m, const Limb& limb, const Fr
 	// depth: the midpoint of the body's front-back extent in the sagittal section at the armpit's lateral
 	// position, within 1% of H of the joint's height (corpus shoulders 16.8 -> 12.9 mm mean, 34.8 -> 24.3 max).
 	{
-		Section s(arena);
-		PlaneCut cut{f.left, lat};
-		if (!section_mesh(arena, m, nullptr, 0, cut, s)) return false;
 		double hs = dot(shoulder, f.up), lo = DBL_MAX, hi = -DBL_MAX;
-		for (size_t i = 0; i < s.points.size(); ++i)
-			if (fabs(dot(s.points[i], f.up) - hs) < 0.01 * H) {
-				lo = std::min(lo, dot(s.points[i], f.front));
-				hi = std::max(hi, dot(s.points[i], f.front));
+		for (size_t i = 0; i < sag.points.size(); ++i)
+			if (fabs(dot(sag.points[i], f.up) - hs) < 0.01 * H) {
+				lo = std::min(lo, dot(sag.points[i], f.front));
+				hi = std::max(hi, dot(sag.points[i], f.front));
 			}
 		// A depth under the arm's own width is a section that missed the shoulder (a coarse mesh's few points in
 		// the band): the line's depth stays.

@@ -432,21 +432,23 @@ inline void legend(std::string& s, const Input& in, double x, double y) {
 		s += " r=\"3.2\"/>\n";
 		text(s, x + 22, row, "key", std::string(texts[c]) + " (" + std::to_string(counts[c]) + ")");
 	}
-	// Bone, seed, spine control point, characteristic point, silhouette.
+	// Bone, seed, spine control point, characteristic point, silhouette: a glyph each, then its label.
+	auto label = [&](const char* what) {
+		text(s, x + 22, row, "key", what);
+		row += 18;
+	};
 	s += "<line class=\"bone-key\"";
 	attribute(s, "x1", x);
 	attribute(s, "y1", row - 4);
 	attribute(s, "x2", x + 16);
 	attribute(s, "y2", row - 4);
 	s += "/>\n";
-	text(s, x + 22, row, "key", "bone, child to parent");
-	row += 18;
+	label("bone, child to parent");
 	s += "<circle class=\"seed\"";
 	attribute(s, "cx", x + 8);
 	attribute(s, "cy", row - 4);
 	s += " r=\"5\"/>\n";
-	text(s, x + 22, row, "key", "pre-alignment seed");
-	row += 18;
+	label("pre-alignment seed");
 	s += "<g class=\"spine\"><polyline points=\"";
 	number(s, x + 1);
 	s += ',';
@@ -459,21 +461,19 @@ inline void legend(std::string& s, const Input& in, double x, double y) {
 	attribute(s, "x", x + 5.5);
 	attribute(s, "y", row - 6.5);
 	s += " width=\"5\" height=\"5\"/></g>\n";
-	text(s, x + 22, row, "key", "spine control points");
-	row += 18;
+	label("spine control points");
 	s += "<g class=\"points\"><path d=\"M";
 	number(s, x + 5);
 	s += ' ';
 	number(s, row - 7);
 	s += "l6 6m0 -6l-6 6\"/></g>\n";
-	text(s, x + 22, row, "key", "characteristic point");
-	row += 18;
+	label("characteristic point");
 	s += "<rect class=\"fill-key\"";
 	attribute(s, "x", x + 1);
 	attribute(s, "y", row - 10);
 	s += " width=\"14\" height=\"10\"/>\n";
-	text(s, x + 22, row, "key", "mesh silhouette");
-	row += 28;
+	label("mesh silhouette");
+	row += 10;
 	static const char* const notes[] = {"Front view: facing the person,",      "their left on your right.",
 	                                    "Side view: from the person's right,", "their front on your right.",
 	                                    "Both in the fit's body frame.",       "Hover a mark for its name."};

@@ -526,12 +526,8 @@ TEST_CASE("api: a ground plane and a large object standing apart are not body pa
 		idx.insert(idx.end(), {base, base + 1, base + 3, base, base + 3, base + 2});
 	}
 	SUBCASE("a closed 0.5 m cube (its area ~80% of the body's) 3 m to the side") {
-		for (int k = 0; k < 8; ++k)
-			pos.insert(pos.end(), {3.0f + 0.5f * float(k & 1), 0.5f * float((k >> 1) & 1), 0.5f * float((k >> 2) & 1)});
-		static const uint32_t quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-		                                     {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-		for (const auto& q : quads)
-			idx.insert(idx.end(), {base + q[0], base + q[1], base + q[2], base + q[0], base + q[2], base + q[3]});
+		const float lo[3] = {3.0f, 0.0f, 0.0f}, hi[3] = {3.5f, 0.5f, 0.5f};
+		skelfit_test::append_box(pos, idx, lo, hi);
 	}
 	Fit f = skelfit_test::fit(pos, idx);
 	check_same_body_and_skeleton(ref, f);

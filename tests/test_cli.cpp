@@ -173,6 +173,21 @@ skelfit_report z_up_report() {
 	return r;
 }
 
+// The picture's input for a mesh (and optionally joints) with a report.
+skelfit_svg::Input svg_input(const std::vector<float>& positions, const std::vector<uint32_t>& indices,
+                             const skelfit_report* report, const skelfit_joint* joints = nullptr,
+                             uint32_t joint_count = 0) {
+	skelfit_svg::Input input;
+	input.positions = positions.data();
+	input.vertex_count = positions.size() / 3;
+	input.indices = indices.data();
+	input.index_count = indices.size();
+	input.joints = joints;
+	input.joint_count = joint_count;
+	input.report = report;
+	return input;
+}
+
 } // namespace
 
 TEST_CASE("cli: a missing mesh file exits 3 with one stderr line naming it and empty stdout") {
@@ -367,14 +382,7 @@ TEST_CASE("cli: --svg draws every joint once in each view at the library's posit
 	REQUIRE(skelfit_io::read_obj_file(mesh.c_str(), obj, error));
 	skelfit_test::Fit direct = skelfit_test::fit(obj.positions, obj.indices);
 	REQUIRE(direct.status == SKELFIT_OK);
-	skelfit_svg::Input input;
-	input.positions = obj.positions.data();
-	input.vertex_count = obj.positions.size() / 3;
-	input.indices = obj.indices.data();
-	input.index_count = obj.indices.size();
-	input.joints = direct.joints;
-	input.joint_count = direct.count;
-	input.report = &direct.report;
+	skelfit_svg::Input input = svg_input(obj.positions, obj.indices, &direct.report, direct.joints, direct.count);
 	skelfit_svg::Picture picture = skelfit_svg::render(input);
 	for (int v = 0; v < 2; v++) {
 		const skelfit_svg::View& view = v == 0 ? picture.front : picture.side;
@@ -454,13 +462,7 @@ TEST_CASE("svg: a sphere's silhouette covers pi r^2 in both views to within the 
 	const double radius = 0.5;
 	skelfit_test::append_sphere(positions, indices, 0.2, -0.1, 1.0, radius, 32, 64);
 	skelfit_report report = z_up_report();
-	skelfit_svg::Input input;
-	input.positions = positions.data();
-	input.vertex_count = positions.size() / 3;
-	input.indices = indices.data();
-	input.index_count = indices.size();
-	input.report = &report;
-	skelfit_svg::Picture picture = skelfit_svg::render(input);
+	skelfit_svg::Picture picture = skelfit_svg::render(svg_input(positions, indices, &report));
 	const double pi = 3.14159265358979323846;
 	for (const skelfit_svg::View* view : {&picture.front, &picture.side}) {
 		const skelfit_svg::Grid& g = view->silhouette;
@@ -486,13 +488,7 @@ TEST_CASE("svg: a million-triangle mesh gives a picture under 2 MB, as small as 
 		std::vector<uint32_t> indices;
 		skelfit_test::append_sphere(positions, indices, 0, 0, 0.3, 0.3, rings, 2 * rings);
 		CAPTURE(indices.size() / 3);
-		skelfit_svg::Input input;
-		input.positions = positions.data();
-		input.vertex_count = positions.size() / 3;
-		input.indices = indices.data();
-		input.index_count = indices.size();
-		input.report = &report;
-		skelfit_svg::Picture picture = skelfit_svg::render(input);
+		skelfit_svg::Picture picture = skelfit_svg::render(svg_input(positions, indices, &report));
 		sizes.push_back(picture.svg.size());
 		filled.push_back(picture.front.silhouette.filled());
 	}
@@ -525,14 +521,7 @@ TEST_CASE("svg: the views follow the body frame, whatever the mesh axes") {
 	low_front[2] = 0.0f;
 	joints[SKELFIT_JOINT_R_ELBOW].flags = 0;
 	joints[SKELFIT_JOINT_L_KNEE].flags = SKELFIT_JOINT_FLAG_VALID | SKELFIT_JOINT_FLAG_FALLBACK;
-	skelfit_svg::Input input;
-	input.positions = positions.data();
-	input.vertex_count = positions.size() / 3;
-	input.indices = indices.data();
-	input.index_count = indices.size();
-	input.joints = joints.data();
-	input.joint_count = uint32_t(joints.size());
-	input.report = &report;
+	skelfit_svg::Input input = svg_input(positions, indices, &report, joints.data(), uint32_t(joints.size()));
 	input.title = "a<b>&\"c'\xff\x01";
 	skelfit_svg::Picture picture = skelfit_svg::render(input);
 	const skelfit_svg::View& front = picture.front;
