@@ -2294,22 +2294,23 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 		// Ankle: in-plane position from the shin just above the foot, height anthropometric.
 		Vec3 shin = leg_centroid(sw, lt, side, sw.level_at(0.075 * H, H));
 		sk.set(hip + 2, reject(shin, f.up) + f.up * (f.h_min + kAnkleHeight * H), pre, 0.3f);
-		// Ball of the foot: 72% of the way from the heel to the toe tip along front, just above the sole.
+		// Ball of the foot: 72% of the way from the heel to the toe tip along front (ANSUR II: ball of foot
+		// length / foot length 0.72), just above the sole. The heel and the toe tip are the extremes of the mesh's
+		// corners below the ankle around this foot: a section at the sole's height misses a coarse mesh's toe tip,
+		// which rises off the floor where the vertices are sparse.
 		const Level& sole = sw.levels[size_t(lt.first)];
 		const Blob& fb = sole.blobs[lt.blob[side][lt.first]];
 		double fmin = DBL_MAX, fmax = -DBL_MAX;
-		Section ss(arena);
-		if (!index.section(arena, m, f.h_min + sole.h, ss)) return SKELFIT_ERROR_OUT_OF_MEMORY;
-		for (size_t i = 0; i < ss.loops.size(); ++i) {
-			const Loop& l = ss.loops[i];
-			if (length(reject(l.centroid - fb.centroid, f.up)) > 0.08 * H) continue;
-			for (uint32_t q = 0; q < l.count; ++q) {
-				double e = dot(ss.points[l.first + q], f.front);
-				fmin = std::min(fmin, e);
-				fmax = std::max(fmax, e);
-			}
+		double f_centre = dot(fb.centroid, f.front), l_centre = dot(fb.centroid, f.left);
+		for (size_t q = 0; q < m.triangles.size(); ++q) {
+			Vec3 p = m.vertices[m.triangles[q]];
+			if (dot(p, f.up) - f.h_min > 0.03 * H || fabs(dot(p, f.left) - l_centre) > 0.06 * H) continue;
+			double e = dot(p, f.front);
+			if (fabs(e - f_centre) > 0.15 * H) continue;
+			fmin = std::min(fmin, e);
+			fmax = std::max(fmax, e);
 		}
-		if (!(fmax > fmin)) fmin = fmax = dot(fb.centroid, f.front);
+		if (!(fmax > fmin)) fmin = fmax = f_centre;
 		Vec3 ball = reject(fb.centroid, f.front) + f.front * (fmin + 0.72 * (fmax - fmin));
 		sk.set(hip + 3, reject(ball, f.up) + f.up * (f.h_min + 0.02 * H), pre, 0.2f);
 	}
@@ -3249,6 +3250,56 @@ static bool march(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, 
 	return !arena.failed;
 }
 
+// Where the march stepped further than a sphere radius (the retries' larger spheres on a coarse mesh: a 3k
+// proxy's forearm took 64 mm steps where the wrist lies), planes across the limb fill the gap at the march's
+// spacing, so that the wrist's and the elbow's measures are sampled, not interpolated over 6 cm. A plane cuts
+// every edge that spans it; the loop kept is the limb's (closed, of the neighbours' girth) nearest the axis.
+static bool fill_slice_gaps(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, Limb& limb) {
+	const double H = f.height;
+	LimbSlice out[kMaxSlices];
+	int n = 0;
+	Section s(arena);
+	Buf<uint32_t> cand(arena);
+	for (int i = 0; i < limb.count; ++i) {
+		if (n == kMaxSlices) return true; // no room: keep the march's slices
+		out[n++] = limb.s[i];
+		if (i + 1 == limb.count) break;
+		const LimbSlice &a = limb.s[i], &b = limb.s[i + 1];
+		double step = std::max(1.3 * std::min(a.perimeter, b.perimeter) / (2 * kPi), 0.008 * H);
+		Vec3 ab = b.centroid - a.centroid;
+		double gap = length(ab);
+		int parts = int(ceil(gap / step));
+		// Only within one tube: not across the step from the palm into a finger.
+		if (parts < 2 || gap < 1.5 * step ||
+		    std::max(a.perimeter, b.perimeter) > 1.5 * std::min(a.perimeter, b.perimeter))
+			continue;
+		Vec3 dir = ab * (1 / gap);
+		double ref = 0.5 * (a.perimeter + b.perimeter);
+		for (int j = 1; j < parts && n < kMaxSlices - (limb.count - i - 1); ++j) {
+			Vec3 p = a.centroid + ab * (double(j) / parts);
+			if (!grid.query(p, 1.5 * step + 0.5 * ref / kPi, cand)) return false;
+			s.clear();
+			PlaneCut pc{dir, dot(dir, p)};
+			if (!section_mesh(arena, m, cand.data, cand.size(), pc, s)) return false;
+			int best = -1;
+			double bd = step;
+			for (size_t k = 0; k < s.loops.size(); ++k) {
+				const Loop& q = s.loops[k];
+				if (!q.closed || q.perimeter < 0.6 * ref || q.perimeter > 1.6 * ref) continue;
+				double d = distance(q.centroid, p);
+				if (d < bd) {
+					bd = d;
+					best = int(k);
+				}
+			}
+			if (best >= 0) out[n++] = slice_of(s.loops[size_t(best)]);
+		}
+	}
+	limb.count = n;
+	for (int i = 0; i < n; ++i) limb.s[i] = out[i];
+	return true;
+}
+
 // The limb between `root` (hip, shoulder) and `end` (ankle, wrist) seeds through `mid` (knee, elbow): march from
 // the middle joint towards the end, then towards the root, and join both into one proximal -> distal sequence.
 static bool extract_limb(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, Vec3 root, Vec3 mid, Vec3 end,
@@ -3286,6 +3337,7 @@ static bool extract_limb(Arena& arena, const Mesh& m, GridIndex& grid, const Fra
 	for (int i = 0; i < nd; ++i) limb.s[limb.count++] = down[i];
 	limb.reached_end = end_d;
 	if (limb.count < 6) return false;
+	if (!fill_slice_gaps(arena, m, grid, f, limb)) return false;
 	// Cubic B-splines over the shared parameter (slice index): centroids, and (perimeter, d0, d1) as a triple.
 	Buf<Vec3> pts(arena), mea(arena);
 	if (!pts.resize(size_t(limb.count)) || !mea.resize(size_t(limb.count))) return false;

@@ -233,6 +233,41 @@ TEST_CASE("sections: the Plumber march follows a tube to its end, on a coarse tu
 	}
 }
 
+TEST_CASE("sections: gaps in a march are filled by planes at the march's spacing, within one tube only") {
+	// A coarse tube (3 rings, 20 cm apart), radius 3 cm: two slices 30 cm apart leave a gap of ~8 sphere steps
+	// (step = 1.3 x the radius), filled with plane sections on the axis, of the tube's girth, in order.
+	Prepared p(cylinder(0.03, 0, 0.6, 12, 3));
+	REQUIRE(p.status == SKELFIT_OK);
+	Frame f;
+	f.up = Vec3(0, 1, 0), f.front = Vec3(0, 0, 1), f.left = Vec3(1, 0, 0);
+	f.h_min = -0.03, f.h_max = 1.72, f.height = 1.75;
+	GridIndex grid(p.arena);
+	REQUIRE(grid.build(p.mesh));
+	const double per = ngon_perimeter(0.03, 12), step = 1.3 * per / (2 * kPi);
+	Limb limb;
+	limb.count = 2;
+	limb.s[0].centroid = Vec3(0, 0, 0.1);
+	limb.s[1].centroid = Vec3(0, 0, 0.4);
+	limb.s[0].perimeter = limb.s[1].perimeter = per;
+	REQUIRE(fill_slice_gaps(p.arena, p.mesh, grid, f, limb));
+	CHECK(limb.count == 2 + int(ceil(0.3 / step)) - 1);
+	for (int i = 1; i < limb.count; ++i) {
+		CHECK(length(reject(limb.s[i].centroid, Vec3(0, 0, 1))) < 0.003);
+		CHECK(limb.s[i].perimeter == doctest::Approx(per).epsilon(0.05));
+		double gap = limb.s[i].centroid.z - limb.s[i - 1].centroid.z;
+		CHECK(gap > 0.5 * step);
+		CHECK(gap <= step + 1e-9);
+	}
+	// The same gap between slices of different girths (a palm and a finger) is left alone.
+	Limb hand;
+	hand.count = 2;
+	hand.s[0] = limb.s[0];
+	hand.s[1] = limb.s[limb.count - 1];
+	hand.s[1].perimeter = per / 1.6;
+	REQUIRE(fill_slice_gaps(p.arena, p.mesh, grid, f, hand));
+	CHECK(hand.count == 2);
+}
+
 TEST_CASE("sections: a sphere centred on the pole of a sphere mesh cuts a circle at the expected height") {
 	const int slices = 64, stacks = 32;
 	Prepared p(uv_sphere(1, slices, stacks));
