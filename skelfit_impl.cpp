@@ -4047,6 +4047,58 @@ static void mirror_sides(Skeleton& sk) {
 		}
 }
 
+// Does the skeleton explain the mesh's limbs? Each surface sample goes to its nearest bone (segment between a joint
+// and its parent); a sample whose nearest bone is a limb's (upper arm, forearm, thigh, shank, foot) but lies more
+// than 0.15 H from it is not covered by that limb: a hand is at most ~0.11 H beyond the wrist (de Leva: 0.108 H),
+// a limb's surface within ~0.05 H of its axis. Where the arm trace took a forearm folded forward past 90 degrees for
+// part of the upper arm, the real forearm and hand (2..3% of the surface) are left 0.2..0.3 H from every bone.
+// True when more than 1% of the surface area is left so. At most ~65k triangles are sampled (a fixed stride).
+static bool limbs_leave_mesh_unexplained(const Mesh& m, const Skeleton& sk, double H) {
+	struct Bone {
+		Vec3 a, ab;
+		double len2;
+		bool limb;
+	} bones[SKELFIT_JOINT_COUNT];
+	int nb = 0;
+	for (int j = 0; j < SKELFIT_JOINT_COUNT; ++j) {
+		int p = kJoints[j].parent;
+		if (p < 0) continue;
+		Bone& b = bones[nb++];
+		b.a = sk.p[p];
+		b.ab = sk.p[j] - sk.p[p];
+		b.len2 = dot(b.ab, b.ab);
+		b.limb = false;
+		for (int side = 0; side < 2; ++side) {
+			int hip = side ? SKELFIT_JOINT_R_HIP : SKELFIT_JOINT_L_HIP,
+			    sh = side ? SKELFIT_JOINT_R_SHOULDER : SKELFIT_JOINT_L_SHOULDER;
+			if (j == sh + 1 || j == sh + 2 || j == hip + 1 || j == hip + 2 || j == hip + 3) b.limb = true;
+		}
+	}
+	const size_t n = m.triangle_count(), stride = std::max<size_t>(1, n / 65536);
+	const double far2 = (0.15 * H) * (0.15 * H);
+	double total = 0, far = 0;
+	for (size_t t = 0; t < n; t += stride) {
+		Vec3 a = m.corner(t, 0), b = m.corner(t, 1), c = m.corner(t, 2);
+		double area = 0.5 * length(cross(b - a, c - a));
+		Vec3 q = (a + b + c) * (1.0 / 3);
+		double best = DBL_MAX;
+		bool limb = false;
+		for (int i = 0; i < nb; ++i) {
+			Vec3 d = q - bones[i].a;
+			double u = bones[i].len2 > 0 ? std::min(std::max(dot(d, bones[i].ab) / bones[i].len2, 0.0), 1.0) : 0;
+			Vec3 e = d - bones[i].ab * u;
+			double d2 = dot(e, e);
+			if (d2 < best) {
+				best = d2;
+				limb = bones[i].limb;
+			}
+		}
+		total += area;
+		if (limb && best > far2) far += area;
+	}
+	return total > 0 && far > 0.01 * total;
+}
+
 static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joint_count, const uint32_t* indices,
                    size_t index_count, const float* positions, size_t vertex_count, size_t stride,
                    const skelfit_input_joint* rough, size_t rough_count, const skelfit_options* options,
@@ -4283,6 +4335,8 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 			if (!bad && !(bones[3] > 0.5 * bones[2] && bones[3] < 2.0 * bones[2]))
 				bad = "forearm and upper arm of implausible proportions";
 		}
+		if (!bad && limbs_leave_mesh_unexplained(mesh, sk, frame.height))
+			bad = "part of the mesh lies far from every limb (a forearm folded forward past 90 degrees, or a prop?)";
 		if (bad) return fail(SKELFIT_ERROR_NOT_HUMAN, SKELFIT_STAGE_JOINTS, report, bad);
 		if (std::max(arms[0], arms[1]) > 1.1 * std::min(arms[0], arms[1]) ||
 		    std::max(legs[0], legs[1]) > 1.1 * std::min(legs[0], legs[1]))

@@ -320,6 +320,24 @@ TEST_CASE("limbs: forearms folded back past 90 degrees are refused, not fitted")
 		CHECK(f.report.failed_stage == SKELFIT_STAGE_JOINTS);
 		CHECK(f.count == 0);
 	}
+	// Folded forward with the arms horizontal or hanging at 20 degrees: the trace takes the elbow's corner for
+	// the hand and the proportions look right, but the real forearm and hand lie far from every bone.
+	struct Pose {
+		double arms, elbows, legs;
+	};
+	for (Pose pose : {Pose{90, 120, 0}, Pose{90, 90, 25}, Pose{20, 120, 0}}) {
+		CAPTURE(pose.arms);
+		CAPTURE(pose.elbows);
+		skelfit_synth::Params p;
+		p.arm_abduction_deg = pose.arms;
+		p.elbow_flexion_deg = pose.elbows;
+		p.leg_spread_deg = pose.legs;
+		skelfit_synth::Human h = skelfit_synth::generate(p);
+		skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
+		CHECK(f.status == SKELFIT_ERROR_NOT_HUMAN);
+		CHECK(f.report.failed_stage == SKELFIT_STAGE_JOINTS);
+		CHECK(std::string(f.report.message).find("far from every limb") != std::string::npos);
+	}
 }
 
 TEST_CASE("limbs: left and right limbs of a symmetric body match") {
