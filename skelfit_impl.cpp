@@ -4052,8 +4052,9 @@ static void mirror_sides(Skeleton& sk) {
 // than 0.15 H from it is not covered by that limb: a hand is at most ~0.11 H beyond the wrist (de Leva: 0.108 H),
 // a limb's surface within ~0.05 H of its axis. Where the arm trace took a forearm folded forward past 90 degrees for
 // part of the upper arm, the real forearm and hand (2..3% of the surface) are left 0.2..0.3 H from every bone.
-// True when more than 1% of the surface area is left so. At most ~65k triangles are sampled (a fixed stride).
-static bool limbs_leave_mesh_unexplained(const Mesh& m, const Skeleton& sk, double H) {
+// True when more than 1% of the body's surface area is left so. Only the body's own connected part counts (a prop
+// beside the body, a separate part, is no limb). At most ~65k triangles are sampled (a fixed stride).
+static bool limbs_leave_mesh_unexplained(Arena& arena, const Mesh& m, const Skeleton& sk, double H) {
 	struct Bone {
 		Vec3 a, ab;
 		double len2;
@@ -4075,9 +4076,24 @@ static bool limbs_leave_mesh_unexplained(const Mesh& m, const Skeleton& sk, doub
 		}
 	}
 	const size_t n = m.triangle_count(), stride = std::max<size_t>(1, n / 65536);
+	// The body's part: the connected component with the most triangles.
+	UnionFind uf(arena);
+	Buf<uint32_t> count(arena);
+	if (!uf.init(m.vertices.size()) || !count.resize(m.vertices.size())) return false;
+	for (size_t t = 0; t < n; ++t) {
+		uf.unite(m.triangles[3 * t], m.triangles[3 * t + 1]);
+		uf.unite(m.triangles[3 * t], m.triangles[3 * t + 2]);
+	}
+	memset(count.data, 0, count.size() * sizeof(uint32_t));
+	uint32_t body = 0;
+	for (size_t t = 0; t < n; ++t) {
+		uint32_t r = uf.find(m.triangles[3 * t]);
+		if (++count[r] > count[body]) body = r;
+	}
 	const double far2 = (0.15 * H) * (0.15 * H);
 	double total = 0, far = 0;
 	for (size_t t = 0; t < n; t += stride) {
+		if (uf.find(m.triangles[3 * t]) != body) continue;
 		Vec3 a = m.corner(t, 0), b = m.corner(t, 1), c = m.corner(t, 2);
 		double area = 0.5 * length(cross(b - a, c - a));
 		Vec3 q = (a + b + c) * (1.0 / 3);
@@ -4335,8 +4351,8 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 			if (!bad && !(bones[3] > 0.5 * bones[2] && bones[3] < 2.0 * bones[2]))
 				bad = "forearm and upper arm of implausible proportions";
 		}
-		if (!bad && limbs_leave_mesh_unexplained(mesh, sk, frame.height))
-			bad = "part of the mesh lies far from every limb (a forearm folded forward past 90 degrees, or a prop?)";
+		if (!bad && limbs_leave_mesh_unexplained(arena, mesh, sk, frame.height))
+			bad = "part of the mesh lies far from every limb (a forearm folded forward past 90 degrees?)";
 		if (bad) return fail(SKELFIT_ERROR_NOT_HUMAN, SKELFIT_STAGE_JOINTS, report, bad);
 		if (std::max(arms[0], arms[1]) > 1.1 * std::min(arms[0], arms[1]) ||
 		    std::max(legs[0], legs[1]) > 1.1 * std::min(legs[0], legs[1]))
