@@ -901,17 +901,29 @@ static bool fill_small_holes(Arena& arena, Mesh& mesh, double diag, PrepareStats
 			he[t * 3 + size_t(k)] = HalfEdge{(uint64_t(std::min(a, b)) << 32) | std::max(a, b), a, b};
 		}
 	std::sort(he.begin(), he.end(), [](const HalfEdge& x, const HalfEdge& y) { return x.key < y.key; });
-	Buf<uint32_t> next(arena), outs(arena);
-	if (!next.resize(nv) || !outs.resize(nv)) return false;
-	for (size_t v = 0; v < nv; ++v) next[v] = UINT32_MAX, outs[v] = 0;
-	for (size_t i = 0; i < he.size();) {
-		size_t j = i;
-		while (j < he.size() && he[j].key == he[i].key) ++j;
-		if (j - i == 1) {
-			++outs[he[i].from];
-			next[he[i].from] = he[i].to;
+	// Boundary half-edges (a triangle's edge no other triangle shares), as lists per start vertex.
+	Buf<uint32_t> first(arena), to(arena);
+	Buf<uint8_t> used(arena);
+	if (!first.resize(nv + 1)) return false;
+	for (size_t v = 0; v <= nv; ++v) first[v] = 0;
+	for (int pass = 0; pass < 2; ++pass) {
+		for (size_t i = 0; i < he.size();) {
+			size_t j = i;
+			while (j < he.size() && he[j].key == he[i].key) ++j;
+			if (j - i == 1) {
+				if (pass == 0) ++first[he[i].from + 1];
+				else to[first[he[i].from]++] = he[i].to;
+			}
+			i = j;
 		}
-		i = j;
+		if (pass == 0) {
+			for (size_t v = 0; v < nv; ++v) first[v + 1] += first[v];
+			if (!to.resize(first[nv]) || !used.resize(first[nv])) return false;
+			memset(used.data, 0, used.size());
+		} else {
+			for (size_t v = nv; v > 0; --v) first[v] = first[v - 1];
+			first[0] = 0;
+		}
 	}
 	// Sorted corner triples of the triangles: a three-edge "hole" whose corners already form a triangle is that
 	// triangle standing alone (a sliver left by decimation or clustering), not a missing one. (Hashed: a collision
@@ -927,34 +939,78 @@ static bool fill_small_holes(Arena& arena, Mesh& mesh, double diag, PrepareStats
 	for (size_t t = 0; t < nt; ++t)
 		tri_keys[t] = triple(mesh.triangles[t * 3], mesh.triangles[t * 3 + 1], mesh.triangles[t * 3 + 2]);
 	std::sort(tri_keys.begin(), tri_keys.end());
-	Buf<uint32_t> loop(arena), added(arena);
+	// Each unused boundary half-edge starts a search for the shortest closed loop of unused ones back to its
+	// start, at most 16 edges, visiting no vertex twice: where holes touch at a vertex (two or more outgoing
+	// boundary edges there), each hole is still found as its own simple loop. Depth-first with a cap on the
+	// steps; on a plain boundary there is one way on at each vertex.
+	Buf<uint32_t> loop(arena), best(arena), path_edge(arena), added(arena);
+	Buf<uint32_t> branch(arena);
+	if (!path_edge.resize(kMaxEdges + 1) || !branch.resize(kMaxEdges + 1)) return false;
 	for (size_t v0 = 0; v0 < nv; ++v0) {
-		if (outs[v0] != 1 || next[v0] == UINT32_MAX) continue;
-		loop.clear();
-		uint32_t v = uint32_t(v0);
-		bool closed = false;
-		double perimeter = 0;
-		while (loop.size() <= kMaxEdges) {
-			if (outs[v] != 1 || next[v] == UINT32_MAX) break;
-			loop.push_back(v);
-			perimeter += distance(mesh.vertices[v], mesh.vertices[next[v]]);
-			v = next[v];
-			if (v == v0) {
-				closed = true;
-				break;
+		for (uint32_t e0 = first[v0]; e0 < first[v0 + 1]; ++e0) {
+			if (used[e0]) continue;
+			// Iterative DFS: path_edge[d] = the half-edge taken at depth d.
+			best.clear();
+			size_t depth = 0, steps = 0;
+			path_edge[0] = e0;
+			branch[0] = first[to[e0]];
+			loop.clear();
+			if (!loop.push_back(uint32_t(v0))) return false;
+			while (steps++ < 512) {
+				uint32_t v = to[path_edge[depth]];
+				if (v == v0) {
+					if (best.empty() || depth + 1 < best.size()) {
+						best.clear();
+						for (size_t d = 0; d <= depth; ++d) best.push_back(path_edge[d]);
+					}
+				} else if (depth + 1 < kMaxEdges && (best.empty() || depth + 2 < best.size())) {
+					// Next unused edge out of v to a vertex not on the path.
+					bool advanced = false;
+					for (uint32_t& k = branch[depth]; k < first[v + 1]; ++k) {
+						if (used[k]) continue;
+						uint32_t w = to[k];
+						bool on_path = false;
+						for (size_t d = 1; d < loop.size() && !on_path; ++d) on_path = loop[d] == w;
+						if (on_path) continue;
+						path_edge[++depth] = k++;
+						branch[depth] = first[to[path_edge[depth]]];
+						if (!loop.push_back(v)) return false;
+						advanced = true;
+						break;
+					}
+					if (advanced) continue;
+				}
+				// Back up.
+				if (depth == 0) break;
+				--depth;
+				loop.resize(loop.size() - 1);
 			}
+			if (best.empty()) {
+				used[e0] = 1; // no small loop through it: a large opening
+				continue;
+			}
+			double perimeter = 0;
+			loop.clear();
+			for (size_t d = 0; d < best.size(); ++d) {
+				uint32_t from = d == 0 ? uint32_t(v0) : to[best[d - 1]];
+				loop.push_back(from);
+				perimeter += distance(mesh.vertices[from], mesh.vertices[to[best[d]]]);
+			}
+			if (perimeter > 0.1 * diag || loop.size() < 3) {
+				used[e0] = 1;
+				continue;
+			}
+			for (size_t d = 0; d < best.size(); ++d) used[best[d]] = 1;
+			if (loop.size() == 3 &&
+			    std::binary_search(tri_keys.begin(), tri_keys.end(), triple(loop[0], loop[1], loop[2])))
+				continue;
+			for (size_t i = 1; i + 1 < loop.size(); ++i) {
+				added.push_back(loop[0]);
+				added.push_back(loop[i + 1]);
+				added.push_back(loop[i]);
+			}
+			++stats.filled_holes;
 		}
-		// Consume the walked boundary either way, so that no loop is tried twice.
-		for (size_t i = 0; i < loop.size(); ++i) next[loop[i]] = UINT32_MAX;
-		if (!closed || loop.size() < 3 || perimeter > 0.1 * diag) continue;
-		if (loop.size() == 3 && std::binary_search(tri_keys.begin(), tri_keys.end(), triple(loop[0], loop[1], loop[2])))
-			continue;
-		for (size_t i = 1; i + 1 < loop.size(); ++i) {
-			added.push_back(loop[0]);
-			added.push_back(loop[i + 1]);
-			added.push_back(loop[i]);
-		}
-		++stats.filled_holes;
 	}
 	for (size_t i = 0; i < added.size(); ++i) mesh.triangles.push_back(added[i]);
 	return !arena.failed;
@@ -4047,18 +4103,25 @@ static void mirror_sides(Skeleton& sk) {
 		}
 }
 
-// Does the skeleton explain the mesh's limbs? Each surface sample goes to its nearest bone (segment between a joint
-// and its parent); a sample whose nearest bone is a limb's (upper arm, forearm, thigh, shank, foot) but lies more
-// than 0.15 H from it is not covered by that limb: a hand is at most ~0.11 H beyond the wrist (de Leva: 0.108 H),
-// a limb's surface within ~0.05 H of its axis. Where the arm trace took a forearm folded forward past 90 degrees for
-// part of the upper arm, the real forearm and hand (2..3% of the surface) are left 0.2..0.3 H from every bone.
-// True when more than 1% of the body's surface area is left so. Only the body's own connected part counts (a prop
-// beside the body, a separate part, is no limb). At most ~65k triangles are sampled (a fixed stride).
-static bool limbs_leave_mesh_unexplained(Arena& arena, const Mesh& m, const Skeleton& sk, double H) {
+// Does the skeleton explain the mesh? Each surface sample goes to its nearest bone (segment between a joint and
+// its parent).
+// - The body's own connected part (the one with the most triangles): a sample whose nearest bone is a limb's
+//   (upper arm, forearm, thigh, shank, foot) but lies more than 0.15 H from it is not covered by that limb: a hand
+//   is at most ~0.11 H beyond the wrist (de Leva: 0.108 H), a limb's surface within ~0.05 H of its axis. Where the
+//   arm trace took a forearm folded forward past 90 degrees for part of the upper arm, the real forearm and hand
+//   (2..3% of the surface) are left 0.2..0.3 H from every bone. Returns true when over 1% of the part is left so.
+// - A separate part (under 10% of the body's area) mostly nearest to a forearm at or beyond its wrist is held in
+//   the hand: a box at the fingertips, which the arm trace takes for the hand. Its triangles are flagged in
+//   `held` (one flag per triangle), counted in `held_count`. (A hand modelled as a separate part is flagged too;
+//   the fit without it still finds the wrist at the forearm's end.)
+// The body's part is sampled at most ~65k triangles (a fixed stride), the other parts in full.
+static bool limbs_leave_mesh_unexplained(Arena& arena, const Mesh& m, const Skeleton& sk, double H, Buf<uint8_t>& held,
+                                         size_t& held_count) {
+	held_count = 0;
 	struct Bone {
 		Vec3 a, ab;
 		double len2;
-		bool limb;
+		bool limb, forearm;
 	} bones[SKELFIT_JOINT_COUNT];
 	int nb = 0;
 	for (int j = 0; j < SKELFIT_JOINT_COUNT; ++j) {
@@ -4068,57 +4131,68 @@ static bool limbs_leave_mesh_unexplained(Arena& arena, const Mesh& m, const Skel
 		b.a = sk.p[p];
 		b.ab = sk.p[j] - sk.p[p];
 		b.len2 = dot(b.ab, b.ab);
-		b.limb = false;
+		b.limb = b.forearm = false;
 		for (int side = 0; side < 2; ++side) {
 			int hip = side ? SKELFIT_JOINT_R_HIP : SKELFIT_JOINT_L_HIP,
 			    sh = side ? SKELFIT_JOINT_R_SHOULDER : SKELFIT_JOINT_L_SHOULDER;
 			if (j == sh + 1 || j == sh + 2 || j == hip + 1 || j == hip + 2 || j == hip + 3) b.limb = true;
+			if (j == sh + 2) b.forearm = true;
 		}
 	}
-	const size_t n = m.triangle_count(), stride = std::max<size_t>(1, n / 65536);
-	// The body's part: the connected component with the most triangles.
+	const size_t n = m.triangle_count(), nv = m.vertices.size(), stride = std::max<size_t>(1, n / 65536);
 	UnionFind uf(arena);
 	Buf<uint32_t> count(arena);
-	if (!uf.init(m.vertices.size()) || !count.resize(m.vertices.size())) return false;
+	Buf<double> area_of(arena), far_of(arena), hand_of(arena);
+	if (!uf.init(nv) || !count.resize(nv) || !area_of.resize(nv) || !far_of.resize(nv) || !hand_of.resize(nv) ||
+	    !held.resize(n))
+		return false;
 	for (size_t t = 0; t < n; ++t) {
 		uf.unite(m.triangles[3 * t], m.triangles[3 * t + 1]);
 		uf.unite(m.triangles[3 * t], m.triangles[3 * t + 2]);
 	}
-	memset(count.data, 0, count.size() * sizeof(uint32_t));
+	memset(count.data, 0, nv * sizeof(uint32_t));
+	for (size_t v = 0; v < nv; ++v) area_of[v] = far_of[v] = hand_of[v] = 0;
 	uint32_t body = 0;
 	for (size_t t = 0; t < n; ++t) {
 		uint32_t r = uf.find(m.triangles[3 * t]);
 		if (++count[r] > count[body]) body = r;
 	}
 	const double far2 = (0.15 * H) * (0.15 * H);
-	double total = 0, far = 0;
-	for (size_t t = 0; t < n; t += stride) {
-		if (uf.find(m.triangles[3 * t]) != body) continue;
+	for (size_t t = 0; t < n; ++t) {
+		uint32_t r = uf.find(m.triangles[3 * t]);
+		if (r == body && t % stride != 0) continue;
 		Vec3 a = m.corner(t, 0), b = m.corner(t, 1), c = m.corner(t, 2);
 		double area = 0.5 * length(cross(b - a, c - a));
 		Vec3 q = (a + b + c) * (1.0 / 3);
-		double best = DBL_MAX;
-		bool limb = false;
+		double best = DBL_MAX, best_u = 0;
+		int bi = 0;
 		for (int i = 0; i < nb; ++i) {
 			Vec3 d = q - bones[i].a;
-			double u = bones[i].len2 > 0 ? std::min(std::max(dot(d, bones[i].ab) / bones[i].len2, 0.0), 1.0) : 0;
-			Vec3 e = d - bones[i].ab * u;
+			double u = bones[i].len2 > 0 ? dot(d, bones[i].ab) / bones[i].len2 : 0;
+			Vec3 e = d - bones[i].ab * std::min(std::max(u, 0.0), 1.0);
 			double d2 = dot(e, e);
 			if (d2 < best) {
 				best = d2;
-				limb = bones[i].limb;
+				best_u = u;
+				bi = i;
 			}
 		}
-		total += area;
-		if (limb && best > far2) far += area;
+		area_of[r] += area;
+		if (bones[bi].limb && best > far2) far_of[r] += area;
+		if (bones[bi].forearm && best_u >= 0.95) hand_of[r] += area;
 	}
-	return total > 0 && far > 0.01 * total;
+	for (size_t t = 0; t < n; ++t) {
+		uint32_t r = uf.find(m.triangles[3 * t]);
+		held[t] = r != body && area_of[r] < 0.1 * area_of[body] * double(stride) && hand_of[r] > 0.5 * area_of[r];
+		held_count += held[t];
+	}
+	return area_of[body] > 0 && far_of[body] > 0.01 * area_of[body];
 }
 
 static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joint_count, const uint32_t* indices,
                    size_t index_count, const float* positions, size_t vertex_count, size_t stride,
                    const skelfit_input_joint* rough, size_t rough_count, const skelfit_options* options,
-                   skelfit_report* report) {
+                   skelfit_report* report, bool allow_retry = true) {
 	// Boundary validation: every input, each class of error its own status. Outputs are zeroed first.
 	if (joints && joint_capacity) memset(joints, 0, size_t(joint_capacity) * sizeof(skelfit_joint));
 	if (joint_count) *joint_count = 0;
@@ -4312,6 +4386,34 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 	fit_limbs(arena, mesh, index, grid, frame, lateral, spine, sk, report, warnings);
 	if (arena.failed) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_LIMBS, report, nullptr);
 
+	// Coverage: an object held in a hand, which the arm trace took for the hand, is dropped and the fit run again
+	// without it (once); a limb that leaves its own mesh far from every bone is refused.
+	{
+		Buf<uint8_t> held(arena);
+		size_t held_count = 0;
+		bool far = limbs_leave_mesh_unexplained(arena, mesh, sk, frame.height, held, held_count);
+		if (arena.failed) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_JOINTS, report, nullptr);
+		if (held_count && allow_retry) {
+			Buf<float> pos(arena);
+			Buf<uint32_t> tri(arena);
+			if (!pos.resize(mesh.vertices.size() * 3) || !tri.reserve(mesh.triangles.size()))
+				return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_JOINTS, report, nullptr);
+			for (size_t v = 0; v < mesh.vertices.size(); ++v)
+				for (int k = 0; k < 3; ++k) pos[3 * v + size_t(k)] = float(mesh.vertices[v][k]);
+			for (size_t t = 0; t < mesh.triangle_count(); ++t)
+				if (!held[t])
+					for (size_t k = 0; k < 3; ++k) tri.push_back(mesh.triangles[3 * t + k]);
+			if (arena.failed) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_JOINTS, report, nullptr);
+			int32_t again = fit(joints, joint_capacity, joint_count, tri.data, tri.size(), pos.data,
+			                    mesh.vertices.size(), 3 * sizeof(float), rough, rough_count, options, report, false);
+			if (again == SKELFIT_OK && report) report->warnings |= SKELFIT_WARNING_PARTS_DROPPED;
+			return again;
+		}
+		if (far)
+			return fail(SKELFIT_ERROR_NOT_HUMAN, SKELFIT_STAGE_JOINTS, report,
+			            "part of the mesh lies far from every limb (a forearm folded forward past 90 degrees?)");
+	}
+
 	// Plausibility (a standing human): along up skull base > C7/T1 > shoulders > hips > knees > ankles on both
 	// sides; the l_ hip and shoulder on the left of the median plane; left and right limbs of similar length.
 	{
@@ -4351,8 +4453,6 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 			if (!bad && !(bones[3] > 0.5 * bones[2] && bones[3] < 2.0 * bones[2]))
 				bad = "forearm and upper arm of implausible proportions";
 		}
-		if (!bad && limbs_leave_mesh_unexplained(arena, mesh, sk, frame.height))
-			bad = "part of the mesh lies far from every limb (a forearm folded forward past 90 degrees?)";
 		if (bad) return fail(SKELFIT_ERROR_NOT_HUMAN, SKELFIT_STAGE_JOINTS, report, bad);
 		if (std::max(arms[0], arms[1]) > 1.1 * std::min(arms[0], arms[1]) ||
 		    std::max(legs[0], legs[1]) > 1.1 * std::min(legs[0], legs[1]))

@@ -254,6 +254,49 @@ TEST_CASE("prepare: open edges of a sphere with holes and of an open disc") {
 	CHECK(s4.open_edges == 40);
 }
 
+TEST_CASE("prepare: small holes are closed, also two that touch at one vertex") {
+	Arena arena(nullptr);
+	const int slices = 64, stacks = 32;
+	Soup sphere = uv_sphere(1, slices, stacks);
+	// Two triangles sharing exactly one corner (no edge): that corner starts two boundary edges, one per hole.
+	size_t t0 = uv_band_triangle(stacks, 12, 20), t1 = SIZE_MAX;
+	auto corners = [&](size_t t, int k) { return sphere.idx[t * 3 + size_t(k)]; };
+	for (size_t t = 0; t < sphere.idx.size() / 3 && t1 == SIZE_MAX; ++t) {
+		int shared = 0;
+		for (int a = 0; a < 3; ++a)
+			for (int b = 0; b < 3; ++b) shared += corners(t, a) == corners(t0, b) ? 1 : 0;
+		if (shared == 1) t1 = t;
+	}
+	REQUIRE(t1 != SIZE_MAX);
+	Soup holed = sphere;
+	holed.idx.clear();
+	for (size_t t = 0; t < sphere.idx.size() / 3; ++t)
+		if (t != t0 && t != t1)
+			for (int k = 0; k < 3; ++k) holed.idx.push_back(corners(t, k));
+	Mesh m;
+	PrepareStats st;
+	REQUIRE(prepare(arena, holed, m, st) == SKELFIT_OK);
+	CHECK(st.filled_holes == 2);
+	CHECK(st.open_edges == 0);
+	CHECK(m.triangle_count() == sphere.idx.size() / 3); // the two fans of one triangle each
+	// One triangle missing alone is closed the same way; a large opening (the cap around a pole) stays open.
+	Mesh m1;
+	PrepareStats s1;
+	REQUIRE(prepare(arena, without_triangles(sphere, t0, 1), m1, s1) == SKELFIT_OK);
+	CHECK(s1.filled_holes == 1);
+	CHECK(s1.open_edges == 0);
+	Soup capless = sphere;
+	capless.idx.clear();
+	for (size_t t = 0; t < sphere.idx.size() / 3; ++t)
+		if (t % size_t(2 * stacks - 2) != 0)
+			for (int k = 0; k < 3; ++k) capless.idx.push_back(sphere.idx[t * 3 + size_t(k)]);
+	Mesh m2;
+	PrepareStats s2;
+	REQUIRE(prepare(arena, capless, m2, s2) == SKELFIT_OK);
+	CHECK(s2.filled_holes == 0);
+	CHECK(s2.open_edges == uint32_t(slices));
+}
+
 TEST_CASE("prepare: vertex stride and unused vertices do not change the body") {
 	Arena arena(nullptr);
 	Soup s = uv_sphere(2, 16, 8, Vec3(1, 2, 3));

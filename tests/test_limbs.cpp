@@ -340,6 +340,28 @@ TEST_CASE("limbs: forearms folded back past 90 degrees are refused, not fitted")
 	}
 }
 
+TEST_CASE("limbs: a box held at the fingertips (a separate part) is dropped: the arms are fitted as without it") {
+	skelfit_synth::Params p;
+	p.arm_abduction_deg = 90;
+	skelfit_synth::Human h = skelfit_synth::generate(p);
+	skelfit_test::Fit plain = skelfit_test::fit(h.positions, h.indices);
+	REQUIRE(plain.status == SKELFIT_OK);
+	// A 12 cm box just beyond the left hand's tip (the vertex farthest along +x, the body's left).
+	float tip[3] = {-1e30f, 0, 0};
+	for (size_t v = 0; v + 2 < h.positions.size(); v += 3)
+		if (h.positions[v] > tip[0]) tip[0] = h.positions[v], tip[1] = h.positions[v + 1], tip[2] = h.positions[v + 2];
+	const float lo[3] = {tip[0] + 0.01f, tip[1] - 0.06f, tip[2] - 0.06f};
+	const float hi[3] = {tip[0] + 0.13f, tip[1] + 0.06f, tip[2] + 0.06f};
+	skelfit_test::append_box(h.positions, h.indices, lo, hi);
+	skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
+	REQUIRE(f.status == SKELFIT_OK);
+	CHECK((f.report.warnings & SKELFIT_WARNING_PARTS_DROPPED) != 0);
+	for (int id = 0; id < SKELFIT_JOINT_COUNT; ++id) {
+		CAPTURE(skelfit_joint_name(id));
+		CHECK(skelfit_test::distance(f.joints[id].position, plain.joints[id].position) < 0.002);
+	}
+}
+
 TEST_CASE("limbs: left and right limbs of a symmetric body match") {
 	skelfit_synth::Human h = synth(60, 6);
 	skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
