@@ -4115,7 +4115,7 @@ static void mirror_sides(Skeleton& sk) {
 //   the hand: a box at the fingertips, which the arm trace takes for the hand. Its triangles are flagged in
 //   `held` (one flag per triangle), counted in `held_count`. (A hand modelled as a separate part is flagged too;
 //   the fit without it still finds the wrist at the forearm's end.)
-// The body's part is sampled at most ~65k triangles (a fixed stride), the other parts in full.
+// The body's part is sampled at most ~8k triangles (a fixed stride), the other parts in full.
 static bool limbs_leave_mesh_unexplained(Arena& arena, const Mesh& m, const Skeleton& sk, double H, Buf<uint8_t>& held,
                                          size_t& held_count) {
 	held_count = 0;
@@ -4140,28 +4140,29 @@ static bool limbs_leave_mesh_unexplained(Arena& arena, const Mesh& m, const Skel
 			if (j == sh + 2) b.forearm = true;
 		}
 	}
-	const size_t n = m.triangle_count(), nv = m.vertices.size(), stride = std::max<size_t>(1, n / 65536);
+	const size_t n = m.triangle_count(), nv = m.vertices.size(), stride = (n + 8191) / 8192;
 	UnionFind uf(arena);
-	Buf<uint32_t> count(arena);
-	Buf<double> area_of(arena), far_of(arena), hand_of(arena);
-	if (!uf.init(nv) || !count.resize(nv) || !area_of.resize(nv) || !far_of.resize(nv) || !hand_of.resize(nv) ||
-	    !held.resize(n))
-		return false;
+	Buf<uint32_t> id(arena); // per root vertex: triangle count, then the part's index
+	if (!uf.init(nv) || !id.resize(nv) || !held.resize(n)) return false;
 	for (size_t t = 0; t < n; ++t) {
 		uf.unite(m.triangles[3 * t], m.triangles[3 * t + 1]);
 		uf.unite(m.triangles[3 * t], m.triangles[3 * t + 2]);
 	}
-	memset(count.data, 0, nv * sizeof(uint32_t));
-	for (size_t v = 0; v < nv; ++v) area_of[v] = far_of[v] = hand_of[v] = 0;
+	memset(id.data, 0, nv * sizeof(uint32_t));
 	uint32_t body = 0;
 	for (size_t t = 0; t < n; ++t) {
 		uint32_t r = uf.find(m.triangles[3 * t]);
-		if (++count[r] > count[body]) body = r;
+		if (++id[r] > id[body]) body = r;
 	}
+	uint32_t parts = 1; // the body is part 0
+	for (size_t v = 0; v < nv; ++v)
+		if (uf.parent[v] == v && id[v]) id[v] = v == body ? 0 : parts++;
+	Buf<double> area_of(arena), far_of(arena), hand_of(arena);
+	if (!area_of.resize(parts) || !far_of.resize(parts) || !hand_of.resize(parts)) return false;
 	const double far2 = (0.15 * H) * (0.15 * H);
 	for (size_t t = 0; t < n; ++t) {
-		uint32_t r = uf.find(m.triangles[3 * t]);
-		if (r == body && t % stride != 0) continue;
+		uint32_t part = id[uf.find(m.triangles[3 * t])];
+		if (part == 0 && t % stride != 0) continue;
 		Vec3 a = m.corner(t, 0), b = m.corner(t, 1), c = m.corner(t, 2);
 		double area = 0.5 * length(cross(b - a, c - a));
 		Vec3 q = (a + b + c) * (1.0 / 3);
@@ -4178,16 +4179,16 @@ static bool limbs_leave_mesh_unexplained(Arena& arena, const Mesh& m, const Skel
 				bi = i;
 			}
 		}
-		area_of[r] += area;
-		if (bones[bi].limb && best > far2) far_of[r] += area;
-		if (bones[bi].forearm && best_u >= 0.95) hand_of[r] += area;
+		area_of[part] += area;
+		if (bones[bi].limb && best > far2) far_of[part] += area;
+		if (bones[bi].forearm && best_u >= 0.95) hand_of[part] += area;
 	}
 	for (size_t t = 0; t < n; ++t) {
-		uint32_t r = uf.find(m.triangles[3 * t]);
-		held[t] = r != body && area_of[r] < 0.1 * area_of[body] * double(stride) && hand_of[r] > 0.5 * area_of[r];
+		uint32_t part = id[uf.find(m.triangles[3 * t])];
+		held[t] = part != 0 && area_of[part] < 0.1 * area_of[0] * double(stride) && hand_of[part] > 0.5 * area_of[part];
 		held_count += held[t];
 	}
-	return area_of[body] > 0 && far_of[body] > 0.01 * area_of[body];
+	return area_of[0] > 0 && far_of[0] > 0.01 * area_of[0];
 }
 
 static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joint_count, const uint32_t* indices,
