@@ -4057,8 +4057,18 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 			// ... and resolved the hand with its spheres: where a coarse forearm or hand needed the march's plane
 			// fallback, the slices there are too sparse for the wrist's thickness minimum (3k corpus proxies:
 			// 14..27 mm off, against 5..9 mm for the pre-alignment's narrowest plane section, which then stays).
+			// A wrist far from its seed is still taken where the seed cannot be a wrist: more than a hand and a half
+			// of arm beyond it (de Leva: hand 0.108 H), while beyond the feature lies a hand's length. With the hands
+			// against the thighs the pre-alignment's trace ends where they meet, mid-forearm (arms at 8 degrees:
+			// 0.17 H of arm beyond the seed; the feature 10 mm from the true wrist).
+			Vec3 arm_dir = normalize(sk.p[end] - sk.p[root]);
+			auto seed_or_hand = [&](Vec3 w) {
+				if (distance(w, sk.p[end]) < 0.08 * frame.height) return true;
+				double hand = dot(limb.s[limb.count - 1].centroid - w, arm_dir);
+				return beyond > 0.15 * frame.height && hand > 0.03 * frame.height && hand < 0.15 * frame.height;
+			};
 			if (reach_end < 0.03 * frame.height && beyond > 0.02 * frame.height && limb.distal_plane_slices == 0 &&
-			    fit_wrist(limb, nearest_u(limb, joint), wrist) && distance(wrist, sk.p[end]) < 0.08 * frame.height)
+			    fit_wrist(limb, nearest_u(limb, joint), wrist) && seed_or_hand(wrist))
 				sk.set(end, wrist, feat, 0.8f);
 			else fallback(end);
 			// The elbow again, now between the final shoulder and wrist.

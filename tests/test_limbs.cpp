@@ -307,6 +307,22 @@ TEST_CASE("limbs: hands hanging beside the hips do not move the hip joints") {
 		CHECK(skelfit_test::distance(a.joints[id].position, b.joints[id].position) < 0.003);
 }
 
+TEST_CASE("limbs: hands against the thighs (arms at 8 degrees): the arm's length as with the arms at 20") {
+	// The pre-alignment's trace ends where the hands meet the thighs, mid-forearm; the wrist comes from the
+	// arm's own thickness minimum, a hand's length before its end.
+	skelfit_synth::Human touching = synth(8, 4), apart = synth(20, 4);
+	skelfit_test::Fit a = skelfit_test::fit(touching.positions, touching.indices);
+	skelfit_test::Fit b = skelfit_test::fit(apart.positions, apart.indices);
+	REQUIRE(a.status == SKELFIT_OK);
+	REQUIRE(b.status == SKELFIT_OK);
+	for (int sh : {SKELFIT_JOINT_L_SHOULDER, SKELFIT_JOINT_R_SHOULDER}) {
+		double la = skelfit_test::distance(a.joints[sh].position, a.joints[sh + 2].position),
+		       lb = skelfit_test::distance(b.joints[sh].position, b.joints[sh + 2].position);
+		CHECK(fabs(la - lb) < 0.012);
+		CHECK((a.joints[sh + 2].flags & SKELFIT_JOINT_FLAG_FALLBACK) == 0);
+	}
+}
+
 TEST_CASE("limbs: forearms folded back past 90 degrees are refused, not fitted") {
 	// The arm trace takes the elbow for the hand there; the skeleton's proportions give it away.
 	for (double elbows : {105.0, 120.0}) {
