@@ -4418,7 +4418,12 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 			if (arena.failed) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_JOINTS, report, nullptr);
 			int32_t again = fit(joints, joint_capacity, joint_count, tri.data, tri.size(), pos.data,
 			                    mesh.vertices.size(), 3 * sizeof(float), rough, rough_count, options, report, false);
-			if (again == SKELFIT_OK && report) report->warnings |= SKELFIT_WARNING_PARTS_DROPPED;
+			if (report) {
+				// The report describes the caller's mesh; the parts that were dropped show as a warning.
+				report->input_vertices = uint32_t(vertex_count);
+				report->input_triangles = uint32_t(index_count / 3);
+				if (again == SKELFIT_OK) report->warnings |= SKELFIT_WARNING_PARTS_DROPPED;
+			}
 			return again;
 		}
 		if (far)

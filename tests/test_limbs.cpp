@@ -372,6 +372,7 @@ TEST_CASE("limbs: a box held at the fingertips (a separate part) is dropped: the
 	skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
 	REQUIRE(f.status == SKELFIT_OK);
 	CHECK((f.report.warnings & SKELFIT_WARNING_PARTS_DROPPED) != 0);
+	CHECK(f.report.input_triangles == uint32_t(h.indices.size() / 3)); // the caller's mesh, box included
 	for (int id = 0; id < SKELFIT_JOINT_COUNT; ++id) {
 		CAPTURE(skelfit_joint_name(id));
 		CHECK(skelfit_test::distance(f.joints[id].position, plain.joints[id].position) < 0.002);
