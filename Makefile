@@ -32,7 +32,7 @@ TEST_SRC := tests/test_main.cpp tests/test_api.cpp tests/test_obj.cpp tests/test
             tests/test_prealign.cpp tests/test_corpus.cpp tests/test_cli.cpp tests/test_limbs.cpp tests/test_spine.cpp
 TEST_OBJ := $(patsubst tests/%.cpp,$(BUILD)/tests/%.o,$(TEST_SRC))
 INTERNAL_INC := $(wildcard tests/internal_*.inl)
-EXAMPLE_HDR := examples/obj_io.hpp examples/svg.hpp
+EXAMPLE_HDR := examples/obj_io.hpp examples/svg.hpp examples/decimate.hpp
 
 .PHONY: all run test bench eval fuzz shared clean format check-doctest
 all: $(BUILD)/libskelfit.a $(BUILD)/libskelfit.so $(BUILD)/skelfit

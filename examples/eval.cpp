@@ -25,6 +25,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "examples/decimate.hpp"
 #include "examples/obj_io.hpp"
 #include "skelfit.hpp"
 #include "tests/synth.hpp"
@@ -690,7 +691,8 @@ void print_tessellation_rows(const Case& c, const Case& reference, bool is_refer
 	}
 }
 
-// The meshes made here from the own_base body: subdivided twice and clustered to ~6k and ~12k triangles.
+// The meshes made here from the own_base body: subdivided twice, clustered to ~6k and ~12k triangles and
+// decimated to 1.5k, 3k, 6k and 12k.
 void make_own_tessellations(const Case& base, const skelfit_io::ObjMesh& mesh, std::vector<Case>& own, bool quiet) {
 	auto derived = [&](const std::string& suffix, const std::string& note) {
 		Case c;
@@ -711,6 +713,14 @@ void make_own_tessellations(const Case& base, const skelfit_io::ObjMesh& mesh, s
 		skelfit_io::ObjMesh m = cluster_described(mesh, target, &note);
 		Case c = derived("own_cluster" + std::to_string(target / 1000) + "k", note);
 		fit_both(c, m, quiet);
+		own.push_back(c);
+	}
+	// Decimated as a level-of-detail tool makes them: the same surface at fewer triangles.
+	for (size_t target : {size_t(1500), size_t(3000), size_t(6000), size_t(12000)}) {
+		Case c = derived("own_qem" + (target == 1500 ? std::string("1.5") : std::to_string(target / 1000)) + "k",
+		                 "quadric edge-collapse decimation (Garland & Heckbert 1997) of the base to " +
+		                     std::to_string(target) + " triangles");
+		fit_both(c, skelfit_io::decimate(mesh, target), quiet);
 		own.push_back(c);
 	}
 }
@@ -911,7 +921,8 @@ int main(int argc, char** argv) {
 				synth.back().note = "requested " + std::to_string(target) +
 				                    " triangles; the generator's minimum is 2000 (it clamps the request)";
 		}
-		// A real ~1500-triangle mesh of the same body, which the generator cannot make: the 27000 one clustered.
+		// A real ~1500-triangle mesh of the same body, which the generator cannot make: the 27000 one clustered;
+		// and the 27000 one decimated to 1500 and 3000.
 		{
 			skelfit_synth::Params p;
 			p.target_triangles = 27000;
@@ -920,6 +931,13 @@ int main(int argc, char** argv) {
 			skelfit_io::ObjMesh m = cluster_described(to_mesh(h), 1500, &c.note);
 			fit_both(c, m, quiet);
 			synth.push_back(c);
+			for (size_t target : {size_t(1500), size_t(3000)}) {
+				Case d = synth_truth("synth_27000__qem" + std::to_string(target), h);
+				d.note = "quadric edge-collapse decimation (Garland & Heckbert 1997) to " + std::to_string(target) +
+				         " triangles";
+				fit_both(d, skelfit_io::decimate(to_mesh(h), target), quiet);
+				synth.push_back(d);
+			}
 		}
 		std::stable_sort(synth.begin(), synth.end(),
 		                 [](const Case& a, const Case& b) { return a.triangles < b.triangles; });

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "examples/decimate.hpp"
 #include "examples/obj_io.hpp"
 #include "skelfit.hpp"
 #include "tests/synth.hpp"
@@ -119,6 +120,23 @@ TEST_CASE("limbs: tessellation moves the limb joints little (paper Table 1, male
 		MESSAGE(std::string(other), ": mean limb-joint difference to 27k ", sum / 12 * 1000, " mm");
 		// 3k proxies differ in shape, not only in tessellation (they are fitted to the body, not subdivided).
 		CHECK(sum / 12 < (std::string(other) == "male_average__sub1" ? 0.003 : 0.012));
+	}
+	// The same surface at 3000 triangles (quadric edge-collapse decimation): the paper's bar, a mean difference of
+	// at most 5 mm over all joints, with the hints and without (the reference then fitted without them too).
+	skelfit_io::ObjMesh low = skelfit_io::decimate(base->mesh, 3000);
+	skelfit_test::Fit ref_auto = skelfit_test::fit(base->mesh.positions, base->mesh.indices);
+	REQUIRE(ref_auto.status == SKELFIT_OK);
+	for (bool hints : {true, false}) {
+		CAPTURE(hints);
+		skelfit_test::Fit f = skelfit_test::fit(low.positions, low.indices, hints ? &o : nullptr);
+		REQUIRE(f.status == SKELFIT_OK);
+		const skelfit_test::Fit& r = hints ? ref : ref_auto;
+		double sum = 0;
+		for (int id = 0; id < SKELFIT_JOINT_COUNT; ++id)
+			sum += skelfit_test::distance(f.joints[id].position, r.joints[id].position);
+		MESSAGE("male_average decimated to 3000 triangles, ", std::string(hints ? "hinted" : "unhinted"),
+		        ": mean joint difference to 27k ", sum / SKELFIT_JOINT_COUNT * 1000, " mm");
+		CHECK(sum / SKELFIT_JOINT_COUNT < 0.005);
 	}
 }
 

@@ -2,13 +2,18 @@
 #include <doctest/doctest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "examples/decimate.hpp"
 #include "examples/obj_io.hpp"
+#include "tests/test_util.hpp"
 
 namespace {
 
@@ -341,4 +346,44 @@ TEST_CASE("obj: format_joints output reads back through parse_joints exactly") {
 		}
 	}
 	CHECK(back[0].parent.empty());
+}
+
+TEST_CASE("decimate: a closed sphere keeps its shape, stays closed and 2-manifold at the triangle count asked") {
+	skelfit_io::ObjMesh m;
+	skelfit_test::append_sphere(m.positions, m.indices, 0.5, -1, 2, 1.0, 48, 96);
+	const size_t before = m.indices.size() / 3;
+	for (size_t target : {size_t(2000), size_t(500), size_t(100)}) {
+		CAPTURE(target);
+		skelfit_io::ObjMesh d = skelfit_io::decimate(m, target);
+		size_t n = d.indices.size() / 3;
+		CHECK(n < before);
+		CHECK(n <= target + 1);
+		CHECK(n + 2 >= target);
+		CHECK(d.polygons == n);
+		// Every edge in exactly two triangles (closed and manifold), every vertex used.
+		std::map<std::pair<uint32_t, uint32_t>, int> edges;
+		std::vector<int> used(d.positions.size() / 3, 0);
+		for (size_t t = 0; t < n; ++t)
+			for (int k = 0; k < 3; ++k) {
+				uint32_t a = d.indices[3 * t + size_t(k)], b = d.indices[3 * t + size_t((k + 1) % 3)];
+				++edges[std::make_pair(std::min(a, b), std::max(a, b))];
+				used[a] = 1;
+			}
+		for (const auto& e : edges) CHECK(e.second == 2);
+		for (int u : used) CHECK(u == 1);
+		// Euler characteristic of a sphere; vertices near the surface.
+		CHECK(int(used.size()) - int(edges.size()) + int(n) == 2);
+		double worst = 0;
+		for (size_t v = 0; v < used.size(); ++v) {
+			double dx = d.positions[3 * v] - 0.5, dy = d.positions[3 * v + 1] + 1, dz = d.positions[3 * v + 2] - 2;
+			worst = std::max(worst, std::fabs(std::sqrt(dx * dx + dy * dy + dz * dz) - 1));
+		}
+		// An edge e of n equal triangles on the unit sphere: e^2 = 16 pi / (n sqrt 3); its chord's sagitta e^2 / 8.
+		// Vertices off the sphere by at most twice that.
+		CHECK(worst < 2 * (16 * 3.14159265 / (double(target) * std::sqrt(3.0))) / 8);
+	}
+	// The same input gives the same output.
+	skelfit_io::ObjMesh a = skelfit_io::decimate(m, 700), b = skelfit_io::decimate(m, 700);
+	CHECK(a.indices == b.indices);
+	CHECK(a.positions == b.positions);
 }
