@@ -3208,6 +3208,29 @@ struct Limb {
 	BSpline centroid, measures;  // over the shared parameter u = slice index; measures = (perimeter, d0, d1)
 };
 
+// The limb's loop in a plane across it: the plane through p normal to dir cuts the triangles within `reach` of
+// p; of its closed loops with a perimeter in [lo, hi], the one whose centroid is nearest p, within max_dist.
+// Index into s.loops, or -1.
+static bool limb_loop_in_plane(Arena& arena, const Mesh& m, GridIndex& grid, Vec3 p, Vec3 dir, double reach, double lo,
+                               double hi, double max_dist, Buf<uint32_t>& cand, Section& s, int& best) {
+	best = -1;
+	if (!grid.query(p, reach, cand)) return false;
+	s.clear();
+	PlaneCut pc{dir, dot(dir, p)};
+	if (!section_mesh(arena, m, cand.data, cand.size(), pc, s)) return false;
+	double bd = max_dist;
+	for (size_t i = 0; i < s.loops.size(); ++i) {
+		const Loop& q = s.loops[i];
+		if (!q.closed || q.perimeter < lo || q.perimeter > hi) continue;
+		double d = distance(q.centroid, p);
+		if (d < bd) {
+			bd = d;
+			best = int(i);
+		}
+	}
+	return true;
+}
+
 // Plumber (Mortara et al. 2004) along one limb, as §3.3 uses it: spheres centred on the limb's axis cut its
 // surface in two loops, one on each side; the next sphere is centred at the barycentre of the loop ahead.
 // Sphere radius 1.3 x the tube radius estimated from the last loop (perimeter / 2 pi), so that the sphere is
@@ -3261,21 +3284,9 @@ static bool march(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, 
 			// A plane across the limb, one sphere radius ahead, cuts every edge that spans it: the loop of the
 			// limb's girth nearest the axis there continues the march (else the limb has ended).
 			double R0 = std::max(1.3 * rho, 0.008 * H);
-			Vec3 p = c + dir * R0;
-			if (!grid.query(p, 3 * R0, cand)) return false;
-			s.clear();
-			PlaneCut pc{dir, dot(dir, p)};
-			if (!section_mesh(arena, m, cand.data, cand.size(), pc, s)) return false;
-			double bd = 2 * R0;
-			for (size_t i = 0; i < s.loops.size(); ++i) {
-				const Loop& q = s.loops[i];
-				if (!q.closed || q.perimeter < 0.4 * ref_perimeter || q.perimeter > 1.6 * ref_perimeter) continue;
-				double d = distance(q.centroid, p);
-				if (d < bd) {
-					bd = d;
-					best = int(i);
-				}
-			}
+			if (!limb_loop_in_plane(arena, m, grid, c + dir * R0, dir, 3 * R0, 0.4 * ref_perimeter, 1.6 * ref_perimeter,
+			                        2 * R0, cand, s, best))
+				return false;
 			if (best >= 0) ++plane_slices;
 		}
 		if (best < 0) {
@@ -3334,21 +3345,10 @@ static bool fill_slice_gaps(Arena& arena, const Mesh& m, GridIndex& grid, const 
 		double ref = 0.5 * (a.perimeter + b.perimeter);
 		for (int j = 1; j < parts && n < kMaxSlices - (limb.count - i - 1); ++j) {
 			Vec3 p = a.centroid + ab * (double(j) / parts);
-			if (!grid.query(p, 1.5 * step + 0.5 * ref / kPi, cand)) return false;
-			s.clear();
-			PlaneCut pc{dir, dot(dir, p)};
-			if (!section_mesh(arena, m, cand.data, cand.size(), pc, s)) return false;
-			int best = -1;
-			double bd = step;
-			for (size_t k = 0; k < s.loops.size(); ++k) {
-				const Loop& q = s.loops[k];
-				if (!q.closed || q.perimeter < 0.6 * ref || q.perimeter > 1.6 * ref) continue;
-				double d = distance(q.centroid, p);
-				if (d < bd) {
-					bd = d;
-					best = int(k);
-				}
-			}
+			int best;
+			if (!limb_loop_in_plane(arena, m, grid, p, dir, 1.5 * step + 0.5 * ref / kPi, 0.6 * ref, 1.6 * ref, step,
+			                        cand, s, best))
+				return false;
 			if (best >= 0) out[n++] = slice_of(s.loops[size_t(best)]);
 		}
 	}

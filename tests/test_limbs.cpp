@@ -313,14 +313,20 @@ TEST_CASE("limbs: arms above horizontal: fitted up to where the hands stay below
 	}
 }
 
+// The same body (legs at 4 degrees) with the arms at two abductions, both fitted without hints.
+static void fit_two_poses(double arms_a, double arms_b, skelfit_test::Fit& a, skelfit_test::Fit& b) {
+	skelfit_synth::Human ha = synth(arms_a, 4), hb = synth(arms_b, 4);
+	a = skelfit_test::fit(ha.positions, ha.indices);
+	b = skelfit_test::fit(hb.positions, hb.indices);
+	REQUIRE(a.status == SKELFIT_OK);
+	REQUIRE(b.status == SKELFIT_OK);
+}
+
 TEST_CASE("limbs: hands hanging beside the hips do not move the hip joints") {
 	// Arms at 12 degrees put the hands beside the hips in the hips' transverse section; the hips must come out
 	// where they do with the arms at 45 degrees (same body, same legs).
-	skelfit_synth::Human near = synth(12, 4), away = synth(45, 4);
-	skelfit_test::Fit a = skelfit_test::fit(near.positions, near.indices);
-	skelfit_test::Fit b = skelfit_test::fit(away.positions, away.indices);
-	REQUIRE(a.status == SKELFIT_OK);
-	REQUIRE(b.status == SKELFIT_OK);
+	skelfit_test::Fit a, b;
+	fit_two_poses(12, 45, a, b);
 	for (int id : {SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_R_HIP})
 		CHECK(skelfit_test::distance(a.joints[id].position, b.joints[id].position) < 0.003);
 }
@@ -328,11 +334,8 @@ TEST_CASE("limbs: hands hanging beside the hips do not move the hip joints") {
 TEST_CASE("limbs: hands against the thighs (arms at 8 degrees): the arm's length as with the arms at 20") {
 	// The pre-alignment's trace ends where the hands meet the thighs, mid-forearm; the wrist comes from the
 	// arm's own thickness minimum, a hand's length before its end.
-	skelfit_synth::Human touching = synth(8, 4), apart = synth(20, 4);
-	skelfit_test::Fit a = skelfit_test::fit(touching.positions, touching.indices);
-	skelfit_test::Fit b = skelfit_test::fit(apart.positions, apart.indices);
-	REQUIRE(a.status == SKELFIT_OK);
-	REQUIRE(b.status == SKELFIT_OK);
+	skelfit_test::Fit a, b;
+	fit_two_poses(8, 20, a, b);
 	for (int sh : {SKELFIT_JOINT_L_SHOULDER, SKELFIT_JOINT_R_SHOULDER}) {
 		double la = skelfit_test::distance(a.joints[sh].position, a.joints[sh + 2].position),
 		       lb = skelfit_test::distance(b.joints[sh].position, b.joints[sh + 2].position);
