@@ -2169,22 +2169,45 @@ static bool trace_arm(Arena& arena, const Mesh& m, const Frame& f, Vec3 tip, Vec
 		if (per > 0) c = c * (1 / per);
 		return true;
 	};
+	// A bent elbow: aimed from the last centre at the torso instead, a plane cuts an arm-sized section again if
+	// the arm bends there (the upper arm, up to 1.8 x the forearm's girth), the torso if it has really ended. Only
+	// where an elbow can be: a hand and forearm from the tip (Winter: 0.108 + 0.146 H; up to 0.30 H), not most of
+	// the arm (the armpit of an arm hanging at 30 degrees: 0.35 H), and a turn of more than 30 degrees.
+	auto bend = [&](double ref, Vec3& c, double& per) {
+		if (out.count < 6 || !(travelled < 0.30 * H)) return false;
+		Vec3 last = out.c[out.count - 1], d2 = normalize(toward - last);
+		Vec3 c2;
+		double per2, largest2;
+		if (!(dot(d2, dir) < cos(30.0 * kPi / 180)) || !cut_at(last + d2 * step, d2, c2, per2, largest2) ||
+		    !(per2 > 0) || !(largest2 < 1.8 * ref))
+			return false;
+		dir = d2, c = c2, per = per2;
+		return true;
+	};
+	auto recent_perimeter = [&]() {
+		double ref = 0;
+		for (int j = std::max(0, out.count - 4); j < out.count; ++j) ref += out.perimeter[j];
+		return ref / std::max(1, std::min(4, out.count));
+	};
 	for (int k = 0; k < 96; ++k) {
 		Vec3 c;
 		double per, largest;
 		if (!cut_at(pred, dir, c, per, largest)) return false;
 		if (!(per > 0)) {
-			// A gap between separately modelled pieces (a hand in parts): step over it, up to three steps.
-			if (++gaps > 3) break;
-			pred = pred + dir * step;
-			continue;
+			// The forearm ends behind a bent elbow (forearm forward at 90 degrees: the plane beyond the elbow
+			// cuts nothing), or a gap between separately modelled pieces (a hand in parts): step over it, up to
+			// three steps.
+			if (!bend(recent_perimeter(), c, per)) {
+				if (arena.failed) return false;
+				if (++gaps > 3) break;
+				pred = pred + dir * step;
+				continue;
+			}
 		}
 		gaps = 0;
 		// Merged with the torso: the section around the arm's axis suddenly is much longer than the arm's.
 		if (out.count >= 6) {
-			double ref = 0;
-			for (int j = out.count - 4; j < out.count; ++j) ref += out.perimeter[j];
-			ref /= 4;
+			double ref = recent_perimeter();
 			double sorted[96];
 			int ns = 0;
 			for (int j = 0; j < out.count; ++j) sorted[ns++] = out.perimeter[j];
@@ -2192,22 +2215,11 @@ static bool trace_arm(Arena& arena, const Mesh& m, const Frame& f, Vec3 tip, Vec
 			// A gradual merge (T-pose: deltoid into chest): much longer than the arm's median section.
 			bool merged = (largest > 1.8 * ref && travelled > 0.2 * H) ||
 			              (largest > 1.6 * sorted[ns / 2] && travelled > 0.25 * H);
-			if (merged) {
-				// Or a bent elbow: the plane across the forearm cuts the upper arm lengthwise (arms at 90 degrees,
-				// elbows at 60: the shoulder seed landed on the elbow). Aimed from the last centre at the torso
-				// instead, a plane cuts an arm-sized section again if it is a bend (the upper arm), the torso if
-				// the arm has really ended.
-				Vec3 last = out.c[out.count - 1], d2 = normalize(toward - last);
-				Vec3 c2;
-				double per2, largest2;
-				// Only where an elbow can be: a hand and forearm from the tip (Winter: 0.108 + 0.146 H; up to
-				// 0.30 H), not most of the arm (the armpit of an arm hanging at 30 degrees: 0.35 H).
-				if (travelled < 0.30 * H && dot(d2, dir) < cos(30.0 * kPi / 180) &&
-				    cut_at(last + d2 * step, d2, c2, per2, largest2) && per2 > 0 && largest2 < 1.4 * ref) {
-					dir = d2, c = c2, per = per2;
-				} else {
-					break;
-				}
+			// Or a bent elbow: the plane across the forearm cuts the upper arm lengthwise (arms at 90 degrees,
+			// elbows at 60: the shoulder seed landed on the elbow).
+			if (merged && !bend(ref, c, per)) {
+				if (arena.failed) return false;
+				break;
 			}
 		}
 		out.c[out.count] = c;
@@ -2223,6 +2235,80 @@ static bool trace_arm(Arena& arena, const Mesh& m, const Frame& f, Vec3 tip, Vec
 		if (travelled > 0.62 * H) break;
 	}
 	return out.count >= 8;
+}
+
+// The vertex farthest from `source` along the surface (Dijkstra over the mesh's edges from the vertex nearest to
+// it) among the vertices `keep` accepts; false when none is reachable. The hand of an arm whose forearm is bent
+// forward: not the most lateral point (the elbow), but the end of the longest path along the arm.
+template <typename Keep>
+static bool farthest_on_surface(Arena& arena, const Mesh& m, Vec3 source, Keep keep, Vec3& out) {
+	const size_t nv = m.vertices.size(), nt = m.triangle_count();
+	Buf<uint32_t> start(arena), items(arena);
+	// Each vertex's triangles, whose corners are its neighbours.
+	if (!build_buckets(
+	        nv, nt,
+	        [&](size_t t, auto emit) {
+		        for (int k = 0; k < 3; ++k) emit(m.triangles[3 * t + size_t(k)]);
+	        },
+	        start, items))
+		return false;
+	Buf<double> dist(arena);
+	struct Entry {
+		double d;
+		uint32_t v;
+	};
+	Buf<Entry> heap(arena);
+	if (!dist.resize(nv)) return false;
+	uint32_t src = 0;
+	double best = DBL_MAX;
+	for (size_t v = 0; v < nv; ++v) {
+		dist[v] = DBL_MAX;
+		if (start[v + 1] > start[v] && distance(m.vertices[v], source) < best) {
+			best = distance(m.vertices[v], source);
+			src = uint32_t(v);
+		}
+	}
+	auto sift_up = [&](size_t i) {
+		while (i > 0 && heap[(i - 1) / 2].d > heap[i].d) {
+			std::swap(heap[(i - 1) / 2], heap[i]);
+			i = (i - 1) / 2;
+		}
+	};
+	auto sift_down = [&](size_t i) {
+		for (;;) {
+			size_t l = 2 * i + 1, r = l + 1, s = i;
+			if (l < heap.size() && heap[l].d < heap[s].d) s = l;
+			if (r < heap.size() && heap[r].d < heap[s].d) s = r;
+			if (s == i) return;
+			std::swap(heap[s], heap[i]);
+			i = s;
+		}
+	};
+	dist[src] = 0;
+	if (!heap.push_back(Entry{0, src})) return false;
+	double far = -1;
+	while (!heap.empty()) {
+		Entry e = heap[0];
+		heap[0] = heap[heap.size() - 1];
+		heap.resize(heap.size() - 1);
+		sift_down(0);
+		if (e.d > dist[e.v]) continue;
+		if (e.d > far && keep(m.vertices[e.v])) {
+			far = e.d;
+			out = m.vertices[e.v];
+		}
+		for (uint32_t k = start[e.v]; k < start[e.v + 1]; ++k)
+			for (int c = 0; c < 3; ++c) {
+				uint32_t w = m.triangles[3 * size_t(items[k]) + size_t(c)];
+				double d = e.d + distance(m.vertices[e.v], m.vertices[w]);
+				if (d < dist[w]) {
+					dist[w] = d;
+					if (!heap.push_back(Entry{d, w})) return false;
+					sift_up(heap.size() - 1);
+				}
+			}
+	}
+	return far >= 0;
 }
 
 // Point at arc length s along a polyline (clamped).
@@ -2418,7 +2504,19 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 		}
 		ArmTrace tr;
 		Vec3 toward = chest + f.left * (sgn * 0.10 * H);
-		if (!trace_arm(arena, m, f, tip, toward, tr)) {
+		bool traced = trace_arm(arena, m, f, tip, toward, tr);
+		if (!traced && !arena.failed) {
+			// A forearm bent forward (elbow at 90 degrees) makes the elbow the most lateral point, and a trace
+			// from there cuts the forearm lengthwise. The hand is then the end of the longest path along the
+			// surface from the chest, on this side and above the crotch.
+			Vec3 hand;
+			auto on_side = [&](Vec3 v) {
+				return dot(v, f.up) - f.h_min >= h_crotch && sgn * dot(v - pc, f.left) >= 0.1 * H;
+			};
+			if (farthest_on_surface(arena, m, toward, on_side, hand) && distance(hand, tip) > 0.05 * H)
+				traced = trace_arm(arena, m, f, hand, toward, tr);
+		}
+		if (!traced) {
 			if (arena.failed) return SKELFIT_ERROR_OUT_OF_MEMORY;
 			snprintf(message, message_size, "the %s arm could not be traced", k == 0 ? "left" : "right");
 			return SKELFIT_ERROR_NOT_HUMAN;
@@ -4445,6 +4543,9 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 				bad = "joints out of their head-to-foot order";
 			else if ((side == 0) != (lat(hip) > 0) || (side == 0) != (lat(sh) > 0))
 				bad = "left and right limbs on the wrong sides";
+			// Shoulder joints lie 0.10..0.12 H from the median plane (MakeHuman corpus; biacromial breadth
+			// 0.23 H, ANSUR II): one beyond 0.18 H is an elbow or a hand taken for it.
+			else if (fabs(lat(sh)) > 0.18 * frame.height) bad = "a shoulder joint far out from the torso";
 		}
 		double legs[2], arms[2];
 		for (int side = 0; side < 2; ++side) {

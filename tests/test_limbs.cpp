@@ -189,10 +189,11 @@ TEST_CASE("limbs: knees, ankles and wrists on synthetic humans are found by thei
 }
 
 TEST_CASE("limbs: a bent elbow is found at its bend (smallest angle on the centroid curve)") {
-	// Arms at 45 degrees and in the T-pose, forearms bent forward by 30..75 degrees. In the T-pose with the
-	// elbows at 60 degrees the arm trace once stopped at the elbow and took it for the shoulder (293 mm off).
-	for (double arms : {45.0, 90.0})
-		for (double elbows : {30.0, 60.0, 75.0}) {
+	// Arms at 20 and 45 degrees and in the T-pose, forearms bent forward by 30..90 degrees. In the T-pose with the
+	// elbows at 60 degrees the arm trace once stopped at the elbow and took it for the shoulder (293 mm off); at
+	// 90 degrees the elbow is the most lateral point, and the trace starts from the hand instead.
+	for (double arms : {20.0, 45.0, 90.0})
+		for (double elbows : {30.0, 60.0, 75.0, 90.0}) {
 			CAPTURE(arms);
 			CAPTURE(elbows);
 			skelfit_synth::Params p;
