@@ -2505,16 +2505,26 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 		ArmTrace tr;
 		Vec3 toward = chest + f.left * (sgn * 0.10 * H);
 		bool traced = trace_arm(arena, m, f, tip, toward, tr);
-		if (!traced && !arena.failed) {
-			// A forearm bent forward (elbow at 90 degrees) makes the elbow the most lateral point, and a trace
-			// from there cuts the forearm lengthwise. The hand is then the end of the longest path along the
-			// surface from the chest, on this side and above the crotch.
+		auto trace_length = [](const ArmTrace& t) {
+			double l = 0;
+			for (int i = 1; i < t.count; ++i) l += distance(t.c[i], t.c[i - 1]);
+			return l;
+		};
+		// A forearm bent forward (elbow at 90 degrees) makes the elbow the most lateral point: a trace from there
+		// cuts the forearm lengthwise and fails, or follows the upper arm alone (under 0.3 H, where hand,
+		// forearm and upper arm make 0.44 H; Winter). The hand is then the end of the longest path along the
+		// surface from the chest, on this side and above the crotch; its trace is kept if it is the longer one.
+		if ((!traced || trace_length(tr) < 0.30 * H) && !arena.failed) {
 			Vec3 hand;
 			auto on_side = [&](Vec3 v) {
 				return dot(v, f.up) - f.h_min >= h_crotch && sgn * dot(v - pc, f.left) >= 0.1 * H;
 			};
-			if (farthest_on_surface(arena, m, toward, on_side, hand) && distance(hand, tip) > 0.05 * H)
-				traced = trace_arm(arena, m, f, hand, toward, tr);
+			ArmTrace tr2;
+			if (farthest_on_surface(arena, m, toward, on_side, hand) && distance(hand, tip) > 0.05 * H &&
+			    trace_arm(arena, m, f, hand, toward, tr2) && (!traced || trace_length(tr2) > trace_length(tr))) {
+				tr = tr2;
+				traced = true;
+			}
 		}
 		if (!traced) {
 			if (arena.failed) return SKELFIT_ERROR_OUT_OF_MEMORY;

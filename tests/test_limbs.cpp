@@ -374,7 +374,10 @@ TEST_CASE("limbs: forearms folded back past 90 degrees are refused, not fitted")
 		skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
 		CHECK(f.status == SKELFIT_ERROR_NOT_HUMAN);
 		CHECK(f.report.failed_stage == SKELFIT_STAGE_JOINTS);
-		CHECK(std::string(f.report.message).find("far from every limb") != std::string::npos);
+		// The coverage check or the shoulder's distance from the torso, whichever sees it first, says why.
+		std::string why = f.report.message;
+		CHECK((why.find("far from every limb") != std::string::npos ||
+		       why.find("shoulder joint far out") != std::string::npos));
 	}
 }
 
