@@ -2520,8 +2520,19 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 				return dot(v, f.up) - f.h_min >= h_crotch && sgn * dot(v - pc, f.left) >= 0.1 * H;
 			};
 			ArmTrace tr2;
+			// The hand's trace must end where an arm meets the torso: at shoulder height (0.65..0.95 H), within
+			// 0.18 H of the median plane, and where the lateral point's trace ended if that one succeeded (the
+			// same shoulder reached along the whole arm); else it went astray (hands against the thighs, forearms
+			// folded back) and the first trace, or the refusal, stands.
+			auto ends_at_shoulder = [&](const ArmTrace& t) {
+				Vec3 e = t.c[t.count - 1];
+				double h = dot(e, f.up) - f.h_min;
+				return h > 0.65 * H && h < 0.95 * H && fabs(dot(e - pc, f.left)) < 0.18 * H &&
+				       (!traced || distance(e, tr.c[tr.count - 1]) < 0.06 * H);
+			};
 			if (farthest_on_surface(arena, m, toward, on_side, hand) && distance(hand, tip) > 0.05 * H &&
-			    trace_arm(arena, m, f, hand, toward, tr2) && (!traced || trace_length(tr2) > trace_length(tr))) {
+			    trace_arm(arena, m, f, hand, toward, tr2) && ends_at_shoulder(tr2) &&
+			    (!traced || trace_length(tr2) > trace_length(tr))) {
 				tr = tr2;
 				traced = true;
 			}
