@@ -4567,6 +4567,10 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 			// Shoulder joints lie 0.10..0.12 H from the median plane (MakeHuman corpus; biacromial breadth
 			// 0.23 H, ANSUR II): one beyond 0.18 H is an elbow or a hand taken for it.
 			else if (fabs(lat(sh)) > 0.18 * frame.height) bad = "a shoulder joint far out from the torso";
+			// Hip joints lie 0.05..0.07 H from it (corpus and synthetic bodies; hip breadth 0.191 H, Winter): one
+			// within 0.025 H or beyond 0.12 H comes from a broken section (a large hole at the crotch).
+			else if (fabs(lat(hip)) < 0.025 * frame.height || fabs(lat(hip)) > 0.12 * frame.height)
+				bad = "a hip joint too near to or too far from the median plane";
 		}
 		double legs[2], arms[2];
 		for (int side = 0; side < 2; ++side) {
@@ -4575,6 +4579,10 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 			legs[side] = distance(sk.p[hip], sk.p[hip + 1]) + distance(sk.p[hip + 1], sk.p[hip + 2]);
 			arms[side] = distance(sk.p[sh], sk.p[sh + 1]) + distance(sk.p[sh + 1], sk.p[sh + 2]);
 		}
+		// The hip joints sit on one pelvis, mirrored about the median plane: lateral offsets within 1.5 x of each
+		// other (corpus and synthetic bodies: equal to 1 mm), else a section through a large hole moved one.
+		double hl = fabs(lat(SKELFIT_JOINT_L_HIP)), hr = fabs(lat(SKELFIT_JOINT_R_HIP));
+		if (!bad && std::max(hl, hr) > 1.5 * std::min(hl, hr)) bad = "hip joints far from mirror images";
 		if (!bad && (std::max(legs[0], legs[1]) > 1.5 * std::min(legs[0], legs[1]) ||
 		             std::max(arms[0], arms[1]) > 1.5 * std::min(arms[0], arms[1])))
 			bad = "left and right limbs of very different lengths";

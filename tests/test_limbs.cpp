@@ -404,6 +404,44 @@ TEST_CASE("limbs: a box held at the fingertips (a separate part) is dropped: the
 	}
 }
 
+TEST_CASE("limbs: a large hole at the crotch gives the intact body's hips or a refusal, never hips 100 mm off") {
+	// 5% of the triangles removed in one round patch on the inside of the right thigh's top (the probe's case
+	// that moved the right hip onto the median plane, 101 mm off, with exit 0).
+	skelfit_synth::Params p;
+	p.arm_abduction_deg = 90;
+	skelfit_synth::Human h = skelfit_synth::generate(p);
+	const skelfit_synth::Joint* rh = h.find("r_hip");
+	REQUIRE(rh != nullptr);
+	const size_t n = h.indices.size() / 3;
+	std::vector<std::pair<double, size_t>> by_distance;
+	for (size_t t = 0; t < n; ++t) {
+		double c[3] = {0, 0, 0};
+		for (int k = 0; k < 3; ++k)
+			for (int a = 0; a < 3; ++a) c[a] += h.positions[3 * h.indices[3 * t + size_t(k)] + size_t(a)] / 3;
+		double target[3] = {rh->position[0] * 0.4, rh->position[1] - 0.10, rh->position[2]};
+		double d = 0;
+		for (int a = 0; a < 3; ++a) d += (c[a] - target[a]) * (c[a] - target[a]);
+		by_distance.emplace_back(d, t);
+	}
+	std::sort(by_distance.begin(), by_distance.end());
+	std::vector<char> drop(n, 0);
+	for (size_t i = 0; i < n / 20; ++i) drop[by_distance[i].second] = 1;
+	std::vector<uint32_t> kept;
+	for (size_t t = 0; t < n; ++t)
+		if (!drop[t]) kept.insert(kept.end(), {h.indices[3 * t], h.indices[3 * t + 1], h.indices[3 * t + 2]});
+	skelfit_test::Fit intact = skelfit_test::fit(h.positions, h.indices), f = skelfit_test::fit(h.positions, kept);
+	REQUIRE(intact.status == SKELFIT_OK);
+	if (f.status == SKELFIT_OK) {
+		for (int id : {SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_R_HIP}) {
+			CAPTURE(skelfit_joint_name(id));
+			CHECK(skelfit_test::distance(f.joints[id].position, intact.joints[id].position) < 0.045); // the bar's max
+		}
+	} else {
+		CHECK(f.status == SKELFIT_ERROR_NOT_HUMAN);
+		CHECK(f.count == 0);
+	}
+}
+
 TEST_CASE("limbs: left and right limbs of a symmetric body match") {
 	skelfit_synth::Human h = synth(60, 6);
 	skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
