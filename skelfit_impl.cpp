@@ -4564,6 +4564,11 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 				bad = "joints out of their head-to-foot order";
 			else if ((side == 0) != (lat(hip) > 0) || (side == 0) != (lat(sh) > 0))
 				bad = "left and right limbs on the wrong sides";
+			// A knee or an ankle clearly across the median plane from its hip: the legs' sides were swapped (a
+			// standing human's legs do not cross by more than 3% of H).
+			else if ((side == 0 ? -1 : 1) * lat(hip + 1) > 0.03 * frame.height ||
+			         (side == 0 ? -1 : 1) * lat(hip + 2) > 0.03 * frame.height)
+				bad = "a knee or an ankle on the other leg's side";
 			// Shoulder joints lie 0.10..0.12 H from the median plane (MakeHuman corpus; biacromial breadth
 			// 0.23 H, ANSUR II): one beyond 0.18 H is an elbow or a hand taken for it.
 			else if (fabs(lat(sh)) > 0.18 * frame.height) bad = "a shoulder joint far out from the torso";
