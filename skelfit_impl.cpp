@@ -4117,6 +4117,20 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 		fallback(SKELFIT_JOINT_L_HIP);
 		fallback(SKELFIT_JOINT_R_HIP);
 	}
+	// The pre-alignment follows each leg's blob from level to level; through a large hole at the crotch the two
+	// tracks can cross, and then both knee and ankle seeds sit on the other leg's side. The hips (split by the
+	// median plane) have their sides; the lower seeds follow them.
+	{
+		auto lat = [&](int j) { return dot(sk.p[j], frame.left) - lateral; };
+		const double tol = 0.02 * frame.height;
+		if (lat(SKELFIT_JOINT_L_KNEE) < -tol && lat(SKELFIT_JOINT_R_KNEE) > tol)
+			for (int d = 1; d <= 3; ++d) {
+				int l = SKELFIT_JOINT_L_HIP + d, r = SKELFIT_JOINT_R_HIP + d;
+				std::swap(sk.p[l], sk.p[r]);
+				std::swap(sk.flags[l], sk.flags[r]);
+				std::swap(sk.confidence[l], sk.confidence[r]);
+			}
+	}
 	for (int li = 0; li < 4; ++li) {
 		bool leg = li < 2;
 		double side = (li % 2 == 0) ? 1.0 : -1.0;
