@@ -3485,17 +3485,25 @@ static bool extract_limb(Arena& arena, const Mesh& m, GridIndex& grid, const Fra
 	int nd = 0, nu = 0;
 	bool end_d = false, end_u = false;
 	// The first slice: a plane across the limb at the middle seed; its loop gives the start and the tube radius.
+	// Where a hole opens the loop there, planes 2..8% of H to either side along the limb are tried.
 	Section s(arena);
 	Vec3 axis = normalize(end - root);
-	PlaneCut cut{axis, dot(axis, mid)};
 	Buf<uint32_t> cand(arena);
-	if (!grid.query(mid, 0.15 * H, cand) || !section_mesh(arena, m, cand.data, cand.size(), cut, s)) return false;
 	int best = -1;
-	for (size_t i = 0; i < s.loops.size(); ++i)
-		if (s.loops[i].closed &&
-		    (best < 0 || distance(s.loops[i].centroid, mid) < distance(s.loops[size_t(best)].centroid, mid)))
-			best = int(i);
-	if (best < 0 || distance(s.loops[size_t(best)].centroid, mid) > 0.08 * H) return false;
+	for (double offset : {0.0, 0.02, -0.02, 0.04, -0.04, 0.06, -0.06, 0.08, -0.08}) {
+		Vec3 at = mid + axis * (offset * H);
+		s.clear();
+		PlaneCut cut{axis, dot(axis, at)};
+		if (!grid.query(at, 0.15 * H, cand) || !section_mesh(arena, m, cand.data, cand.size(), cut, s)) return false;
+		best = -1;
+		for (size_t i = 0; i < s.loops.size(); ++i)
+			if (s.loops[i].closed &&
+			    (best < 0 || distance(s.loops[i].centroid, at) < distance(s.loops[size_t(best)].centroid, at)))
+				best = int(i);
+		if (best >= 0 && distance(s.loops[size_t(best)].centroid, at) <= 0.08 * H) break;
+		best = -1;
+	}
+	if (best < 0) return false;
 	const Loop& l0 = s.loops[size_t(best)];
 	LimbSlice first = slice_of(l0);
 	double r0 = l0.perimeter / (2 * kPi);
