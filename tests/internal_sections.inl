@@ -268,6 +268,43 @@ TEST_CASE("sections: gaps in a march are filled by planes at the march's spacing
 	CHECK(hand.count == 2);
 }
 
+TEST_CASE("sections: a limb whose middle seed sits in a hole still gets its slices, from a plane beside the hole") {
+	// A tube along z (radius 3 cm, 60 cm) with the triangles of one side removed around z = 0.30: every plane
+	// across it near the middle seed gives an open chain there; 2..8% of H along the limb it is closed again.
+	Soup tube = cylinder(0.03, 0, 0.6, 24, 60);
+	Soup holed = tube;
+	holed.idx.clear();
+	for (size_t t = 0; t < tube.idx.size() / 3; ++t) {
+		double z = 0, x = 0;
+		for (int k = 0; k < 3; ++k) {
+			z += tube.pos[3 * tube.idx[3 * t + size_t(k)] + 2] / 3;
+			x += tube.pos[3 * tube.idx[3 * t + size_t(k)]] / 3;
+		}
+		if (fabs(z - 0.30) < 0.025 && x > 0) continue;
+		for (int k = 0; k < 3; ++k) holed.idx.push_back(tube.idx[3 * t + size_t(k)]);
+	}
+	Prepared p(holed);
+	REQUIRE(p.status == SKELFIT_OK);
+	REQUIRE(p.stats.open_edges > 0);
+	Frame f;
+	f.up = Vec3(0, 1, 0), f.front = Vec3(0, 0, 1), f.left = Vec3(1, 0, 0);
+	f.h_min = -0.03, f.h_max = 1.72, f.height = 1.75;
+	GridIndex grid(p.arena);
+	REQUIRE(grid.build(p.mesh));
+	Limb limb;
+	REQUIRE(extract_limb(p.arena, p.mesh, grid, f, Vec3(0, 0, 0.05), Vec3(0, 0, 0.30), Vec3(0, 0, 0.55), limb));
+	CHECK(limb.count >= 6);
+	// Away from the hole the slices are the tube's (through the hole itself a cut is an open arc, off the axis).
+	int on_axis = 0, away = 0;
+	for (int i = 0; i < limb.count; ++i) {
+		if (fabs(limb.s[i].centroid.z - 0.30) < 0.05) continue;
+		++away;
+		on_axis += length(reject(limb.s[i].centroid, Vec3(0, 0, 1))) < 0.005 ? 1 : 0;
+	}
+	CHECK(away >= 4);
+	CHECK(on_axis == away);
+}
+
 TEST_CASE("sections: a sphere centred on the pole of a sphere mesh cuts a circle at the expected height") {
 	const int slices = 64, stacks = 32;
 	Prepared p(uv_sphere(1, slices, stacks));
