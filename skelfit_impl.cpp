@@ -3485,12 +3485,13 @@ static bool extract_limb(Arena& arena, const Mesh& m, GridIndex& grid, const Fra
 	int nd = 0, nu = 0;
 	bool end_d = false, end_u = false;
 	// The first slice: a plane across the limb at the middle seed; its loop gives the start and the tube radius.
-	// Where a hole opens the loop there, planes 2..8% of H to either side along the limb are tried.
+	// Where a hole opens the loop there, planes 2 and 4% of H to either side along the limb are tried (farther
+	// out, through a damaged limb, the march started from a forearm loop and put the shoulder 150 mm off).
 	Section s(arena);
 	Vec3 axis = normalize(end - root);
 	Buf<uint32_t> cand(arena);
 	int best = -1;
-	for (double offset : {0.0, 0.02, -0.02, 0.04, -0.04, 0.06, -0.06, 0.08, -0.08}) {
+	for (double offset : {0.0, 0.02, -0.02, 0.04, -0.04}) {
 		Vec3 at = mid + axis * (offset * H);
 		s.clear();
 		PlaneCut cut{axis, dot(axis, at)};
