@@ -873,6 +873,13 @@ static bool ray_inside(const Mesh& m, const Buf<uint32_t>& tris, Vec3 p, Vec3 d)
 	return (hits & 1) != 0;
 }
 
+// The three corners of a triangle in ascending order (a key that ignores orientation).
+inline void sort3(uint32_t& a, uint32_t& b, uint32_t& c) {
+	if (a > b) std::swap(a, b);
+	if (b > c) std::swap(b, c);
+	if (a > b) std::swap(a, b);
+}
+
 // Welds equal positions, drops degenerate triangles, finds connected components and keeps the body parts.
 // Input: validated positions/indices. Output: `mesh` with the body triangles; stats for the report.
 // Body parts: every component with at least 2% of the total surface area (game characters come as several
@@ -932,9 +939,7 @@ static bool fill_small_holes(Arena& arena, Mesh& mesh, double diag, PrepareStats
 	Buf<uint64_t> tri_keys(arena);
 	if (!tri_keys.resize(nt)) return false;
 	auto triple = [](uint32_t a, uint32_t b, uint32_t c) {
-		if (a > b) std::swap(a, b);
-		if (b > c) std::swap(b, c);
-		if (a > b) std::swap(a, b);
+		sort3(a, b, c);
 		return (uint64_t(a) * 0x9E3779B97F4A7C15ull) ^ (uint64_t(b) << 21) ^ uint64_t(c) ^ (uint64_t(c) << 42);
 	};
 	for (size_t t = 0; t < nt; ++t)
@@ -1104,9 +1109,7 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 		if (!ord.resize(n) || !drop.resize(n)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 		for (size_t t = 0; t < n; ++t) {
 			uint32_t k0 = tris[t * 3], k1 = tris[t * 3 + 1], k2 = tris[t * 3 + 2];
-			if (k0 > k1) std::swap(k0, k1);
-			if (k1 > k2) std::swap(k1, k2);
-			if (k0 > k1) std::swap(k0, k1);
+			sort3(k0, k1, k2);
 			ord[t] = TriKey{{k0, k1, k2}, uint32_t(t)};
 			drop[t] = 0;
 		}
@@ -3492,17 +3495,10 @@ static bool extract_limb(Arena& arena, const Mesh& m, GridIndex& grid, const Fra
 	Buf<uint32_t> cand(arena);
 	int best = -1;
 	for (double offset : {0.0, 0.02, -0.02, 0.04, -0.04}) {
-		Vec3 at = mid + axis * (offset * H);
-		s.clear();
-		PlaneCut cut{axis, dot(axis, at)};
-		if (!grid.query(at, 0.15 * H, cand) || !section_mesh(arena, m, cand.data, cand.size(), cut, s)) return false;
-		best = -1;
-		for (size_t i = 0; i < s.loops.size(); ++i)
-			if (s.loops[i].closed &&
-			    (best < 0 || distance(s.loops[i].centroid, at) < distance(s.loops[size_t(best)].centroid, at)))
-				best = int(i);
-		if (best >= 0 && distance(s.loops[size_t(best)].centroid, at) <= 0.08 * H) break;
-		best = -1;
+		if (!limb_loop_in_plane(arena, m, grid, mid + axis * (offset * H), axis, 0.15 * H, 0, DBL_MAX, 0.08 * H, cand,
+		                        s, best))
+			return false;
+		if (best >= 0) break;
 	}
 	if (best < 0) return false;
 	const Loop& l0 = s.loops[size_t(best)];
@@ -4195,7 +4191,8 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 			for (int i = 0; i < limb.count; ++i)
 				reach_end = std::min(reach_end, distance(limb.s[i].centroid, sk.p[end]));
 			// ... and gone on into the hand: its last slice lies beyond the wrist seed.
-			double beyond = dot(limb.s[limb.count - 1].centroid - sk.p[end], normalize(sk.p[end] - sk.p[root]));
+			Vec3 arm_dir = normalize(sk.p[end] - sk.p[root]);
+			double beyond = dot(limb.s[limb.count - 1].centroid - sk.p[end], arm_dir);
 			// ... and resolved the hand with its spheres: where a coarse forearm or hand needed the march's plane
 			// fallback, the slices there are too sparse for the wrist's thickness minimum (3k corpus proxies:
 			// 14..27 mm off, against 5..9 mm for the pre-alignment's narrowest plane section, which then stays).
@@ -4203,7 +4200,6 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 			// of arm beyond it (de Leva: hand 0.108 H), while beyond the feature lies a hand's length. With the hands
 			// against the thighs the pre-alignment's trace ends where they meet, mid-forearm (arms at 8 degrees:
 			// 0.17 H of arm beyond the seed; the feature 10 mm from the true wrist).
-			Vec3 arm_dir = normalize(sk.p[end] - sk.p[root]);
 			auto seed_or_hand = [&](Vec3 w) {
 				if (distance(w, sk.p[end]) < 0.08 * frame.height) return true;
 				double hand = dot(limb.s[limb.count - 1].centroid - w, arm_dir);
@@ -4335,7 +4331,7 @@ static bool limbs_leave_mesh_unexplained(Arena& arena, const Mesh& m, const Skel
 		if (bones[bi].limb && best > far2) far_of[part] += area;
 		if (bones[bi].forearm && best_u >= 0.95) hand_of[part] += area;
 	}
-	for (size_t t = 0; t < n; ++t) {
+	for (size_t t = 0; t < n && parts > 1; ++t) {
 		uint32_t part = id[uf.find(m.triangles[3 * t])];
 		held[t] = part != 0 && area_of[part] < 0.1 * area_of[0] * double(stride) && hand_of[part] > 0.5 * area_of[part];
 		held_count += held[t];
