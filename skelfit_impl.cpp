@@ -806,6 +806,7 @@ struct Mesh {
 	Buf<uint32_t> triangles; // 3 indices per triangle
 	Vec3 bbox_min, bbox_max;
 	double diagonal = 0;
+	size_t first_fill = SIZE_MAX; // triangles from here on close small holes (fill_small_holes)
 	size_t triangle_count() const {
 		return triangles.size() / 3;
 	}
@@ -1018,6 +1019,7 @@ static bool fill_small_holes(Arena& arena, Mesh& mesh, double diag, PrepareStats
 			++stats.filled_holes;
 		}
 	}
+	if (!added.empty()) mesh.first_fill = mesh.triangle_count();
 	for (size_t i = 0; i < added.size(); ++i) mesh.triangles.push_back(added[i]);
 	return !arena.failed;
 }
@@ -3326,6 +3328,8 @@ struct Limb {
 	LimbSlice s[kMaxSlices];
 	int count = 0; // slices ordered proximal -> distal
 	bool reached_end = false;
+	bool end_open = false;       // the distal march ended at the rim of a hole (a hand or foot missing) ...
+	Vec3 rim;                    // ... whose centre is here
 	int distal_plane_slices = 0; // slices past the middle joint cut by the march's plane fallback (coarse mesh)
 	BSpline centroid, measures;  // over the shared parameter u = slice index; measures = (perimeter, d0, d1)
 };
@@ -3362,7 +3366,8 @@ static bool limb_loop_in_plane(Arena& arena, const Mesh& m, GridIndex& grid, Vec
 // the other leg. It stops at the end of the limb (no loop ahead), at a merge (the loop ahead is much longer:
 // torso) or at `stop` (a point past which the limb does not continue, e.g. the other side of the hip).
 static bool march(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, Vec3 start, Vec3 dir, double radius,
-                  const Vec3* stop, int max_slices, LimbSlice* out, int& count, bool& reached_end, int& plane_slices) {
+                  const Vec3* stop, int max_slices, LimbSlice* out, int& count, bool& reached_end, int& plane_slices,
+                  bool* end_open = nullptr, Vec3* rim_centre = nullptr) {
 	const Vec3 dir0 = dir;
 	const double H = f.height;
 	Buf<uint32_t> cand(arena);
@@ -3398,6 +3403,37 @@ static bool march(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, 
 					best_score = score;
 					best = int(i);
 				}
+			}
+		}
+		if (best < 0 && end_open) {
+			// Where the march ends, the limb's surface ends in a rim, not a cap, if the last sphere holds the edge of
+			// a hole: it cuts an open curve (from rim to rim around the tube behind the centre), or triangles that
+			// closed a small hole (fill_small_holes) over the limb's width. The rim's centre: the fill's centroid, or
+			// the centre moved along the limb to the open curve's ends.
+			Vec3 sum;
+			double w = 0, along = 0;
+			int ends = 0;
+			for (size_t i = 0; i < cand.size(); ++i) {
+				size_t t = cand[i];
+				if (t < m.first_fill) continue;
+				Vec3 a = m.corner(t, 0), b = m.corner(t, 1), e = m.corner(t, 2), g = (a + b + e) * (1.0 / 3);
+				double area = 0.5 * length(cross(b - a, e - a));
+				if (distance(g, c) > R || !(area > 0)) continue;
+				sum += g * area;
+				w += area;
+			}
+			for (size_t i = 0; i < s.loops.size(); ++i) {
+				const Loop& l = s.loops[i];
+				if (l.closed || l.count < 2) continue;
+				along += dot(s.points[l.first] - c, dir) + dot(s.points[l.first + l.count - 1] - c, dir);
+				ends += 2;
+			}
+			// A filled hole counts as the limb's missing end only if it is about as large as the tube's section
+			// (here a third of pi r^2): not a missing triangle or two of a finger closed by the filler.
+			if (w < 0.33 * kPi * rho * rho) w = 0;
+			if (w > 0 || ends > 0) {
+				*end_open = true;
+				if (rim_centre) *rim_centre = w > 0 ? sum * (1 / w) : c + dir * std::max(0.0, along / ends);
 			}
 		}
 		if (best < 0) {
@@ -3507,7 +3543,7 @@ static bool extract_limb(Arena& arena, const Mesh& m, GridIndex& grid, const Fra
 	Vec3 start = l0.centroid;
 	int planes_up = 0;
 	if (!march(arena, m, grid, f, start, normalize(end - mid), r0, nullptr, kMaxSlices / 2 - 1, down, nd, end_d,
-	           limb.distal_plane_slices))
+	           limb.distal_plane_slices, &limb.end_open, &limb.rim))
 		return false;
 	if (!march(arena, m, grid, f, start, normalize(root - mid), r0, &root, kMaxSlices / 2 - 1, up, nu, end_u,
 	           planes_up))
@@ -3675,14 +3711,17 @@ static bool find_armpit(Arena& arena, const Mesh& m, const Frame& f, double late
 	Buf<Vec2> q(arena);
 	for (size_t li = 0; li < s.loops.size(); ++li) {
 		const Loop& l = s.loops[li];
-		if (!l.closed || l.perimeter < 0.5 * H) continue;
+		// An open outline (the plane crosses a hole) still serves away from its ends: a hole over one upper arm
+		// must not cost the other side its armpit.
+		if (l.perimeter < 0.5 * H) continue;
 		if (!resample_loop(arena, s, l, f.left, f.up, ds, q)) continue;
-		// Orientation of the outline: sign of its area in (left, up).
+		// Orientation of the outline: sign of its area in (left, up) (an open one closed by its chord).
 		double area = 0;
 		for (size_t i = 0; i < q.size(); ++i) area += cross(q[i], q[(i + 1) % q.size()]);
 		double orient = area >= 0 ? 1 : -1;
 		const size_t k = 4, n = q.size();
 		for (size_t i = 0; i < n; ++i) {
+			if (!l.closed && (i < k || i + k >= n)) continue;
 			Vec2 p = q[i];
 			double lat = side * (p.x - lateral), h = p.y - f.h_min;
 			if (lat < 0.03 * H || lat > l_sh + 0.02 * H || h < h_sh - 0.2 * H || h > h_sh + 0.01 * H) continue;
@@ -3850,15 +3889,20 @@ static bool fit_ankle(const Limb& limb, const Frame& f, Vec3& ankle) {
 	return true;
 }
 
-// Highest point of a sagittal section's points (heights above the sole) within the band [h_lo, h_hi]: the top
-// of the frontal outline over that section's lateral position.
+// Highest point of a sagittal section's closed curves (heights above the sole) within the band [h_lo, h_hi]: the
+// top of the frontal outline over that section's lateral position. An open curve has lost part of itself to a
+// hole, perhaps the top (a hole over the shoulder put the joint 57 mm low): it does not count.
 static bool outline_top(const Section& s, const Frame& f, double h_lo, double h_hi, double& top) {
 	bool found = false;
-	for (size_t i = 0; i < s.points.size(); ++i) {
-		double h = dot(s.points[i], f.up) - f.h_min;
-		if (h >= h_lo && h <= h_hi && (!found || h > top)) {
-			top = h;
-			found = true;
+	for (size_t li = 0; li < s.loops.size(); ++li) {
+		const Loop& l = s.loops[li];
+		if (!l.closed) continue;
+		for (uint32_t i = l.first; i < l.first + l.count; ++i) {
+			double h = dot(s.points[i], f.up) - f.h_min;
+			if (h >= h_lo && h <= h_hi && (!found || h > top)) {
+				top = h;
+				found = true;
+			}
 		}
 	}
 	return found;
@@ -4136,38 +4180,51 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 				std::swap(sk.confidence[l], sk.confidence[r]);
 			}
 	}
+	// Phase 1, every limb: its slices; the ankle on the legs, the shoulder on the arms.
+	// The limbs are large (160 slices each): in the arena, not on the caller's stack.
+	Limb* limbs = static_cast<Limb*>(arena.allocate(4 * sizeof(Limb)));
+	if (!limbs) return; // the arena remembers the failure: the fit reports out of memory
+	for (int li = 0; li < 4; ++li) new (&limbs[li]) Limb();
+	bool have[4] = {false, false, false, false};
+	Vec3 arm_root[4]; // per arm: the shoulder on the upper arm's axis, once fitted
 	for (int li = 0; li < 4; ++li) {
 		bool leg = li < 2;
 		double side = (li % 2 == 0) ? 1.0 : -1.0;
 		int root = leg ? (li == 0 ? SKELFIT_JOINT_L_HIP : SKELFIT_JOINT_R_HIP)
 		               : (li == 2 ? SKELFIT_JOINT_L_SHOULDER : SKELFIT_JOINT_R_SHOULDER);
 		int mid = root + 1, end = root + 2;
-		Limb limb;
+		Limb& limb = limbs[li];
+		arm_root[li] = sk.p[root];
 		if (!extract_limb(arena, mesh, grid, frame, sk.p[root], sk.p[mid], sk.p[end], limb)) {
 			if (!leg) fallback(root);
 			fallback(mid);
 			fallback(end);
 			continue;
 		}
+		have[li] = true;
 		if (report) {
 			report->limbs[li].slice_count = uint32_t(limb.count);
 			double len = 0;
 			for (int i = 1; i < limb.count; ++i) len += distance(limb.s[i].centroid, limb.s[i - 1].centroid);
 			report->limbs[li].length = float(len);
 		}
-		Vec3 arm_root = sk.p[root]; // the shoulder on the upper arm's axis, once fitted
 		if (leg) {
 			Vec3 ankle;
 			if (fit_ankle(limb, frame, ankle) && distance(ankle, sk.p[end]) < 0.08 * frame.height)
 				sk.set(end, ankle, feat, 0.7f);
 			else fallback(end);
+			Vec3 joint;
+			bool by_angle;
+			double angle = fit_middle_joint(limb, sk.p[root], sk.p[end], kThighRatio, joint, by_angle);
+			sk.set(mid, joint, by_angle ? feat : fb, by_angle ? 0.8f : 0.6f);
+			if (report) report->limbs[li].knee_or_elbow_angle_degrees = float(angle);
 		} else {
 			Vec3 armpit, shoulder, on_line;
 			if (find_armpit(arena, mesh, frame, lateral, sk.p[root], side, armpit) &&
 			    fit_shoulder(arena, mesh, limb, frame, armpit, sk.p[root], sk.p[mid], shoulder, on_line) &&
 			    distance(shoulder, sk.p[root]) < 0.08 * frame.height) {
 				sk.set(root, shoulder, feat, 0.8f);
-				arm_root = on_line;
+				arm_root[li] = on_line;
 				if (report) {
 					int pid = li == 2 ? SKELFIT_POINT_L_ARMPIT : SKELFIT_POINT_R_ARMPIT;
 					store(report->points[pid].position, armpit);
@@ -4177,14 +4234,33 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 				fallback(root);
 			}
 		}
-		// Knee / elbow between the (final) root and the end seed; then the wrist beyond the elbow.
+	}
+	// A shoulder not found on its arm (a hole over the upper arm: no armpit, no clean slices for the arm's line)
+	// while the other one was: the shoulder joints are mirror images about the median plane (one shoulder
+	// girdle on a symmetric torso), so the fitted one mirrored stands in, a better fallback than the seed (a
+	// synthetic upper arm with a 2% hole: the seed 60 mm off).
+	for (int k = 0; k < 2; ++k) {
+		int j = k == 0 ? SKELFIT_JOINT_L_SHOULDER : SKELFIT_JOINT_R_SHOULDER;
+		int o = k == 0 ? SKELFIT_JOINT_R_SHOULDER : SKELFIT_JOINT_L_SHOULDER;
+		if (!(sk.flags[j] & fb) || !(sk.flags[o] & feat)) continue;
+		auto mirror = [&](Vec3 q) { return q - frame.left * (2 * (dot(q, frame.left) - lateral)); };
+		sk.set(j, mirror(sk.p[o]), fb, 0.4f);
+		arm_root[2 + k] = mirror(arm_root[3 - k]);
+	}
+	// Phase 2, the arms: elbow between the final shoulder and the wrist seed, the wrist beyond it, the elbow
+	// again between the final shoulder and wrist.
+	for (int li = 2; li < 4; ++li) {
+		if (!have[li]) continue;
+		const Limb& limb = limbs[li];
+		int root = li == 2 ? SKELFIT_JOINT_L_SHOULDER : SKELFIT_JOINT_R_SHOULDER;
+		int mid = root + 1, end = root + 2;
 		Vec3 joint;
 		bool by_angle;
-		double ratio = leg ? kThighRatio : kUpperArmRatio;
-		double angle = fit_middle_joint(limb, leg ? sk.p[root] : arm_root, sk.p[end], ratio, joint, by_angle);
+		const double ratio = kUpperArmRatio;
+		double angle = fit_middle_joint(limb, arm_root[li], sk.p[end], ratio, joint, by_angle);
 		sk.set(mid, joint, by_angle ? feat : fb, by_angle ? 0.8f : 0.6f);
 		if (report) report->limbs[li].knee_or_elbow_angle_degrees = float(angle);
-		if (!leg) {
+		{
 			Vec3 wrist;
 			// The march must have reached the hand; a wrist far from its seed is a failed search, not a feature.
 			double reach_end = DBL_MAX;
@@ -4205,16 +4281,23 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 				double hand = dot(limb.s[limb.count - 1].centroid - w, arm_dir);
 				return beyond > 0.15 * frame.height && hand > 0.03 * frame.height && hand < 0.15 * frame.height;
 			};
-			if (reach_end < 0.03 * frame.height && beyond > 0.02 * frame.height && limb.distal_plane_slices == 0 &&
-			    fit_wrist(limb, nearest_u(limb, joint), wrist) && seed_or_hand(wrist))
+			// A hand lost in a hole (the march ended at its rim, the seed not a hand's length beyond it): the rim's
+			// centre, at the forearm's end, is the wrist's best estimate (a synthetic hand removed from 2 cm past
+			// the wrist on: 165..175 mm off by the thickness minima of the forearm alone).
+			if (limb.end_open && dot(sk.p[end] - limb.rim, arm_dir) < 0.05 * frame.height)
+				sk.set(end, limb.rim, fb, 0.3f);
+			else if (reach_end < 0.03 * frame.height && beyond > 0.02 * frame.height && limb.distal_plane_slices == 0 &&
+			         fit_wrist(limb, nearest_u(limb, joint), wrist) && seed_or_hand(wrist))
 				sk.set(end, wrist, feat, 0.8f);
 			else fallback(end);
 			// The elbow again, now between the final shoulder and wrist.
-			angle = fit_middle_joint(limb, arm_root, sk.p[end], ratio, joint, by_angle);
+			angle = fit_middle_joint(limb, arm_root[li], sk.p[end], ratio, joint, by_angle);
 			sk.set(mid, joint, by_angle ? feat : fb, by_angle ? 0.8f : 0.6f);
 			if (report) report->limbs[li].knee_or_elbow_angle_degrees = float(angle);
 		}
 	}
+	for (int li = 0; li < 4; ++li) limbs[li].~Limb();
+	arena.release(limbs);
 	// The joints derived from the fitted ones: humanoid_root at the pelvis centre between the hips (where
 	// MakeHuman and most game rigs put it), and the acromioclavicular joints above and medial of the final
 	// shoulders (same rule as the pre-alignment's, now from the fitted shoulder).
@@ -4591,6 +4674,11 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 			// Shoulder joints lie 0.10..0.12 H from the median plane (MakeHuman corpus; biacromial breadth
 			// 0.23 H, ANSUR II): one beyond 0.18 H is an elbow or a hand taken for it.
 			else if (fabs(lat(sh)) > 0.18 * frame.height) bad = "a shoulder joint far out from the torso";
+			// An elbow hangs beside the torso (waist half-width 0.08..0.1 H, Winter) or further out; one within
+			// 0.05 H of the median plane is inside the torso: an arm traced into the body (a hand cut off by a
+			// hole gave an elbow on the median plane, 320 mm off).
+			else if ((side == 0 ? 1 : -1) * lat(sh + 1) < 0.05 * frame.height)
+				bad = "an elbow inside the torso (the arm was traced into the body)";
 			// Hip joints lie 0.05..0.07 H from it (corpus and synthetic bodies; hip breadth 0.191 H, Winter): one
 			// within 0.025 H or beyond 0.12 H comes from a broken section (a large hole at the crotch).
 			else if (fabs(lat(hip)) < 0.025 * frame.height || fabs(lat(hip)) > 0.12 * frame.height)
@@ -4607,6 +4695,11 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 		// other (corpus and synthetic bodies: equal to 1 mm), else a section through a large hole moved one.
 		double hl = fabs(lat(SKELFIT_JOINT_L_HIP)), hr = fabs(lat(SKELFIT_JOINT_R_HIP));
 		if (!bad && std::max(hl, hr) > 1.5 * std::min(hl, hr)) bad = "hip joints far from mirror images";
+		// The shoulder joints hang from one shoulder girdle: a raised arm lifts its glenohumeral centre by the
+		// scapula's elevation, a few cm at most (MakeHuman rest, 65-degree and T-pose: equal heights). One 4% of H
+		// below the other came from a shoulder whose upper arm was lost in a hole (116 mm off).
+		if (!bad && fabs(h(SKELFIT_JOINT_L_SHOULDER) - h(SKELFIT_JOINT_R_SHOULDER)) > 0.04 * frame.height)
+			bad = "shoulder joints at very different heights";
 		if (!bad && (std::max(legs[0], legs[1]) > 1.5 * std::min(legs[0], legs[1]) ||
 		             std::max(arms[0], arms[1]) > 1.5 * std::min(arms[0], arms[1])))
 			bad = "left and right limbs of very different lengths";

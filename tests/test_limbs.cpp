@@ -442,6 +442,79 @@ TEST_CASE("limbs: a large hole at the crotch gives the intact body's hips or a r
 	}
 }
 
+// The triangles of h nearest to `target` (by centroid), `fraction` of them, removed: one round patch hole.
+static std::vector<uint32_t> without_patch(const skelfit_synth::Human& h, const double target[3], double fraction) {
+	const size_t n = h.indices.size() / 3;
+	std::vector<std::pair<double, size_t>> by_distance;
+	for (size_t t = 0; t < n; ++t) {
+		double c[3] = {0, 0, 0};
+		for (int k = 0; k < 3; ++k)
+			for (int a = 0; a < 3; ++a) c[a] += h.positions[3 * h.indices[3 * t + size_t(k)] + size_t(a)] / 3;
+		double d = 0;
+		for (int a = 0; a < 3; ++a) d += (c[a] - target[a]) * (c[a] - target[a]);
+		by_distance.emplace_back(d, t);
+	}
+	std::sort(by_distance.begin(), by_distance.end());
+	std::vector<char> drop(n, 0);
+	for (size_t i = 0; i < size_t(double(n) * fraction); ++i) drop[by_distance[i].second] = 1;
+	std::vector<uint32_t> kept;
+	for (size_t t = 0; t < n; ++t)
+		if (!drop[t]) kept.insert(kept.end(), {h.indices[3 * t], h.indices[3 * t + 1], h.indices[3 * t + 2]});
+	return kept;
+}
+
+TEST_CASE("limbs: a hole over the upper arm or the hand gives limb joints near the intact fit's or a refusal") {
+	// The probe's cases (MakeHuman bodies with one round patch of 2..5% of the triangles removed): a hole over
+	// the whole upper arm left a shoulder 116 mm low, one over the hand an arm traced into the torso (elbow on
+	// the median plane, 320 mm off), both with exit 0. Either the fit stays near the intact body's (the bar's
+	// 45 mm) or it is refused as not human; a garbage skeleton is never returned.
+	for (double arms : {40.0, 90.0}) {
+		skelfit_synth::Human h = synth(arms, 0);
+		const skelfit_synth::Joint *sh = h.find("l_shoulder"), *el = h.find("l_elbow"), *wr = h.find("l_radiocarpal");
+		REQUIRE(sh != nullptr);
+		REQUIRE(el != nullptr);
+		REQUIRE(wr != nullptr);
+		skelfit_test::Fit intact = skelfit_test::fit(h.positions, h.indices);
+		REQUIRE(intact.status == SKELFIT_OK);
+		double upper[3], hand[3];
+		for (int a = 0; a < 3; ++a) {
+			upper[a] = 0.5 * (sh->position[a] + el->position[a]);
+			hand[a] = wr->position[a] + 0.5 * (wr->position[a] - el->position[a]);
+		}
+		for (const double* target : {upper, hand})
+			for (double fraction : {0.02, 0.05}) {
+				CAPTURE(arms);
+				CAPTURE(fraction);
+				std::string where = target == upper ? "upper arm" : "hand";
+				CAPTURE(where);
+				skelfit_test::Fit f = skelfit_test::fit(h.positions, without_patch(h, target, fraction));
+				if (getenv("DBGT")) {
+					auto k = without_patch(h, target, fraction);
+					FILE* o = fopen((std::string("/tmp/s4/dev/t_") + std::to_string(int(arms)) +
+					                 (target == upper ? "u" : "h") + std::to_string(int(fraction * 100)) + ".obj")
+					                    .c_str(),
+					                "w");
+					for (size_t i = 0; i < h.positions.size(); i += 3)
+						fprintf(o, "v %.9g %.9g %.9g\n", h.positions[i], h.positions[i + 1], h.positions[i + 2]);
+					for (size_t t = 0; t < k.size(); t += 3)
+						fprintf(o, "f %u %u %u\n", k[t] + 1, k[t + 1] + 1, k[t + 2] + 1);
+					fclose(o);
+				}
+				if (f.status == SKELFIT_OK) {
+					for (const char* name : kLimbs) {
+						int id = skelfit_joint_from_name(name);
+						std::string joint = name;
+						CAPTURE(joint);
+						CHECK(skelfit_test::distance(f.joints[id].position, intact.joints[id].position) < 0.045);
+					}
+				} else {
+					CHECK(f.status == SKELFIT_ERROR_NOT_HUMAN);
+					CHECK(f.count == 0);
+				}
+			}
+	}
+}
+
 TEST_CASE("limbs: left and right limbs of a symmetric body match") {
 	skelfit_synth::Human h = synth(60, 6);
 	skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
