@@ -807,6 +807,7 @@ struct Mesh {
 	Vec3 bbox_min, bbox_max;
 	double diagonal = 0;
 	size_t first_fill = SIZE_MAX; // triangles from here on close small holes (fill_small_holes)
+	Buf<uint8_t> on_rim;          // per vertex: 1 on an open edge left after the hole filling (empty: none)
 	size_t triangle_count() const {
 		return triangles.size() / 3;
 	}
@@ -1381,10 +1382,18 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 	auto count_open = [&]() {
 		std::sort(edges.begin(), edges.end());
 		stats.open_edges = 0;
+		mesh.on_rim = Buf<uint8_t>(arena);
 		for (size_t i = 0; i < edges.size();) {
 			size_t j = i;
 			while (j < edges.size() && edges[j] == edges[i]) ++j;
-			if (j - i == 1) ++stats.open_edges;
+			if (j - i == 1) {
+				++stats.open_edges;
+				if (mesh.on_rim.empty()) {
+					if (!mesh.on_rim.resize(mesh.vertices.size())) return;
+					for (size_t v = 0; v < mesh.on_rim.size(); ++v) mesh.on_rim[v] = 0;
+				}
+				mesh.on_rim[size_t(edges[i] >> 32)] = mesh.on_rim[size_t(edges[i] & 0xffffffffu)] = 1;
+			}
 			i = j;
 		}
 	};
@@ -1877,6 +1886,7 @@ struct Skeleton {
 	Vec3 p[SKELFIT_JOINT_COUNT];
 	uint32_t flags[SKELFIT_JOINT_COUNT] = {};
 	float confidence[SKELFIT_JOINT_COUNT] = {};
+	bool wrist_at_rim[2] = {false, false}; // left, right: the wrist is the rim of a hole that took the hand
 	void set(int j, Vec3 v, uint32_t f, float c) {
 		p[j] = v;
 		flags[j] = f | SKELFIT_JOINT_FLAG_VALID;
@@ -3405,7 +3415,9 @@ static bool march(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, 
 				}
 			}
 		}
-		if (best < 0 && end_open) {
+		// The loop ahead is an open curve: the sphere reaches the rim of a hole, and the limb's surface ends there.
+		bool open_ahead = best >= 0 && !s.loops[size_t(best)].closed;
+		if ((best < 0 || open_ahead) && end_open) {
 			// Where the march ends, the limb's surface ends in a rim, not a cap, if the last sphere holds the edge of
 			// a hole: it cuts an open curve (from rim to rim around the tube behind the centre), or triangles that
 			// closed a small hole (fill_small_holes) over the limb's width. The rim's centre: the fill's centroid, or
@@ -3422,7 +3434,21 @@ static bool march(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, 
 				sum += g * area;
 				w += area;
 			}
-			for (size_t i = 0; i < s.loops.size(); ++i) {
+			// Vertices on open edges within the sphere, ahead of the last loop: the rim itself (the sphere that
+			// holds the whole rim cuts nothing ahead).
+			Vec3 rim_sum;
+			int rim_n = 0;
+			if (!m.on_rim.empty())
+				for (size_t i = 0; i < cand.size(); ++i)
+					for (int k = 0; k < 3; ++k) {
+						uint32_t v = m.triangles[size_t(cand[i]) * 3 + size_t(k)];
+						Vec3 q = m.vertices[v];
+						if (m.on_rim[v] && distance(q, c) <= R && dot(q - c, dir) > -0.5 * R) {
+							rim_sum += q;
+							++rim_n;
+						}
+					}
+			for (size_t i = 0; i < s.loops.size() && rim_n == 0; ++i) {
 				const Loop& l = s.loops[i];
 				if (l.closed || l.count < 2) continue;
 				along += dot(s.points[l.first] - c, dir) + dot(s.points[l.first + l.count - 1] - c, dir);
@@ -3431,10 +3457,17 @@ static bool march(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, 
 			// A filled hole counts as the limb's missing end only if it is about as large as the tube's section
 			// (here a third of pi r^2): not a missing triangle or two of a finger closed by the filler.
 			if (w < 0.33 * kPi * rho * rho) w = 0;
-			if (w > 0 || ends > 0) {
+			if (w > 0 || rim_n > 0 || ends > 0) {
 				*end_open = true;
-				if (rim_centre) *rim_centre = w > 0 ? sum * (1 / w) : c + dir * std::max(0.0, along / ends);
+				if (rim_centre)
+					*rim_centre = w > 0       ? sum * (1 / w)
+					              : rim_n > 0 ? rim_sum * (1.0 / rim_n)
+					                          : c + dir * std::max(0.0, along / ends);
 			}
+		}
+		if (open_ahead) {
+			reached_end = true;
+			break;
 		}
 		if (best < 0) {
 			// A sphere finds a crossing only where a mesh edge has one end inside it: on a coarse mesh (a 3k
@@ -4187,6 +4220,8 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 	for (int li = 0; li < 4; ++li) new (&limbs[li]) Limb();
 	bool have[4] = {false, false, false, false};
 	Vec3 arm_root[4]; // per arm: the shoulder on the upper arm's axis, once fitted
+	Vec3 seed_root[4], armpit_at[4];
+	bool shoulder_feat[4] = {false, false, false, false};
 	for (int li = 0; li < 4; ++li) {
 		bool leg = li < 2;
 		double side = (li % 2 == 0) ? 1.0 : -1.0;
@@ -4194,7 +4229,7 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 		               : (li == 2 ? SKELFIT_JOINT_L_SHOULDER : SKELFIT_JOINT_R_SHOULDER);
 		int mid = root + 1, end = root + 2;
 		Limb& limb = limbs[li];
-		arm_root[li] = sk.p[root];
+		arm_root[li] = seed_root[li] = sk.p[root];
 		if (!extract_limb(arena, mesh, grid, frame, sk.p[root], sk.p[mid], sk.p[end], limb)) {
 			if (!leg) fallback(root);
 			fallback(mid);
@@ -4225,6 +4260,8 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 			    distance(shoulder, sk.p[root]) < 0.08 * frame.height) {
 				sk.set(root, shoulder, feat, 0.8f);
 				arm_root[li] = on_line;
+				armpit_at[li] = armpit;
+				shoulder_feat[li] = true;
 				if (report) {
 					int pid = li == 2 ? SKELFIT_POINT_L_ARMPIT : SKELFIT_POINT_R_ARMPIT;
 					store(report->points[pid].position, armpit);
@@ -4254,6 +4291,7 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 		const Limb& limb = limbs[li];
 		int root = li == 2 ? SKELFIT_JOINT_L_SHOULDER : SKELFIT_JOINT_R_SHOULDER;
 		int mid = root + 1, end = root + 2;
+		const Vec3 elbow_seed = sk.p[mid];
 		Vec3 joint;
 		bool by_angle;
 		const double ratio = kUpperArmRatio;
@@ -4283,16 +4321,45 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 			};
 			// A hand lost in a hole (the march ended at its rim, the seed not a hand's length beyond it): the rim's
 			// centre, at the forearm's end, is the wrist's best estimate (a synthetic hand removed from 2 cm past
-			// the wrist on: 165..175 mm off by the thickness minima of the forearm alone).
-			if (limb.end_open && dot(sk.p[end] - limb.rim, arm_dir) < 0.05 * frame.height)
+			// the wrist on: 165..175 mm off by the thickness minima of the forearm alone). Unless the palm is
+			// still there (only the fingers lost: the rim 77 mm past the wrist): slices within 4% of H before the
+			// rim 1.3 x wider than the forearm's narrowest (palm ~85 mm, wrist ~55 mm across); then the wrist
+			// is found as on an intact arm.
+			bool palm_left = false;
+			if (limb.end_open) {
+				double w_end = 0, w_min = DBL_MAX;
+				int i_elbow = int(lround(nearest_u(limb, joint)));
+				for (int i = std::max(i_elbow, 0); i < limb.count; ++i) {
+					double w = limb.s[i].diameter[0];
+					if (distance(limb.s[i].centroid, limb.rim) < 0.04 * frame.height) w_end = std::max(w_end, w);
+					else w_min = std::min(w_min, w);
+				}
+				palm_left = w_min < DBL_MAX && w_end > 1.3 * w_min;
+			}
+			if (limb.end_open && !palm_left && dot(sk.p[end] - limb.rim, arm_dir) < 0.05 * frame.height) {
 				sk.set(end, limb.rim, fb, 0.3f);
-			else if (reach_end < 0.03 * frame.height && beyond > 0.02 * frame.height && limb.distal_plane_slices == 0 &&
-			         fit_wrist(limb, nearest_u(limb, joint), wrist) && seed_or_hand(wrist))
+				sk.wrist_at_rim[li - 2] = true;
+			} else if (reach_end < 0.03 * frame.height && beyond > 0.02 * frame.height &&
+			           limb.distal_plane_slices == 0 && fit_wrist(limb, nearest_u(limb, joint), wrist) &&
+			           seed_or_hand(wrist))
 				sk.set(end, wrist, feat, 0.8f);
 			else fallback(end);
 			// The elbow again, now between the final shoulder and wrist.
 			angle = fit_middle_joint(limb, arm_root[li], sk.p[end], ratio, joint, by_angle);
 			sk.set(mid, joint, by_angle ? feat : fb, by_angle ? 0.8f : 0.6f);
+			// The shoulder took its upper arm's slices up to the elbow seed. A seed far from the fitted elbow
+			// (a hand lost in a hole moved the pre-alignment's elbow down to the wrist: the "upper arm" line
+			// ran along the forearm, the shoulder 75 mm off) is replaced by the fitted elbow, once, and the
+			// elbow fitted again from the new shoulder.
+			Vec3 shoulder, on_line;
+			if (shoulder_feat[li] && distance(joint, elbow_seed) > 0.05 * frame.height &&
+			    fit_shoulder(arena, mesh, limb, frame, armpit_at[li], seed_root[li], joint, shoulder, on_line) &&
+			    distance(shoulder, seed_root[li]) < 0.08 * frame.height) {
+				sk.set(root, shoulder, feat, 0.8f);
+				arm_root[li] = on_line;
+				angle = fit_middle_joint(limb, arm_root[li], sk.p[end], ratio, joint, by_angle);
+				sk.set(mid, joint, by_angle ? feat : fb, by_angle ? 0.8f : 0.6f);
+			}
 			if (report) report->limbs[li].knee_or_elbow_angle_degrees = float(angle);
 		}
 	}
@@ -4700,6 +4767,11 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 		// below the other came from a shoulder whose upper arm was lost in a hole (116 mm off).
 		if (!bad && fabs(h(SKELFIT_JOINT_L_SHOULDER) - h(SKELFIT_JOINT_R_SHOULDER)) > 0.04 * frame.height)
 			bad = "shoulder joints at very different heights";
+		// A wrist at the rim of a hole is the forearm's end only if the hole took just the hand: that arm as long
+		// as the other within 15% (an arm whose hole reached up the forearm ended 250 mm short of its wrist).
+		for (int side = 0; side < 2 && !bad; ++side)
+			if (sk.wrist_at_rim[side] && !sk.wrist_at_rim[1 - side] && arms[side] < 0.85 * arms[1 - side])
+				bad = "an arm ends in a hole short of its wrist";
 		if (!bad && (std::max(legs[0], legs[1]) > 1.5 * std::min(legs[0], legs[1]) ||
 		             std::max(arms[0], arms[1]) > 1.5 * std::min(arms[0], arms[1])))
 			bad = "left and right limbs of very different lengths";

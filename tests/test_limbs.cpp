@@ -488,18 +488,6 @@ TEST_CASE("limbs: a hole over the upper arm or the hand gives limb joints near t
 				std::string where = target == upper ? "upper arm" : "hand";
 				CAPTURE(where);
 				skelfit_test::Fit f = skelfit_test::fit(h.positions, without_patch(h, target, fraction));
-				if (getenv("DBGT")) {
-					auto k = without_patch(h, target, fraction);
-					FILE* o = fopen((std::string("/tmp/s4/dev/t_") + std::to_string(int(arms)) +
-					                 (target == upper ? "u" : "h") + std::to_string(int(fraction * 100)) + ".obj")
-					                    .c_str(),
-					                "w");
-					for (size_t i = 0; i < h.positions.size(); i += 3)
-						fprintf(o, "v %.9g %.9g %.9g\n", h.positions[i], h.positions[i + 1], h.positions[i + 2]);
-					for (size_t t = 0; t < k.size(); t += 3)
-						fprintf(o, "f %u %u %u\n", k[t] + 1, k[t + 1] + 1, k[t + 2] + 1);
-					fclose(o);
-				}
 				if (f.status == SKELFIT_OK) {
 					for (const char* name : kLimbs) {
 						int id = skelfit_joint_from_name(name);
@@ -513,6 +501,65 @@ TEST_CASE("limbs: a hole over the upper arm or the hand gives limb joints near t
 				}
 			}
 	}
+}
+
+TEST_CASE("limbs: a hand cut off past the wrist puts the wrist at the cut; without the fingers, as intact") {
+	// Everything of the left hand beyond a plane across the forearm removed (the rim closed by the hole filler or,
+	// on finer meshes, left open): 1 cm past the true wrist the wrist is the rim's centre, flagged as a fallback
+	// (before: the pre-alignment's seed, 133 mm off on a MakeHuman body); 12 cm past it only the fingers are lost and
+	// the palm still gives the wrist its feature.
+	for (int tris : {30000, 120000})
+		for (double arms : {40.0, 90.0}) {
+			if (tris > 30000 && arms > 45) continue;
+			skelfit_synth::Human h = synth(arms, 0, tris);
+			const skelfit_synth::Joint *el = h.find("l_elbow"), *wr = h.find("l_radiocarpal");
+			REQUIRE(el != nullptr);
+			REQUIRE(wr != nullptr);
+			skelfit_test::Fit intact = skelfit_test::fit(h.positions, h.indices);
+			REQUIRE(intact.status == SKELFIT_OK);
+			double d[3], len = 0;
+			for (int a = 0; a < 3; ++a)
+				len += (wr->position[a] - el->position[a]) * (wr->position[a] - el->position[a]);
+			len = std::sqrt(len);
+			for (int a = 0; a < 3; ++a) d[a] = (wr->position[a] - el->position[a]) / len;
+			for (double cut : {0.01, 0.12}) {
+				CAPTURE(tris);
+				CAPTURE(arms);
+				CAPTURE(cut);
+				std::vector<uint32_t> kept;
+				for (size_t t = 0; t < h.indices.size(); t += 3) {
+					bool beyond = false;
+					for (int k = 0; k < 3; ++k) {
+						const float* p = &h.positions[3 * h.indices[t + size_t(k)]];
+						double along = 0, dist = 0;
+						for (int a = 0; a < 3; ++a) {
+							along += (p[a] - wr->position[a]) * d[a];
+							dist += (p[a] - wr->position[a]) * (p[a] - wr->position[a]);
+						}
+						beyond = beyond || (along > cut && std::sqrt(dist) < 0.3);
+					}
+					if (!beyond) kept.insert(kept.end(), {h.indices[t], h.indices[t + 1], h.indices[t + 2]});
+				}
+				skelfit_test::Fit f = skelfit_test::fit(h.positions, kept);
+				REQUIRE(f.status == SKELFIT_OK);
+				if (tris > 30000) CHECK(f.report.open_edges > 16); // the rim too large to be filled: left open
+				const skelfit_joint& w = f.joints[SKELFIT_JOINT_L_RADIOCARPAL];
+				if (cut < 0.05) {
+					CHECK((w.flags & SKELFIT_JOINT_FLAG_FALLBACK) != 0);
+					CHECK(skelfit_test::distance(w.position, wr->position) < 0.025);
+				} else {
+					CHECK((w.flags & SKELFIT_JOINT_FLAG_FEATURE) != 0);
+					CHECK(skelfit_test::distance(w.position, intact.joints[SKELFIT_JOINT_L_RADIOCARPAL].position) <
+					      0.01);
+				}
+				for (const char* name : kLimbs) {
+					int id = skelfit_joint_from_name(name);
+					std::string joint = name;
+					CAPTURE(joint);
+					CHECK(skelfit_test::distance(f.joints[id].position, intact.joints[id].position) < 0.045);
+				}
+			}
+		}
 }
 
 TEST_CASE("limbs: left and right limbs of a symmetric body match") {
