@@ -2696,13 +2696,18 @@ static bool extract_head(Arena& arena, const Mesh& m, const AxisIndex& index, co
 		double h = H - (k + 0.5) * step;
 		s.clear();
 		if (!index.section(arena, m, f.h_min + h, s)) return false;
-		if (s.loops.empty()) continue;
-		// The head's loops: at the top, the longest loop; further down those near the previous centroid.
-		size_t seed = 0;
-		for (size_t i = 1; i < s.loops.size(); ++i)
-			if (have_prev ? distance(s.loops[i].centroid, prev) < distance(s.loops[seed].centroid, prev)
-			              : s.loops[i].perimeter > s.loops[seed].perimeter)
+		// The head's loops: at the top, the longest loop; further down those near the previous centroid. Only
+		// closed loops: a head open at the top (a scan without the crown) gives arcs of its rim there, whose
+		// axes would stop the sweep after a few slices (a 0.5% hole at the crown: no head found).
+		size_t seed = SIZE_MAX;
+		for (size_t i = 0; i < s.loops.size(); ++i) {
+			if (!s.loops[i].closed) continue;
+			if (seed == SIZE_MAX ||
+			    (have_prev ? distance(s.loops[i].centroid, prev) < distance(s.loops[seed].centroid, prev)
+			               : s.loops[i].perimeter > s.loops[seed].perimeter))
 				seed = i;
+		}
+		if (seed == SIZE_MAX) continue;
 		HeadSlice hs;
 		hs.h = h;
 		hs.first_point = uint32_t(out.points.size());
@@ -2712,7 +2717,7 @@ static bool extract_head(Arena& arena, const Mesh& m, const AxisIndex& index, co
 		for (size_t i = 0; i < s.loops.size(); ++i) {
 			const Loop& l = s.loops[i];
 			if (l.blob != s.loops[seed].blob && distance(l.centroid, s.loops[seed].centroid) > 0.05 * H) continue;
-			if (l.count < 3) continue;
+			if (l.count < 3 || !l.closed) continue;
 			out.loop_start.push_back(uint32_t(out.points.size()));
 			for (uint32_t q = 0; q < l.count; ++q)
 				out.points.push_back(plane_coords(s.points[l.first + q], out.u, out.w));
@@ -2949,9 +2954,11 @@ static const double kCervicaleHeight = 0.856; // C7/T1 above the sole, fraction 
 struct Silhouette {
 	double h0 = 0, dh = 0; // sample k is at height h0 + k dh (above h_min)
 	int count = 0;
-	Buf<double> front, back; // NaN where the segment has no point at that height
-	double lateral = 0;      // offset of the median plane along left
-	Vec3 crotch;             // lowest point of the silhouette
+	Buf<double> front, back;    // NaN where the segment has no point at that height
+	double lateral = 0;         // offset of the median plane along left
+	Vec3 crotch;                // lowest point of the silhouette
+	bool crotch_in_gap = false; // ... where the section is open (a hole there): the spline bridges it, no crotch
+	double crotch_bound = 0;    // ... then the height of the hole's lower rim on the silhouette
 	explicit Silhouette(Arena& a) : front(a), back(a) {}
 };
 
@@ -2999,6 +3006,17 @@ static bool torso_silhouette(Arena& arena, const Mesh& m, const Frame& f, double
 	out.lateral = lateral;
 	Vec3 low = spline.evaluate(double(lo) / 4);
 	out.crotch = low;
+	// An open section's ends are the rims of the hole it crosses; the spline bridges the gap between them. A
+	// lowest point on the bridge or beside it is where the mesh is missing, not the crotch (a hole over the
+	// crotch moved it 106 mm up, and the hips with it).
+	if (!loop.closed) {
+		const Vec3 a = s.points[loop.first], b = s.points[loop.first + loop.count - 1];
+		double span = lo >= size_t(loop.count - 1) * 4 ? 0 : DBL_MAX; // on the bridge (last span)
+		span = std::min(span, std::min(distance(low, a), distance(low, b)));
+		out.crotch_in_gap = span < 0.03 * H;
+		// The crotch lies in the hole, no higher than the lower of its rims.
+		out.crotch_bound = std::min(dot(a, f.up), dot(b, f.up)) - f.h_min;
+	}
 	// The two arcs between lowest and highest point; the one further forward on average is the front.
 	double mean[2] = {0, 0};
 	size_t len[2] = {0, 0};
@@ -3135,9 +3153,9 @@ static void torso_points(const Silhouette& s, double h_skull, TorsoPoints& tp) {
 	tp.h[TorsoPoints::THROAT] = s.h0 + k * s.dh;
 	tp.d[TorsoPoints::THROAT] = s.front[size_t(k)];
 	tp.found[TorsoPoints::THROAT] = dummy;
-	tp.h[TorsoPoints::CROTCH] = s.h0;
+	tp.h[TorsoPoints::CROTCH] = s.crotch_in_gap ? std::max(s.h0, s.crotch_bound) : s.h0;
 	tp.d[TorsoPoints::CROTCH] = s.front[0];
-	tp.found[TorsoPoints::CROTCH] = true;
+	tp.found[TorsoPoints::CROTCH] = !s.crotch_in_gap;
 }
 
 // Eq. (1) of §3.2: the parameters t[0..n) of the intervertebral joints minimise
@@ -3610,7 +3628,7 @@ static bool extract_limb(Arena& arena, const Mesh& m, GridIndex& grid, const Fra
 // kHipAboveCrotch above it (ANSUR II means: trochanterion 0.52 H, crotch 0.47..0.48 H; the femoral head centre
 // is about level with the trochanter's tip): hips 20 mm mean, 30 mm max on the corpus.
 static bool fit_hips(Arena& arena, const Mesh& m, const AxisIndex& index, const Frame& f, double lateral,
-                     double h_crotch, Vec3& left_hip, Vec3& right_hip, double& h_used) {
+                     double h_crotch, Vec3& left_hip, Vec3& right_hip, double& h_used, double& gap) {
 	const double H = f.height;
 	double h = h_crotch + kHipAboveCrotch * H;
 	h_used = h;
@@ -3655,6 +3673,24 @@ static bool fit_hips(Arena& arena, const Mesh& m, const AxisIndex& index, const 
 			double len = distance(a, b);
 			sum[side] += (a + b) * (0.5 * len);
 			w[side] += len;
+		}
+	}
+	// The widest opening of the pelvis's outline: the largest distance from an open curve's end to the nearest
+	// other end.
+	gap = 0;
+	for (size_t i = 0; i < s.loops.size(); ++i) {
+		const Loop& l = s.loops[i];
+		if (l.closed || fabs(dot(l.centroid, f.left) - lateral) > 0.2 * H) continue;
+		for (int e = 0; e < 2; ++e) {
+			Vec3 p = s.points[l.first + (e ? l.count - 1 : 0)];
+			double best = DBL_MAX;
+			for (size_t j = 0; j < s.loops.size(); ++j) {
+				const Loop& o = s.loops[j];
+				if (o.closed) continue;
+				for (int g = 0; g < 2; ++g)
+					if (j != i || g != e) best = std::min(best, distance(p, s.points[o.first + (g ? o.count - 1 : 0)]));
+			}
+			if (best < DBL_MAX) gap = std::max(gap, best);
 		}
 	}
 	if (!(w[0] > 0.05 * H) || !(w[1] > 0.05 * H)) return false;
@@ -4159,7 +4195,7 @@ static bool up_from_rough(const skelfit_input_joint* rough, size_t count, Vec3& 
 // and the joints on them. Each joint keeps its seed (flag FALLBACK) where its feature is not found.
 static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, GridIndex& grid, const Frame& frame,
                       double lateral, const SpineResult& spine, Skeleton& sk, skelfit_report* report,
-                      uint32_t& warnings) {
+                      uint32_t& warnings, const char*& refusal) {
 	const uint32_t feat = SKELFIT_JOINT_FLAG_FEATURE, fb = SKELFIT_JOINT_FLAG_FALLBACK;
 	auto fallback = [&](int id) {
 		sk.flags[id] |= fb;
@@ -4175,8 +4211,13 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 		// crotch height 0.47 H, sd ~0.015 H): the top of the thighs' contact strip is (hidden_crotch); failing
 		// that, the anthropometric height stands in, flagged as a fallback.
 		double h_crotch = spine.points.h[TorsoPoints::CROTCH];
-		bool crotch_ok = h_crotch > 0.40 * frame.height;
-		if (!crotch_ok) {
+		bool crotch_ok = h_crotch > 0.40 * frame.height && spine.points.found[TorsoPoints::CROTCH];
+		// A crotch inside a hole (the median section open there): the hole's lower rim bounds it from above;
+		// a bound above the anthropometric range (ANSUR II 0.47 H + 1 sd) gives way to that range's top (a
+		// hole of 3% of the triangles over the crotch: the rim 105 mm above it).
+		bool in_hole = !spine.points.found[TorsoPoints::CROTCH] && h_crotch > 0.40 * frame.height;
+		if (in_hole) h_crotch = std::min(h_crotch, 0.485 * frame.height);
+		if (!crotch_ok && !in_hole) {
 			crotch_ok = hidden_crotch(arena, mesh, index, frame, lateral, h_crotch);
 			// The report shows the crotch the hips were built on, or none.
 			if (report) {
@@ -4186,14 +4227,21 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 				cp.valid = crotch_ok ? 1 : 0;
 			}
 		}
-		if (!crotch_ok) h_crotch = 0.47 * frame.height;
-		if (fit_hips(arena, mesh, index, frame, lateral, h_crotch, lh, rh, h_used)) {
+		if (!crotch_ok && !in_hole) h_crotch = 0.47 * frame.height;
+		double gap = 0;
+		bool hips_ok = fit_hips(arena, mesh, index, frame, lateral, h_crotch, lh, rh, h_used, gap);
+		if (hips_ok) {
 			sk.set(SKELFIT_JOINT_L_HIP, lh, crotch_ok ? feat : fb, crotch_ok ? 0.8f : 0.4f);
 			sk.set(SKELFIT_JOINT_R_HIP, rh, crotch_ok ? feat : fb, crotch_ok ? 0.8f : 0.4f);
 			if (!crotch_ok) warnings |= SKELFIT_WARNING_FALLBACK_USED;
+			// The section's halves lost a wide piece of their outline to a hole: their centroids are not the
+			// hips' (3% of the triangles over the crotch: 88 mm off), nor is any seed near them.
+			if (gap > 0.04 * frame.height) refusal = "a hole across the hips (their section is open)";
 		} else {
-			fallback(SKELFIT_JOINT_L_HIP);
-			fallback(SKELFIT_JOINT_R_HIP);
+			// No pelvis at the hips' height on one side or both (a hole there: the pre-alignment's seeds, the
+			// only other estimate, were 130 mm off when 2% of the triangles over the crotch were missing).
+			refusal = gap > 0.04 * frame.height ? "a hole across the hips (their section is open)"
+			                                    : "no pelvis section at the hips' height (a hole there?)";
 		}
 	} else {
 		fallback(SKELFIT_JOINT_L_HIP);
@@ -4683,8 +4731,10 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 	// Hips and limbs (§3.3).
 	GridIndex grid(arena);
 	if (!grid.build(mesh)) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_LIMBS, report, nullptr);
-	fit_limbs(arena, mesh, index, grid, frame, lateral, spine, sk, report, warnings);
+	const char* refusal = nullptr;
+	fit_limbs(arena, mesh, index, grid, frame, lateral, spine, sk, report, warnings, refusal);
 	if (arena.failed) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_LIMBS, report, nullptr);
+	if (refusal) return fail(SKELFIT_ERROR_NOT_HUMAN, SKELFIT_STAGE_HIPS, report, refusal);
 
 	// Coverage: an object held in a hand, which the arm trace took for the hand, is dropped and the fit run again
 	// without it (once); a limb that leaves its own mesh far from every bone is refused.

@@ -2,6 +2,7 @@
 // characteristic points and the vertebral joints against the generator's skeleton.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -123,4 +124,47 @@ TEST_CASE("spine: C7/T1 at the cervicale height and a third of the neck's depth 
 	double q[3] = {f.joints[SKELFIT_JOINT_VC7].position[0], f.joints[SKELFIT_JOINT_VC7].position[1],
 	               f.joints[SKELFIT_JOINT_VC7].position[2]};
 	CHECK(skelfit_test::winding_number(h.positions, h.indices, q) > 0.5);
+}
+
+TEST_CASE("spine: a head open at the crown (a scan without the top of the head) still gives the head and spine") {
+	// The triangles nearest the top of the head removed, 0.5% and 1% of them: the rim is too large for the hole
+	// filler, and the top slices are arcs of it. Before, the head sweep stopped on those arcs ("no head found" at
+	// 0.5% on MakeHuman bodies, skull base 119 mm off at 1%). The body's top is then the rim, so the joints placed
+	// by proportions of the height (C7/T1) move with it; the skull base, a feature of the head's slices, stays.
+	skelfit_synth::Human h = body();
+	skelfit_test::Fit intact = skelfit_test::fit(h.positions, h.indices);
+	REQUIRE(intact.status == SKELFIT_OK);
+	double top[3] = {0, 0, 0};
+	for (size_t i = 1; i < h.positions.size(); i += 3)
+		if (h.positions[i] > top[1]) top[0] = h.positions[i - 1], top[1] = h.positions[i], top[2] = h.positions[i + 1];
+	const size_t n = h.indices.size() / 3;
+	std::vector<std::pair<double, size_t>> by_distance;
+	for (size_t t = 0; t < n; ++t) {
+		double d = 0;
+		for (int a = 0; a < 3; ++a) {
+			double c = 0;
+			for (int k = 0; k < 3; ++k) c += h.positions[3 * h.indices[3 * t + size_t(k)] + size_t(a)] / 3;
+			d += (c - top[a]) * (c - top[a]);
+		}
+		by_distance.emplace_back(d, t);
+	}
+	std::sort(by_distance.begin(), by_distance.end());
+	for (double fraction : {0.005, 0.01}) {
+		CAPTURE(fraction);
+		std::vector<char> drop(n, 0);
+		for (size_t i = 0; i < size_t(double(n) * fraction); ++i) drop[by_distance[i].second] = 1;
+		std::vector<uint32_t> kept;
+		for (size_t t = 0; t < n; ++t)
+			if (!drop[t]) kept.insert(kept.end(), {h.indices[3 * t], h.indices[3 * t + 1], h.indices[3 * t + 2]});
+		skelfit_test::Fit f = skelfit_test::fit(h.positions, kept);
+		REQUIRE(f.status == SKELFIT_OK);
+		CHECK(f.report.open_edges > 16); // the crown's rim is left open
+		CHECK(skelfit_test::distance(f.joints[SKELFIT_JOINT_SKULLBASE].position,
+		                             intact.joints[SKELFIT_JOINT_SKULLBASE].position) < 0.015);
+		CHECK(skelfit_test::distance(f.joints[SKELFIT_JOINT_VC7].position, intact.joints[SKELFIT_JOINT_VC7].position) <
+		      0.045);
+		for (int id :
+		     {SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_L_KNEE, SKELFIT_JOINT_L_SHOULDER, SKELFIT_JOINT_L_RADIOCARPAL})
+			CHECK(skelfit_test::distance(f.joints[id].position, intact.joints[id].position) < 0.045);
+	}
 }
