@@ -1988,6 +1988,9 @@ static bool detect_up(Arena& arena, const Mesh& m, Vec3& up, uint32_t& warnings)
 // triangles within 0.4% of H of the lowest point (area-weighted) is the vertical. Used when the soles cover
 // at least a few cm^2 and their normal is within 8 degrees of the principal-axis estimate (feet on tiptoe
 // or in heeled shoes keep that estimate). Two refinements: the second one with the band of the first.
+// One plane fit to the soles: the triangles within `band` of the lowest point along up (with `facing`, only those
+// facing along +-up within 25 degrees). False where they do not make a plane near up (too few, too small, one
+// narrow strip, or more than 8 degrees off).
 static void refine_up_by_soles(Arena& arena, const Mesh& m, Vec3& up) {
 	for (int iter = 0; iter < 2; ++iter) {
 		double lo, hi;
@@ -4696,9 +4699,18 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 	}
 
 	// Torso silhouette and spine (§3.2), in the median plane through the torso's centre.
-	double lateral = 0.25 * dot(sk.p[SKELFIT_JOINT_L_HIP] + sk.p[SKELFIT_JOINT_R_HIP] + sk.p[SKELFIT_JOINT_L_SHOULDER] +
-	                                sk.p[SKELFIT_JOINT_R_SHOULDER],
-	                            frame.left);
+	// Its lateral position: midway between the hip and the shoulder seeds; where those two disagree by more than
+	// 2% of H, the median of them and the head's centroid (on the median plane of an upright head), so that one
+	// pair of seeds thrown off by a hole does not move it (a hole under one arm: the mean of the four seeds 40 mm
+	// off, the crotch found on the inner thigh 75 mm low, the hips with it).
+	double lateral;
+	{
+		double a = 0.5 * dot(sk.p[SKELFIT_JOINT_L_HIP] + sk.p[SKELFIT_JOINT_R_HIP], frame.left),
+		       b = 0.5 * dot(sk.p[SKELFIT_JOINT_L_SHOULDER] + sk.p[SKELFIT_JOINT_R_SHOULDER], frame.left),
+		       c = dot(skull.centroid, frame.left);
+		lateral =
+		    fabs(a - b) <= 0.02 * frame.height ? 0.5 * (a + b) : std::max(std::min(a, b), std::min(std::max(a, b), c));
+	}
 	SpineResult spine;
 	if (fit_spine(arena, mesh, frame, lateral, sk.p[SKELFIT_JOINT_SKULLBASE], spine)) {
 		for (int i = 0; i < 25; ++i) {

@@ -442,14 +442,15 @@ TEST_CASE("limbs: a large hole at the crotch gives the intact body's hips or a r
 	}
 }
 
-// The triangles of h nearest to `target` (by centroid), `fraction` of them, removed: one round patch hole.
-static std::vector<uint32_t> without_patch(const skelfit_synth::Human& h, const double target[3], double fraction) {
-	const size_t n = h.indices.size() / 3;
+// The triangles nearest to `target` (by centroid), `fraction` of them, removed: one round patch hole.
+static std::vector<uint32_t> without_patch(const std::vector<float>& positions, const std::vector<uint32_t>& indices,
+                                           const double target[3], double fraction) {
+	const size_t n = indices.size() / 3;
 	std::vector<std::pair<double, size_t>> by_distance;
 	for (size_t t = 0; t < n; ++t) {
 		double c[3] = {0, 0, 0};
 		for (int k = 0; k < 3; ++k)
-			for (int a = 0; a < 3; ++a) c[a] += h.positions[3 * h.indices[3 * t + size_t(k)] + size_t(a)] / 3;
+			for (int a = 0; a < 3; ++a) c[a] += positions[3 * indices[3 * t + size_t(k)] + size_t(a)] / 3;
 		double d = 0;
 		for (int a = 0; a < 3; ++a) d += (c[a] - target[a]) * (c[a] - target[a]);
 		by_distance.emplace_back(d, t);
@@ -459,8 +460,11 @@ static std::vector<uint32_t> without_patch(const skelfit_synth::Human& h, const 
 	for (size_t i = 0; i < size_t(double(n) * fraction); ++i) drop[by_distance[i].second] = 1;
 	std::vector<uint32_t> kept;
 	for (size_t t = 0; t < n; ++t)
-		if (!drop[t]) kept.insert(kept.end(), {h.indices[3 * t], h.indices[3 * t + 1], h.indices[3 * t + 2]});
+		if (!drop[t]) kept.insert(kept.end(), {indices[3 * t], indices[3 * t + 1], indices[3 * t + 2]});
 	return kept;
+}
+static std::vector<uint32_t> without_patch(const skelfit_synth::Human& h, const double target[3], double fraction) {
+	return without_patch(h.positions, h.indices, target, fraction);
 }
 
 TEST_CASE("limbs: a hole over the upper arm or the hand gives limb joints near the intact fit's or a refusal") {
@@ -501,6 +505,46 @@ TEST_CASE("limbs: a hole over the upper arm or the hand gives limb joints near t
 				}
 			}
 	}
+}
+
+TEST_CASE("limbs: a hole under one arm does not move the median plane, the crotch or the hips") {
+	// 3% of the triangles removed around a point 8 cm below the left shoulder of MakeHuman bodies, with the up
+	// and front hints (the probe's case: the shoulder seeds thrown off, the mean of the four seeds 40 mm off
+	// the median plane, the crotch found on the inner thigh, the hips 88..101 mm off with exit 0). The hips and
+	// the other side's limbs stay where the intact body has them, or the fit is refused.
+	if (skelfit_test::data_dir().empty()) {
+		MESSAGE("skipped: ../shared/data is absent");
+		return;
+	}
+	skelfit_options o = {};
+	o.up[1] = 1;
+	o.front[2] = 1;
+	int fitted = 0;
+	for (const Mesh& m : load("makehuman/corpus")) {
+		if (m.name != "male_average" && m.name != "female_average" && m.name != "male_obese_short") continue;
+		CAPTURE(m.name);
+		const std::vector<double>& sh = m.truth.at("l_shoulder");
+		skelfit_test::Fit intact = skelfit_test::fit(m.mesh.positions, m.mesh.indices, &o);
+		REQUIRE(intact.status == SKELFIT_OK);
+		for (double fraction : {0.01, 0.03}) {
+			CAPTURE(fraction);
+			double target[3] = {sh[0] - 0.01, sh[1] - 0.08, sh[2]};
+			skelfit_test::Fit f = skelfit_test::fit(
+			    m.mesh.positions, without_patch(m.mesh.positions, m.mesh.indices, target, fraction), &o);
+			if (f.status != SKELFIT_OK) {
+				CHECK(f.status == SKELFIT_ERROR_NOT_HUMAN);
+				continue;
+			}
+			++fitted;
+			for (int id : {SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_R_HIP, SKELFIT_JOINT_L_KNEE, SKELFIT_JOINT_R_KNEE,
+			               SKELFIT_JOINT_R_SHOULDER, SKELFIT_JOINT_R_ELBOW, SKELFIT_JOINT_R_RADIOCARPAL}) {
+				std::string joint = skelfit_joint_name(id);
+				CAPTURE(joint);
+				CHECK(skelfit_test::distance(f.joints[id].position, intact.joints[id].position) < 0.03);
+			}
+		}
+	}
+	CHECK(fitted >= 4); // most of the six are fitted, not refused
 }
 
 TEST_CASE("limbs: a hand cut off past the wrist puts the wrist at the cut; without the fingers, as intact") {
