@@ -137,7 +137,10 @@ void fit_both(Case& c, const skelfit_io::ObjMesh& mesh, bool quiet) {
 	c.loaded = true;
 	c.triangles = mesh.indices.size() / 3;
 	if (!c.nominal) c.nominal = c.triangles;
-	if (!quiet) fprintf(stderr, "fitting %-40s %8zu triangles\n", c.name.c_str(), c.triangles);
+	if (!quiet) {
+		fflush(stdout); // the tables on stdout and this progress on stderr stay in order in one terminal or log
+		fprintf(stderr, "fitting %-40s %8zu triangles\n", c.name.c_str(), c.triangles);
+	}
 	c.run[hinted] = fit(mesh, true);
 	c.run[unhinted] = fit(mesh, false);
 }
