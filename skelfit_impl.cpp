@@ -1398,6 +1398,7 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 		}
 	};
 	count_open();
+	if (arena.failed) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	// Holes: the small ones are closed (closed meshes skip this), then the open edges counted again.
 	if (stats.open_edges > 0) {
 		size_t before = mesh.triangle_count();
@@ -1409,6 +1410,7 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 			}
 		if (arena.failed) return SKELFIT_ERROR_OUT_OF_MEMORY;
 		if (mesh.triangle_count() > before) count_open();
+		if (arena.failed) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	}
 	mesh.diagonal = length(mesh.bbox_max - mesh.bbox_min);
 	if (!(mesh.diagonal > 0)) return SKELFIT_ERROR_EMPTY_MESH;
@@ -3410,11 +3412,12 @@ static bool march(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, 
 	plane_slices = 0;
 	double ref_perimeter = 2 * kPi * radius;
 	for (int k = 0; k < max_slices; ++k) {
-		double R = std::max(1.3 * rho, 0.008 * H);
+		double R = std::max(1.3 * rho, 0.008 * H), R_cut = R;
 		int best = -1;
 		// On coarse meshes a sphere can fall between two rings of vertices and cut no edge ahead: then retry with
 		// a larger sphere (1.5x, twice) before calling it the end of the limb.
 		for (int attempt = 0; attempt < 3 && best < 0; ++attempt, R *= 1.5) {
+			R_cut = R;
 			if (!grid.query(c, R, cand)) return false;
 			s.clear();
 			SphereCut cut{c, R};
@@ -3436,27 +3439,33 @@ static bool march(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, 
 				}
 			}
 		}
-		// The loop ahead is an open curve: the sphere reaches the rim of a hole, and the limb's surface ends there.
-		bool open_ahead = best >= 0 && !s.loops[size_t(best)].closed;
+		// Where the march ends, the limb's surface ends in a rim, not a cap, if the last sphere holds the edge of a
+		// hole: vertices on open edges inside it (a sphere that holds the whole rim cuts nothing ahead), an open
+		// curve (from rim to rim around the tube behind the centre), or triangles that closed a hole
+		// (fill_small_holes) as wide as the limb. The rim's centre: those vertices' mean, the fill's centroid,
+		// or the centre moved along the limb to the open curve's ends. Measured here, on the sphere's section,
+		// and kept only if the plane below finds no loop to go on with.
+		bool rim_here = false;
+		Vec3 rim_at;
+		// The loop ahead an open curve short of the limb's girth: the sphere reaches the rim of a hole across the
+		// limb, whose surface ends there. (An open curve of nearly the full girth is a hole in the limb's side:
+		// the march goes on through it.)
+		bool open_ahead =
+		    best >= 0 && !s.loops[size_t(best)].closed && s.loops[size_t(best)].perimeter < 0.75 * ref_perimeter;
 		if ((best < 0 || open_ahead) && end_open) {
-			// Where the march ends, the limb's surface ends in a rim, not a cap, if the last sphere holds the edge of
-			// a hole: it cuts an open curve (from rim to rim around the tube behind the centre), or triangles that
-			// closed a small hole (fill_small_holes) over the limb's width. The rim's centre: the fill's centroid, or
-			// the centre moved along the limb to the open curve's ends.
 			Vec3 sum;
 			double w = 0, along = 0;
-			int ends = 0;
+			int ends = 0, fills = 0;
 			for (size_t i = 0; i < cand.size(); ++i) {
 				size_t t = cand[i];
 				if (t < m.first_fill) continue;
 				Vec3 a = m.corner(t, 0), b = m.corner(t, 1), e = m.corner(t, 2), g = (a + b + e) * (1.0 / 3);
 				double area = 0.5 * length(cross(b - a, e - a));
-				if (distance(g, c) > R || !(area > 0)) continue;
+				if (distance(g, c) > R_cut || !(area > 0)) continue;
 				sum += g * area;
 				w += area;
+				++fills;
 			}
-			// Vertices on open edges within the sphere, ahead of the last loop: the rim itself (the sphere that
-			// holds the whole rim cuts nothing ahead).
 			Vec3 rim_sum;
 			int rim_n = 0;
 			if (!m.on_rim.empty())
@@ -3464,7 +3473,7 @@ static bool march(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, 
 					for (int k = 0; k < 3; ++k) {
 						uint32_t v = m.triangles[size_t(cand[i]) * 3 + size_t(k)];
 						Vec3 q = m.vertices[v];
-						if (m.on_rim[v] && distance(q, c) <= R && dot(q - c, dir) > -0.5 * R) {
+						if (m.on_rim[v] && distance(q, c) <= R_cut && dot(q - c, dir) > -0.5 * R_cut) {
 							rim_sum += q;
 							++rim_n;
 						}
@@ -3475,19 +3484,23 @@ static bool march(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, 
 				along += dot(s.points[l.first] - c, dir) + dot(s.points[l.first + l.count - 1] - c, dir);
 				ends += 2;
 			}
-			// A filled hole counts as the limb's missing end only if it is about as large as the tube's section
-			// (here a third of pi r^2): not a missing triangle or two of a finger closed by the filler.
-			if (w < 0.33 * kPi * rho * rho) w = 0;
+			// A filled hole counts only if it is about as large as the tube's section (a third of pi r^2) and the
+			// hole had more than a few edges (4 fill triangles): not a missing triangle of a coarse finger tip,
+			// closed by the filler (a wrist 170 mm off on a 2k-triangle body).
+			if (w < 0.33 * kPi * rho * rho || fills < 4) w = 0;
 			if (w > 0 || rim_n > 0 || ends > 0) {
-				*end_open = true;
-				if (rim_centre)
-					*rim_centre = w > 0       ? sum * (1 / w)
-					              : rim_n > 0 ? rim_sum * (1.0 / rim_n)
-					                          : c + dir * std::max(0.0, along / ends);
+				rim_here = true;
+				rim_at = w > 0       ? sum * (1 / w)
+				         : rim_n > 0 ? rim_sum * (1.0 / rim_n)
+				                     : c + dir * std::max(0.0, along / ends);
 			}
 		}
 		if (open_ahead) {
 			reached_end = true;
+			if (rim_here) {
+				*end_open = true;
+				if (rim_centre) *rim_centre = rim_at;
+			}
 			break;
 		}
 		if (best < 0) {
@@ -3503,6 +3516,10 @@ static bool march(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, 
 		}
 		if (best < 0) {
 			reached_end = true;
+			if (rim_here) {
+				*end_open = true;
+				if (rim_centre) *rim_centre = rim_at;
+			}
 			break;
 		}
 		const Loop& l = s.loops[size_t(best)];
@@ -4323,97 +4340,107 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 			}
 		}
 	}
-	// A shoulder not found on its arm (a hole over the upper arm: no armpit, no clean slices for the arm's line)
-	// while the other one was: the shoulder joints are mirror images about the median plane (one shoulder
-	// girdle on a symmetric torso), so the fitted one mirrored stands in, a better fallback than the seed (a
-	// synthetic upper arm with a 2% hole: the seed 60 mm off).
-	for (int k = 0; k < 2; ++k) {
-		int j = k == 0 ? SKELFIT_JOINT_L_SHOULDER : SKELFIT_JOINT_R_SHOULDER;
-		int o = k == 0 ? SKELFIT_JOINT_R_SHOULDER : SKELFIT_JOINT_L_SHOULDER;
-		if (!(sk.flags[j] & fb) || !(sk.flags[o] & feat)) continue;
-		auto mirror = [&](Vec3 q) { return q - frame.left * (2 * (dot(q, frame.left) - lateral)); };
-		sk.set(j, mirror(sk.p[o]), fb, 0.4f);
-		arm_root[2 + k] = mirror(arm_root[3 - k]);
-	}
 	// Phase 2, the arms: elbow between the final shoulder and the wrist seed, the wrist beyond it, the elbow
-	// again between the final shoulder and wrist.
-	for (int li = 2; li < 4; ++li) {
-		if (!have[li]) continue;
-		const Limb& limb = limbs[li];
-		int root = li == 2 ? SKELFIT_JOINT_L_SHOULDER : SKELFIT_JOINT_R_SHOULDER;
-		int mid = root + 1, end = root + 2;
-		const Vec3 elbow_seed = sk.p[mid];
-		Vec3 joint;
-		bool by_angle;
-		const double ratio = kUpperArmRatio;
-		double angle = fit_middle_joint(limb, arm_root[li], sk.p[end], ratio, joint, by_angle);
-		sk.set(mid, joint, by_angle ? feat : fb, by_angle ? 0.8f : 0.6f);
-		if (report) report->limbs[li].knee_or_elbow_angle_degrees = float(angle);
-		{
-			Vec3 wrist;
-			// The march must have reached the hand; a wrist far from its seed is a failed search, not a feature.
-			double reach_end = DBL_MAX;
-			for (int i = 0; i < limb.count; ++i)
-				reach_end = std::min(reach_end, distance(limb.s[i].centroid, sk.p[end]));
-			// ... and gone on into the hand: its last slice lies beyond the wrist seed.
-			Vec3 arm_dir = normalize(sk.p[end] - sk.p[root]);
-			double beyond = dot(limb.s[limb.count - 1].centroid - sk.p[end], arm_dir);
-			// ... and resolved the hand with its spheres: where a coarse forearm or hand needed the march's plane
-			// fallback, the slices there are too sparse for the wrist's thickness minimum (3k corpus proxies:
-			// 14..27 mm off, against 5..9 mm for the pre-alignment's narrowest plane section, which then stays).
-			// A wrist far from its seed is still taken where the seed cannot be a wrist: more than a hand and a half
-			// of arm beyond it (de Leva: hand 0.108 H), while beyond the feature lies a hand's length. With the hands
-			// against the thighs the pre-alignment's trace ends where they meet, mid-forearm (arms at 8 degrees:
-			// 0.17 H of arm beyond the seed; the feature 10 mm from the true wrist).
-			auto seed_or_hand = [&](Vec3 w) {
-				if (distance(w, sk.p[end]) < 0.08 * frame.height) return true;
-				double hand = dot(limb.s[limb.count - 1].centroid - w, arm_dir);
-				return beyond > 0.15 * frame.height && hand > 0.03 * frame.height && hand < 0.15 * frame.height;
-			};
-			// A hand lost in a hole (the march ended at its rim, the seed not a hand's length beyond it): the rim's
-			// centre, at the forearm's end, is the wrist's best estimate (a synthetic hand removed from 2 cm past
-			// the wrist on: 165..175 mm off by the thickness minima of the forearm alone). Unless the palm is
-			// still there (only the fingers lost: the rim 77 mm past the wrist): slices within 4% of H before the
-			// rim 1.3 x wider than the forearm's narrowest (palm ~85 mm, wrist ~55 mm across); then the wrist
-			// is found as on an intact arm.
-			bool palm_left = false;
-			if (limb.end_open) {
-				double w_end = 0, w_min = DBL_MAX;
-				int i_elbow = int(lround(nearest_u(limb, joint)));
-				for (int i = std::max(i_elbow, 0); i < limb.count; ++i) {
-					double w = limb.s[i].diameter[0];
-					if (distance(limb.s[i].centroid, limb.rim) < 0.04 * frame.height) w_end = std::max(w_end, w);
-					else w_min = std::min(w_min, w);
-				}
-				palm_left = w_min < DBL_MAX && w_end > 1.3 * w_min;
-			}
-			if (limb.end_open && !palm_left && dot(sk.p[end] - limb.rim, arm_dir) < 0.05 * frame.height) {
-				sk.set(end, limb.rim, fb, 0.3f);
-				sk.wrist_at_rim[li - 2] = true;
-			} else if (reach_end < 0.03 * frame.height && beyond > 0.02 * frame.height &&
-			           limb.distal_plane_slices == 0 && fit_wrist(limb, nearest_u(limb, joint), wrist) &&
-			           seed_or_hand(wrist))
-				sk.set(end, wrist, feat, 0.8f);
-			else fallback(end);
-			// The elbow again, now between the final shoulder and wrist.
-			angle = fit_middle_joint(limb, arm_root[li], sk.p[end], ratio, joint, by_angle);
+	// again between the final shoulder and wrist. The arms whose shoulder was found go first (their shoulder
+	// may still be refitted), then a shoulder not found is mirrored from the other one, then its arm.
+	auto mirror_shoulders = [&]() {
+		// A shoulder not found on its arm (a hole over the upper arm: no armpit, no clean slices for the arm's line)
+		// while the other one was: the shoulder joints are mirror images about the median plane (one shoulder
+		// girdle on a symmetric torso), so the fitted one mirrored stands in, a better fallback than the seed (a
+		// synthetic upper arm with a 2% hole: the seed 60 mm off).
+		for (int k = 0; k < 2; ++k) {
+			int j = k == 0 ? SKELFIT_JOINT_L_SHOULDER : SKELFIT_JOINT_R_SHOULDER;
+			int o = k == 0 ? SKELFIT_JOINT_R_SHOULDER : SKELFIT_JOINT_L_SHOULDER;
+			if (!(sk.flags[j] & fb) || !(sk.flags[o] & feat)) continue;
+			auto mirror = [&](Vec3 q) { return q - frame.left * (2 * (dot(q, frame.left) - lateral)); };
+			sk.set(j, mirror(sk.p[o]), fb, 0.4f);
+			arm_root[2 + k] = mirror(arm_root[3 - k]);
+		}
+	};
+	for (int pass = 0; pass < 2; ++pass)
+		for (int li = 2; li < 4; ++li) {
+			if (pass == 1 && li == 2) mirror_shoulders();
+			if (!have[li] || shoulder_feat[li] != (pass == 0)) continue;
+			const Limb& limb = limbs[li];
+			int root = li == 2 ? SKELFIT_JOINT_L_SHOULDER : SKELFIT_JOINT_R_SHOULDER;
+			int mid = root + 1, end = root + 2;
+			const Vec3 elbow_seed = sk.p[mid];
+			Vec3 joint;
+			bool by_angle;
+			const double ratio = kUpperArmRatio;
+			double angle = fit_middle_joint(limb, arm_root[li], sk.p[end], ratio, joint, by_angle);
 			sk.set(mid, joint, by_angle ? feat : fb, by_angle ? 0.8f : 0.6f);
-			// The shoulder took its upper arm's slices up to the elbow seed. A seed far from the fitted elbow
-			// (a hand lost in a hole moved the pre-alignment's elbow down to the wrist: the "upper arm" line
-			// ran along the forearm, the shoulder 75 mm off) is replaced by the fitted elbow, once, and the
-			// elbow fitted again from the new shoulder.
-			Vec3 shoulder, on_line;
-			if (shoulder_feat[li] && distance(joint, elbow_seed) > 0.05 * frame.height &&
-			    fit_shoulder(arena, mesh, limb, frame, armpit_at[li], seed_root[li], joint, shoulder, on_line) &&
-			    distance(shoulder, seed_root[li]) < 0.08 * frame.height) {
-				sk.set(root, shoulder, feat, 0.8f);
-				arm_root[li] = on_line;
+			if (report) report->limbs[li].knee_or_elbow_angle_degrees = float(angle);
+			{
+				Vec3 wrist;
+				// The march must have reached the hand; a wrist far from its seed is a failed search, not a feature.
+				double reach_end = DBL_MAX;
+				for (int i = 0; i < limb.count; ++i)
+					reach_end = std::min(reach_end, distance(limb.s[i].centroid, sk.p[end]));
+				// ... and gone on into the hand: its last slice lies beyond the wrist seed.
+				Vec3 arm_dir = normalize(sk.p[end] - sk.p[root]);
+				double beyond = dot(limb.s[limb.count - 1].centroid - sk.p[end], arm_dir);
+				// ... and resolved the hand with its spheres: where a coarse forearm or hand needed the march's plane
+				// fallback, the slices there are too sparse for the wrist's thickness minimum (3k corpus proxies:
+				// 14..27 mm off, against 5..9 mm for the pre-alignment's narrowest plane section, which then stays).
+				// A wrist far from its seed is still taken where the seed cannot be a wrist: more than a hand and a
+				// half of arm beyond it (de Leva: hand 0.108 H), while beyond the feature lies a hand's length. With
+				// the hands against the thighs the pre-alignment's trace ends where they meet, mid-forearm (arms at 8
+				// degrees: 0.17 H of arm beyond the seed; the feature 10 mm from the true wrist).
+				auto seed_or_hand = [&](Vec3 w) {
+					if (distance(w, sk.p[end]) < 0.08 * frame.height) return true;
+					double hand = dot(limb.s[limb.count - 1].centroid - w, arm_dir);
+					return beyond > 0.15 * frame.height && hand > 0.03 * frame.height && hand < 0.15 * frame.height;
+				};
+				// A hand lost in a hole (the march ended at its rim, the seed not a hand's length beyond it): the rim's
+				// centre, at the forearm's end, is the wrist's best estimate (a synthetic hand removed from 2 cm past
+				// the wrist on: 165..175 mm off by the thickness minima of the forearm alone). Unless the palm is
+				// still there (only the fingers lost: the rim 77 mm past the wrist): slices within 4% of H before the
+				// rim 1.3 x wider than the forearm's narrowest (palm ~85 mm, wrist ~55 mm across); then the wrist
+				// is found as on an intact arm.
+				bool palm_left = false;
+				if (limb.end_open) {
+					double w_end = 0, w_min = DBL_MAX;
+					int i_elbow = int(lround(nearest_u(limb, joint)));
+					for (int i = std::max(i_elbow, 0); i < limb.count; ++i) {
+						double w = limb.s[i].diameter[0];
+						if (distance(limb.s[i].centroid, limb.rim) < 0.04 * frame.height) w_end = std::max(w_end, w);
+						else w_min = std::min(w_min, w);
+					}
+					palm_left = w_min < DBL_MAX && w_end > 1.3 * w_min;
+				}
+				// (The pre-alignment puts its wrist seed a hand's length short of the arm's end: a rim at the wrist
+				// lies 0.05..0.07 H beyond the seed; one more than a hand beyond it is no wrist.)
+				double rim_past_seed = dot(limb.rim - sk.p[end], arm_dir);
+				if (limb.end_open && !palm_left && rim_past_seed > -0.05 * frame.height &&
+				    rim_past_seed < 0.10 * frame.height) {
+					sk.set(end, limb.rim, fb, 0.3f);
+					sk.wrist_at_rim[li - 2] = true;
+				} else if (reach_end < 0.03 * frame.height && beyond > 0.02 * frame.height &&
+				           limb.distal_plane_slices == 0 && fit_wrist(limb, nearest_u(limb, joint), wrist) &&
+				           seed_or_hand(wrist))
+					sk.set(end, wrist, feat, 0.8f);
+				else fallback(end);
+				// The elbow again, now between the final shoulder and wrist.
 				angle = fit_middle_joint(limb, arm_root[li], sk.p[end], ratio, joint, by_angle);
 				sk.set(mid, joint, by_angle ? feat : fb, by_angle ? 0.8f : 0.6f);
+				// The shoulder took its upper arm's slices up to the elbow seed. Where the arm ends in a hole, a seed
+				// far from the fitted elbow (a hand lost in a hole moved the pre-alignment's elbow down to the wrist:
+				// the "upper arm" line ran along the forearm, the shoulder 75 mm off) is replaced by the fitted elbow,
+				// once, and the elbow fitted again from the new shoulder. (On intact arms the seed stays: on a
+				// stylised mannequin the refit pulled both shoulders inside the armpits.)
+				Vec3 shoulder, on_line;
+				if (shoulder_feat[li] && limb.end_open && distance(joint, elbow_seed) > 0.05 * frame.height &&
+				    fit_shoulder(arena, mesh, limb, frame, armpit_at[li], seed_root[li], joint, shoulder, on_line) &&
+				    distance(shoulder, seed_root[li]) < 0.08 * frame.height) {
+					sk.set(root, shoulder, feat, 0.8f);
+					arm_root[li] = on_line;
+					angle = fit_middle_joint(limb, arm_root[li], sk.p[end], ratio, joint, by_angle);
+					sk.set(mid, joint, by_angle ? feat : fb, by_angle ? 0.8f : 0.6f);
+				}
+				if (report) report->limbs[li].knee_or_elbow_angle_degrees = float(angle);
 			}
-			if (report) report->limbs[li].knee_or_elbow_angle_degrees = float(angle);
 		}
-	}
 	for (int li = 0; li < 4; ++li) limbs[li].~Limb();
 	arena.release(limbs);
 	// The joints derived from the fitted ones: humanoid_root at the pelvis centre between the hips (where

@@ -472,6 +472,7 @@ TEST_CASE("limbs: a hole over the upper arm or the hand gives limb joints near t
 	// the whole upper arm left a shoulder 116 mm low, one over the hand an arm traced into the torso (elbow on
 	// the median plane, 320 mm off), both with exit 0. Either the fit stays near the intact body's (the bar's
 	// 45 mm) or it is refused as not human; a garbage skeleton is never returned.
+	int fitted = 0;
 	for (double arms : {40.0, 90.0}) {
 		skelfit_synth::Human h = synth(arms, 0);
 		const skelfit_synth::Joint *sh = h.find("l_shoulder"), *el = h.find("l_elbow"), *wr = h.find("l_radiocarpal");
@@ -493,6 +494,7 @@ TEST_CASE("limbs: a hole over the upper arm or the hand gives limb joints near t
 				CAPTURE(where);
 				skelfit_test::Fit f = skelfit_test::fit(h.positions, without_patch(h, target, fraction));
 				if (f.status == SKELFIT_OK) {
+					++fitted;
 					for (const char* name : kLimbs) {
 						int id = skelfit_joint_from_name(name);
 						std::string joint = name;
@@ -505,6 +507,7 @@ TEST_CASE("limbs: a hole over the upper arm or the hand gives limb joints near t
 				}
 			}
 	}
+	CHECK(fitted >= 4); // the 2% holes are fitted, not refused (the 5% ones may be)
 }
 
 TEST_CASE("limbs: a hole under one arm does not move the median plane, the crotch or the hips") {
