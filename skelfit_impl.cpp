@@ -3765,14 +3765,30 @@ static bool hidden_crotch(Arena& arena, const Mesh& m, const AxisIndex& index, c
 	return false;
 }
 
-// Resampled outline of a plane section in 2D (lateral, height) at uniform arc length ds.
+// Resampled outline of a plane section in 2D (lateral, height) at uniform arc length ds. A closed outline is
+// walked counter-clockwise in (ax, ay) whichever way the section ran (the triangles' winding decides that), so
+// that the samples, and what is measured on them, do not depend on the winding.
 static bool resample_loop(Arena& arena, const Section& s, const Loop& l, Vec3 ax, Vec3 ay, double ds, Buf<Vec2>& out) {
 	out.clear();
 	size_t segs = l.closed ? l.count : l.count - 1;
+	double area = 0;
+	for (size_t k = 0; l.closed && k < l.count; ++k)
+		area += cross(plane_coords(s.points[l.first + k], ax, ay),
+		              plane_coords(s.points[l.first + (k + 1) % l.count], ax, ay));
+	const bool reverse = area < 0;
+	// ... and from its lowest point along ay (ties: along ax), not from where the section happened to start.
+	size_t start = 0;
+	for (size_t k = 1; l.closed && k < l.count; ++k) {
+		Vec2 p = plane_coords(s.points[l.first + k], ax, ay), q = plane_coords(s.points[l.first + start], ax, ay);
+		if (p.y < q.y || (p.y == q.y && p.x < q.x)) start = k;
+	}
+	auto at = [&](size_t k) { // k-th point of the walk
+		size_t i = reverse ? (start + l.count - k % l.count) % l.count : (start + k) % l.count;
+		return plane_coords(s.points[l.first + i], ax, ay);
+	};
 	double carry = 0;
 	for (size_t k = 0; k < segs; ++k) {
-		Vec2 a = plane_coords(s.points[l.first + k], ax, ay),
-		     b = plane_coords(s.points[l.first + (k + 1) % l.count], ax, ay);
+		Vec2 a = at(k), b = at(k + 1);
 		double len = length(b - a);
 		double t = carry;
 		while (t < len) {
@@ -3809,16 +3825,25 @@ static bool find_armpit(Arena& arena, const Mesh& m, const Frame& f, double late
 		for (size_t i = 0; i < q.size(); ++i) area += cross(q[i], q[(i + 1) % q.size()]);
 		double orient = area >= 0 ? 1 : -1;
 		const size_t k = 4, n = q.size();
+		auto turn_at = [&](size_t i) { // > 0 convex, < 0 concave
+			Vec2 a = q[i] - q[(i + n - k) % n], b = q[(i + k) % n] - q[i];
+			return atan2(cross(a, b), dot(a, b)) * orient;
+		};
 		for (size_t i = 0; i < n; ++i) {
-			if (!l.closed && (i < k || i + k >= n)) continue;
+			if (!l.closed && (i < k + 1 || i + k + 1 >= n)) continue;
 			Vec2 p = q[i];
 			double lat = side * (p.x - lateral), h = p.y - f.h_min;
 			if (lat < 0.03 * H || lat > l_sh + 0.02 * H || h < h_sh - 0.2 * H || h > h_sh + 0.01 * H) continue;
-			Vec2 a = p - q[(i + n - k) % n], b = q[(i + k) % n] - p;
-			double turn = atan2(cross(a, b), dot(a, b)) * orient; // > 0 convex, < 0 concave
+			double turn = turn_at(i);
 			if (-turn > best) {
 				best = -turn;
-				armpit = f.left * p.x + f.front * dot(shoulder, f.front) + f.up * p.y;
+				// Between the samples: the vertex of the parabola through the turning at i-1, i, i+1, so that the
+				// corner does not move with where the resampling happened to fall (up to half a sample, 0.2% of H).
+				double t0 = -turn_at((i + n - 1) % n), t1 = -turn, t2 = -turn_at((i + 1) % n);
+				double den = t0 - 2 * t1 + t2, off = den < 0 ? 0.5 * (t0 - t2) / den : 0;
+				off = std::min(0.5, std::max(-0.5, off));
+				Vec2 r = off >= 0 ? lerp2(p, q[(i + 1) % n], off) : lerp2(p, q[(i + n - 1) % n], -off);
+				armpit = f.left * r.x + f.front * dot(shoulder, f.front) + f.up * r.y;
 				found = true;
 			}
 		}

@@ -479,6 +479,24 @@ TEST_CASE("api: repeated triangles (double-sided exports, merged copies) do not 
 	}
 }
 
+TEST_CASE("api: the triangles' winding (outward, inward, mixed) does not change the skeleton") {
+	// Engines and exporters differ in their winding convention; a mesh may even mix both. Every triangle reversed,
+	// or every other one: the same joints to 0.1 mm (before, the armpit's resampling followed the sections'
+	// direction and moved a shoulder by 4.6 mm on male_average).
+	const auto& h = default_human();
+	const Fit& ref = default_fit();
+	REQUIRE(ref.status == SKELFIT_OK);
+	for (int mode : {0, 1}) {
+		CAPTURE(mode);
+		std::vector<uint32_t> idx = h.indices;
+		for (size_t t = 0; t < idx.size() / 3; ++t)
+			if (mode == 0 || t % 2 == 1) std::swap(idx[t * 3 + 1], idx[t * 3 + 2]);
+		Fit f = skelfit_test::fit(h.positions, idx);
+		REQUIRE(f.status == SKELFIT_OK);
+		CHECK(max_joint_difference(ref, f) < 1e-4);
+	}
+}
+
 TEST_CASE("api: small holes (1% of the triangles missing at random) are closed before the fit") {
 	const auto& h = default_human();
 	const Fit& ref = default_fit();
