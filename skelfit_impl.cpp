@@ -1990,9 +1990,6 @@ static bool detect_up(Arena& arena, const Mesh& m, Vec3& up, uint32_t& warnings)
 // triangles within 0.4% of H of the lowest point (area-weighted) is the vertical. Used when the soles cover
 // at least a few cm^2 and their normal is within 8 degrees of the principal-axis estimate (feet on tiptoe
 // or in heeled shoes keep that estimate). Two refinements: the second one with the band of the first.
-// One plane fit to the soles: the triangles within `band` of the lowest point along up (with `facing`, only those
-// facing along +-up within 25 degrees). False where they do not make a plane near up (too few, too small, one
-// narrow strip, or more than 8 degrees off).
 static void refine_up_by_soles(Arena& arena, const Mesh& m, Vec3& up) {
 	for (int iter = 0; iter < 2; ++iter) {
 		double lo, hi;
@@ -3495,12 +3492,15 @@ static bool march(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, 
 				                     : c + dir * std::max(0.0, along / ends);
 			}
 		}
-		if (open_ahead) {
+		auto finish = [&]() {
 			reached_end = true;
 			if (rim_here) {
 				*end_open = true;
 				if (rim_centre) *rim_centre = rim_at;
 			}
+		};
+		if (open_ahead) {
+			finish();
 			break;
 		}
 		if (best < 0) {
@@ -3515,11 +3515,7 @@ static bool march(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, 
 			if (best >= 0) ++plane_slices;
 		}
 		if (best < 0) {
-			reached_end = true;
-			if (rim_here) {
-				*end_open = true;
-				if (rim_centre) *rim_centre = rim_at;
-			}
+			finish();
 			break;
 		}
 		const Loop& l = s.loops[size_t(best)];
@@ -4396,75 +4392,73 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 			double angle = fit_middle_joint(limb, arm_root[li], sk.p[end], ratio, joint, by_angle);
 			sk.set(mid, joint, by_angle ? feat : fb, by_angle ? 0.8f : 0.6f);
 			if (report) report->limbs[li].knee_or_elbow_angle_degrees = float(angle);
-			{
-				Vec3 wrist;
-				// The march must have reached the hand; a wrist far from its seed is a failed search, not a feature.
-				double reach_end = DBL_MAX;
-				for (int i = 0; i < limb.count; ++i)
-					reach_end = std::min(reach_end, distance(limb.s[i].centroid, sk.p[end]));
-				// ... and gone on into the hand: its last slice lies beyond the wrist seed.
-				Vec3 arm_dir = normalize(sk.p[end] - sk.p[root]);
-				double beyond = dot(limb.s[limb.count - 1].centroid - sk.p[end], arm_dir);
-				// ... and resolved the hand with its spheres: where a coarse forearm or hand needed the march's plane
-				// fallback, the slices there are too sparse for the wrist's thickness minimum (3k corpus proxies:
-				// 14..27 mm off, against 5..9 mm for the pre-alignment's narrowest plane section, which then stays).
-				// A wrist far from its seed is still taken where the seed cannot be a wrist: more than a hand and a
-				// half of arm beyond it (de Leva: hand 0.108 H), while beyond the feature lies a hand's length. With
-				// the hands against the thighs the pre-alignment's trace ends where they meet, mid-forearm (arms at 8
-				// degrees: 0.17 H of arm beyond the seed; the feature 10 mm from the true wrist).
-				auto seed_or_hand = [&](Vec3 w) {
-					if (distance(w, sk.p[end]) < 0.08 * frame.height) return true;
-					double hand = dot(limb.s[limb.count - 1].centroid - w, arm_dir);
-					return beyond > 0.15 * frame.height && hand > 0.03 * frame.height && hand < 0.15 * frame.height;
-				};
-				// A hand lost in a hole (the march ended at its rim, the seed not a hand's length beyond it): the rim's
-				// centre, at the forearm's end, is the wrist's best estimate (a synthetic hand removed from 2 cm past
-				// the wrist on: 165..175 mm off by the thickness minima of the forearm alone). Unless the palm is
-				// still there (only the fingers lost: the rim 77 mm past the wrist): slices within 4% of H before the
-				// rim 1.3 x wider than the forearm's narrowest (palm ~85 mm, wrist ~55 mm across); then the wrist
-				// is found as on an intact arm.
-				bool palm_left = false;
-				if (limb.end_open) {
-					double w_end = 0, w_min = DBL_MAX;
-					int i_elbow = int(lround(nearest_u(limb, joint)));
-					for (int i = std::max(i_elbow, 0); i < limb.count; ++i) {
-						double w = limb.s[i].diameter[0];
-						if (distance(limb.s[i].centroid, limb.rim) < 0.04 * frame.height) w_end = std::max(w_end, w);
-						else w_min = std::min(w_min, w);
-					}
-					palm_left = w_min < DBL_MAX && w_end > 1.3 * w_min;
+			Vec3 wrist;
+			// The march must have reached the hand; a wrist far from its seed is a failed search, not a feature.
+			double reach_end = DBL_MAX;
+			for (int i = 0; i < limb.count; ++i)
+				reach_end = std::min(reach_end, distance(limb.s[i].centroid, sk.p[end]));
+			// ... and gone on into the hand: its last slice lies beyond the wrist seed.
+			Vec3 arm_dir = normalize(sk.p[end] - sk.p[root]);
+			double beyond = dot(limb.s[limb.count - 1].centroid - sk.p[end], arm_dir);
+			// ... and resolved the hand with its spheres: where a coarse forearm or hand needed the march's plane
+			// fallback, the slices there are too sparse for the wrist's thickness minimum (3k corpus proxies:
+			// 14..27 mm off, against 5..9 mm for the pre-alignment's narrowest plane section, which then stays).
+			// A wrist far from its seed is still taken where the seed cannot be a wrist: more than a hand and a
+			// half of arm beyond it (de Leva: hand 0.108 H), while beyond the feature lies a hand's length. With
+			// the hands against the thighs the pre-alignment's trace ends where they meet, mid-forearm (arms at 8
+			// degrees: 0.17 H of arm beyond the seed; the feature 10 mm from the true wrist).
+			auto seed_or_hand = [&](Vec3 w) {
+				if (distance(w, sk.p[end]) < 0.08 * frame.height) return true;
+				double hand = dot(limb.s[limb.count - 1].centroid - w, arm_dir);
+				return beyond > 0.15 * frame.height && hand > 0.03 * frame.height && hand < 0.15 * frame.height;
+			};
+			// A hand lost in a hole (the march ended at its rim, the seed not a hand's length beyond it): the rim's
+			// centre, at the forearm's end, is the wrist's best estimate (a synthetic hand removed from 2 cm past
+			// the wrist on: 165..175 mm off by the thickness minima of the forearm alone). Unless the palm is
+			// still there (only the fingers lost: the rim 77 mm past the wrist): slices within 4% of H before the
+			// rim 1.3 x wider than the forearm's narrowest (palm ~85 mm, wrist ~55 mm across); then the wrist
+			// is found as on an intact arm.
+			bool palm_left = false;
+			if (limb.end_open) {
+				double w_end = 0, w_min = DBL_MAX;
+				int i_elbow = int(lround(nearest_u(limb, joint)));
+				for (int i = std::max(i_elbow, 0); i < limb.count; ++i) {
+					double w = limb.s[i].diameter[0];
+					if (distance(limb.s[i].centroid, limb.rim) < 0.04 * frame.height) w_end = std::max(w_end, w);
+					else w_min = std::min(w_min, w);
 				}
-				// (The pre-alignment puts its wrist seed a hand's length short of the arm's end: a rim at the wrist
-				// lies 0.05..0.07 H beyond the seed; one more than a hand beyond it is no wrist.)
-				double rim_past_seed = dot(limb.rim - sk.p[end], arm_dir);
-				if (limb.end_open && !palm_left && rim_past_seed > -0.05 * frame.height &&
-				    rim_past_seed < 0.10 * frame.height) {
-					sk.set(end, limb.rim, fb, 0.3f);
-					sk.wrist_at_rim[li - 2] = true;
-				} else if (reach_end < 0.03 * frame.height && beyond > 0.02 * frame.height &&
-				           limb.distal_plane_slices == 0 && fit_wrist(limb, nearest_u(limb, joint), wrist) &&
-				           seed_or_hand(wrist))
-					sk.set(end, wrist, feat, 0.8f);
-				else fallback(end);
-				// The elbow again, now between the final shoulder and wrist.
+				palm_left = w_min < DBL_MAX && w_end > 1.3 * w_min;
+			}
+			// (The pre-alignment puts its wrist seed a hand's length short of the arm's end: a rim at the wrist
+			// lies 0.05..0.07 H beyond the seed; one more than a hand beyond it is no wrist.)
+			double rim_past_seed = dot(limb.rim - sk.p[end], arm_dir);
+			if (limb.end_open && !palm_left && rim_past_seed > -0.05 * frame.height &&
+			    rim_past_seed < 0.10 * frame.height) {
+				sk.set(end, limb.rim, fb, 0.3f);
+				sk.wrist_at_rim[li - 2] = true;
+			} else if (reach_end < 0.03 * frame.height && beyond > 0.02 * frame.height &&
+			           limb.distal_plane_slices == 0 && fit_wrist(limb, nearest_u(limb, joint), wrist) &&
+			           seed_or_hand(wrist))
+				sk.set(end, wrist, feat, 0.8f);
+			else fallback(end);
+			// The elbow again, now between the final shoulder and wrist.
+			angle = fit_middle_joint(limb, arm_root[li], sk.p[end], ratio, joint, by_angle);
+			sk.set(mid, joint, by_angle ? feat : fb, by_angle ? 0.8f : 0.6f);
+			// The shoulder took its upper arm's slices up to the elbow seed. Where the arm ends in a hole, a seed
+			// far from the fitted elbow (a hand lost in a hole moved the pre-alignment's elbow down to the wrist:
+			// the "upper arm" line ran along the forearm, the shoulder 75 mm off) is replaced by the fitted elbow,
+			// once, and the elbow fitted again from the new shoulder. (On intact arms the seed stays: on a
+			// stylised mannequin the refit pulled both shoulders inside the armpits.)
+			Vec3 shoulder, on_line;
+			if (shoulder_feat[li] && limb.end_open && distance(joint, elbow_seed) > 0.05 * frame.height &&
+			    fit_shoulder(arena, mesh, limb, frame, armpit_at[li], seed_root[li], joint, shoulder, on_line) &&
+			    distance(shoulder, seed_root[li]) < 0.08 * frame.height) {
+				sk.set(root, shoulder, feat, 0.8f);
+				arm_root[li] = on_line;
 				angle = fit_middle_joint(limb, arm_root[li], sk.p[end], ratio, joint, by_angle);
 				sk.set(mid, joint, by_angle ? feat : fb, by_angle ? 0.8f : 0.6f);
-				// The shoulder took its upper arm's slices up to the elbow seed. Where the arm ends in a hole, a seed
-				// far from the fitted elbow (a hand lost in a hole moved the pre-alignment's elbow down to the wrist:
-				// the "upper arm" line ran along the forearm, the shoulder 75 mm off) is replaced by the fitted elbow,
-				// once, and the elbow fitted again from the new shoulder. (On intact arms the seed stays: on a
-				// stylised mannequin the refit pulled both shoulders inside the armpits.)
-				Vec3 shoulder, on_line;
-				if (shoulder_feat[li] && limb.end_open && distance(joint, elbow_seed) > 0.05 * frame.height &&
-				    fit_shoulder(arena, mesh, limb, frame, armpit_at[li], seed_root[li], joint, shoulder, on_line) &&
-				    distance(shoulder, seed_root[li]) < 0.08 * frame.height) {
-					sk.set(root, shoulder, feat, 0.8f);
-					arm_root[li] = on_line;
-					angle = fit_middle_joint(limb, arm_root[li], sk.p[end], ratio, joint, by_angle);
-					sk.set(mid, joint, by_angle ? feat : fb, by_angle ? 0.8f : 0.6f);
-				}
-				if (report) report->limbs[li].knee_or_elbow_angle_degrees = float(angle);
 			}
+			if (report) report->limbs[li].knee_or_elbow_angle_degrees = float(angle);
 		}
 	for (int li = 0; li < 4; ++li) limbs[li].~Limb();
 	arena.release(limbs);

@@ -412,23 +412,8 @@ TEST_CASE("limbs: a large hole at the crotch gives the intact body's hips or a r
 	skelfit_synth::Human h = skelfit_synth::generate(p);
 	const skelfit_synth::Joint* rh = h.find("r_hip");
 	REQUIRE(rh != nullptr);
-	const size_t n = h.indices.size() / 3;
-	std::vector<std::pair<double, size_t>> by_distance;
-	for (size_t t = 0; t < n; ++t) {
-		double c[3] = {0, 0, 0};
-		for (int k = 0; k < 3; ++k)
-			for (int a = 0; a < 3; ++a) c[a] += h.positions[3 * h.indices[3 * t + size_t(k)] + size_t(a)] / 3;
-		double target[3] = {rh->position[0] * 0.4, rh->position[1] - 0.10, rh->position[2]};
-		double d = 0;
-		for (int a = 0; a < 3; ++a) d += (c[a] - target[a]) * (c[a] - target[a]);
-		by_distance.emplace_back(d, t);
-	}
-	std::sort(by_distance.begin(), by_distance.end());
-	std::vector<char> drop(n, 0);
-	for (size_t i = 0; i < n / 20; ++i) drop[by_distance[i].second] = 1;
-	std::vector<uint32_t> kept;
-	for (size_t t = 0; t < n; ++t)
-		if (!drop[t]) kept.insert(kept.end(), {h.indices[3 * t], h.indices[3 * t + 1], h.indices[3 * t + 2]});
+	const double target[3] = {rh->position[0] * 0.4, rh->position[1] - 0.10, rh->position[2]};
+	std::vector<uint32_t> kept = skelfit_test::without_patch(h.positions, h.indices, target, 0.05);
 	skelfit_test::Fit intact = skelfit_test::fit(h.positions, h.indices), f = skelfit_test::fit(h.positions, kept);
 	REQUIRE(intact.status == SKELFIT_OK);
 	if (f.status == SKELFIT_OK) {
@@ -442,29 +427,8 @@ TEST_CASE("limbs: a large hole at the crotch gives the intact body's hips or a r
 	}
 }
 
-// The triangles nearest to `target` (by centroid), `fraction` of them, removed: one round patch hole.
-static std::vector<uint32_t> without_patch(const std::vector<float>& positions, const std::vector<uint32_t>& indices,
-                                           const double target[3], double fraction) {
-	const size_t n = indices.size() / 3;
-	std::vector<std::pair<double, size_t>> by_distance;
-	for (size_t t = 0; t < n; ++t) {
-		double c[3] = {0, 0, 0};
-		for (int k = 0; k < 3; ++k)
-			for (int a = 0; a < 3; ++a) c[a] += positions[3 * indices[3 * t + size_t(k)] + size_t(a)] / 3;
-		double d = 0;
-		for (int a = 0; a < 3; ++a) d += (c[a] - target[a]) * (c[a] - target[a]);
-		by_distance.emplace_back(d, t);
-	}
-	std::sort(by_distance.begin(), by_distance.end());
-	std::vector<char> drop(n, 0);
-	for (size_t i = 0; i < size_t(double(n) * fraction); ++i) drop[by_distance[i].second] = 1;
-	std::vector<uint32_t> kept;
-	for (size_t t = 0; t < n; ++t)
-		if (!drop[t]) kept.insert(kept.end(), {indices[3 * t], indices[3 * t + 1], indices[3 * t + 2]});
-	return kept;
-}
 static std::vector<uint32_t> without_patch(const skelfit_synth::Human& h, const double target[3], double fraction) {
-	return without_patch(h.positions, h.indices, target, fraction);
+	return skelfit_test::without_patch(h.positions, h.indices, target, fraction);
 }
 
 TEST_CASE("limbs: a hole over the upper arm or the hand gives limb joints near the intact fit's or a refusal") {
@@ -533,7 +497,7 @@ TEST_CASE("limbs: a hole under one arm does not move the median plane, the crotc
 			CAPTURE(fraction);
 			double target[3] = {sh[0] - 0.01, sh[1] - 0.08, sh[2]};
 			skelfit_test::Fit f = skelfit_test::fit(
-			    m.mesh.positions, without_patch(m.mesh.positions, m.mesh.indices, target, fraction), &o);
+			    m.mesh.positions, skelfit_test::without_patch(m.mesh.positions, m.mesh.indices, target, fraction), &o);
 			if (f.status != SKELFIT_OK) {
 				CHECK(f.status == SKELFIT_ERROR_NOT_HUMAN);
 				continue;

@@ -137,25 +137,9 @@ TEST_CASE("spine: a head open at the crown (a scan without the top of the head) 
 	double top[3] = {0, 0, 0};
 	for (size_t i = 1; i < h.positions.size(); i += 3)
 		if (h.positions[i] > top[1]) top[0] = h.positions[i - 1], top[1] = h.positions[i], top[2] = h.positions[i + 1];
-	const size_t n = h.indices.size() / 3;
-	std::vector<std::pair<double, size_t>> by_distance;
-	for (size_t t = 0; t < n; ++t) {
-		double d = 0;
-		for (int a = 0; a < 3; ++a) {
-			double c = 0;
-			for (int k = 0; k < 3; ++k) c += h.positions[3 * h.indices[3 * t + size_t(k)] + size_t(a)] / 3;
-			d += (c - top[a]) * (c - top[a]);
-		}
-		by_distance.emplace_back(d, t);
-	}
-	std::sort(by_distance.begin(), by_distance.end());
 	for (double fraction : {0.005, 0.01}) {
 		CAPTURE(fraction);
-		std::vector<char> drop(n, 0);
-		for (size_t i = 0; i < size_t(double(n) * fraction); ++i) drop[by_distance[i].second] = 1;
-		std::vector<uint32_t> kept;
-		for (size_t t = 0; t < n; ++t)
-			if (!drop[t]) kept.insert(kept.end(), {h.indices[3 * t], h.indices[3 * t + 1], h.indices[3 * t + 2]});
+		std::vector<uint32_t> kept = skelfit_test::without_patch(h.positions, h.indices, top, fraction);
 		skelfit_test::Fit f = skelfit_test::fit(h.positions, kept);
 		REQUIRE(f.status == SKELFIT_OK);
 		CHECK(f.report.open_edges > 16); // the crown's rim is left open

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "skelfit.hpp"
@@ -71,6 +72,28 @@ inline Fit fit(const std::vector<float>& positions, const std::vector<uint32_t>&
 	f.status = skelfit_fit(f.joints, SKELFIT_JOINT_COUNT, &f.count, indices.data(), indices.size(), positions.data(),
 	                       positions.size() / 3, 3 * sizeof(float), rough, rough_count, options, &f.report);
 	return f;
+}
+
+// The triangles nearest to `target` (by centroid), `fraction` of them, removed: one round patch hole.
+inline std::vector<uint32_t> without_patch(const std::vector<float>& positions, const std::vector<uint32_t>& indices,
+                                           const double target[3], double fraction) {
+	const size_t n = indices.size() / 3;
+	std::vector<std::pair<double, size_t>> by_distance;
+	for (size_t t = 0; t < n; ++t) {
+		double c[3] = {0, 0, 0};
+		for (int k = 0; k < 3; ++k)
+			for (int a = 0; a < 3; ++a) c[a] += positions[3 * indices[3 * t + size_t(k)] + size_t(a)] / 3;
+		double d = 0;
+		for (int a = 0; a < 3; ++a) d += (c[a] - target[a]) * (c[a] - target[a]);
+		by_distance.emplace_back(d, t);
+	}
+	std::sort(by_distance.begin(), by_distance.end());
+	std::vector<char> drop(n, 0);
+	for (size_t i = 0; i < size_t(double(n) * fraction); ++i) drop[by_distance[i].second] = 1;
+	std::vector<uint32_t> kept;
+	for (size_t t = 0; t < n; ++t)
+		if (!drop[t]) kept.insert(kept.end(), {indices[3 * t], indices[3 * t + 1], indices[3 * t + 2]});
+	return kept;
 }
 
 } // namespace skelfit_test
