@@ -442,6 +442,32 @@ static Pca3 pca3(const Vec3* points, const double* weights, size_t n) {
 // [SECTION] banded solver
 namespace skelfit {
 
+// Solves the 3 x 3 system whose augmented matrix [A | b] is m (m is overwritten) by Gaussian elimination with
+// partial pivoting; false for a (numerically) singular A.
+static bool solve3(double m[3][4], double x[3]) {
+	double scale = 0;
+	for (int r = 0; r < 3; ++r)
+		for (int c = 0; c < 3; ++c) scale = std::max(scale, fabs(m[r][c]));
+	if (!(scale > 0)) return false;
+	for (int c = 0; c < 3; ++c) {
+		int p = c;
+		for (int r = c + 1; r < 3; ++r)
+			if (fabs(m[r][c]) > fabs(m[p][c])) p = r;
+		if (!(fabs(m[p][c]) > 1e-12 * scale)) return false;
+		for (int k = 0; k < 4; ++k) std::swap(m[c][k], m[p][k]);
+		for (int r = c + 1; r < 3; ++r) {
+			double f = m[r][c] / m[c][c];
+			for (int k = c; k < 4; ++k) m[r][k] -= f * m[c][k];
+		}
+	}
+	for (int r = 2; r >= 0; --r) {
+		double v = m[r][3];
+		for (int k = r + 1; k < 3; ++k) v -= m[r][k] * x[k];
+		x[r] = v / m[r][r];
+	}
+	return true;
+}
+
 // Solves A x = b in place (b becomes x) for an n x n band matrix with kl sub- and ku super-diagonals,
 // by Gaussian elimination with partial pivoting. `band` holds row i at band[i * W + (j - i + kl)] for
 // j - i in [-kl, ku], with W = 2 kl + ku + 1 (the extra kl columns take the pivoting fill-in; zero them).
@@ -2957,11 +2983,12 @@ struct Silhouette {
 	double h0 = 0, dh = 0; // sample k is at height h0 + k dh (above h_min)
 	int count = 0;
 	Buf<double> front, back;    // NaN where the segment has no point at that height
+	Buf<Vec2> back_points;      // the section's own points on the back segment, (d, h), ascending in h
 	double lateral = 0;         // offset of the median plane along left
 	Vec3 crotch;                // lowest point of the silhouette
 	bool crotch_in_gap = false; // ... where the section is open (a hole there): the spline bridges it, no crotch
 	double crotch_bound = 0;    // ... then the height of the hole's lower rim on the silhouette
-	explicit Silhouette(Arena& a) : front(a), back(a) {}
+	explicit Silhouette(Arena& a) : front(a), back(a), back_points(a) {}
 };
 
 struct TorsoPoints {
@@ -3051,6 +3078,24 @@ static bool torso_silhouette(Arena& arena, const Mesh& m, const Frame& f, double
 			if (isnan(e) || (is_front ? d > e : d < e)) e = d;
 		}
 	}
+	// The section's own points on the back (the spline passes through them at integer parameters): where the
+	// mesh is coarse, an extremum between them is estimated from them (hollow), not from the spline's shape.
+	for (uint32_t j = 0; j < loop.count; ++j) {
+		size_t i = size_t(j) * 4;
+		int arc = ((i + ns - lo) % ns) <= ((hi + ns - lo) % ns) ? 0 : 1;
+		if (arc != front_arc && !out.back_points.push_back(Vec2(q[i].x, q[i].y))) return false;
+	}
+	std::sort(out.back_points.begin(), out.back_points.end(), [](Vec2 a, Vec2 b) { return a.y < b.y; });
+	// A vertex on the plane is crossed twice (by the edges on either side); keep one.
+	size_t kept = 0;
+	for (size_t i = 0; i < out.back_points.size(); ++i) {
+		Vec2 p = out.back_points[i];
+		if (kept && fabs(p.y - out.back_points[kept - 1].y) < 1e-4 * H &&
+		    fabs(p.x - out.back_points[kept - 1].x) < 1e-4 * H)
+			continue;
+		out.back_points[kept++] = p;
+	}
+	if (!out.back_points.resize(kept)) return false;
 	// Fill gaps (heights an arc does not reach) from the neighbours.
 	for (int pass = 0; pass < 2; ++pass) {
 		Buf<double>& env = pass == 0 ? out.front : out.back;
@@ -3096,31 +3141,103 @@ static int envelope_extremum(const Silhouette& s, const Buf<double>& env, double
 	return plateau_centre(s, env, best, k0, k1, sign);
 }
 
-// Deepest point of the back envelope (largest d) below the chord from height ha to hb; false if the back never
-// rises above the chord (no hollow).
-static bool hollow(const Silhouette& s, double ha, double hb, int& best) {
+// Deepest point of the back envelope (largest d) below the chord from height ha to hb, as height h and depth d;
+// false if the back never rises above the chord (no hollow).
+static bool hollow(const Silhouette& s, double ha, double hb, double& h_out, double& d_out) {
 	int k0 = std::max(0, int(lround((ha - s.h0) / s.dh))), k1 = std::min(s.count - 1, int(lround((hb - s.h0) / s.dh)));
-	best = k0;
-	if (k1 <= k0 + 1) return false;
+	int best = k0;
+	auto done = [&](int k) {
+		h_out = s.h0 + k * s.dh;
+		d_out = s.back[size_t(k)];
+	};
+	if (k1 <= k0 + 1) {
+		done(best);
+		return false;
+	}
 	double d0 = s.back[size_t(k0)], d1 = s.back[size_t(k1)], depth = 0;
+	double hk0 = s.h0 + k0 * s.dh, hk1 = s.h0 + k1 * s.dh;
+	auto chord = [&](double h) { return d0 + (d1 - d0) * (h - hk0) / (hk1 - hk0); };
 	for (int k = k0 + 1; k < k1; ++k) {
-		double chord = d0 + (d1 - d0) * double(k - k0) / double(k1 - k0);
-		if (s.back[size_t(k)] - chord > depth) {
-			depth = s.back[size_t(k)] - chord;
+		if (s.back[size_t(k)] - chord(s.h0 + k * s.dh) > depth) {
+			depth = s.back[size_t(k)] - chord(s.h0 + k * s.dh);
 			best = k;
 		}
 	}
 	if (depth == 0) {
-		best = (k0 + k1) / 2;
+		done((k0 + k1) / 2);
 		return false;
 	}
 	// As for the bulges (plateau_centre): the middle of the run within 0.6% of H of the deepest point.
 	double tol = 0.006 * s.dh / 0.002;
-	auto depth_at = [&](int k) { return s.back[size_t(k)] - (d0 + (d1 - d0) * double(k - k0) / double(k1 - k0)); };
+	auto depth_at = [&](int k) { return s.back[size_t(k)] - chord(s.h0 + k * s.dh); };
 	int a = best, b = best;
 	while (a > k0 + 1 && depth_at(a - 1) >= depth - tol) --a;
 	while (b < k1 - 1 && depth_at(b + 1) >= depth - tol) ++b;
 	best = (a + b) / 2;
+	done(best);
+	// Departure, for coarse meshes: a hollow is concave, so between two vertices the mesh's facet cuts across it
+	// and the section's deepest point is whichever vertex lies nearest the true bottom (male1591, a 3k proxy of
+	// male_average: 14 mm above the 27k mesh's, with vertices 4 and 9 cm away on either side). The vertices lie on
+	// the surface, so the bottom is estimated from them: the vertex of the least-squares parabola of depth over
+	// height through the section's own points within 3% of H of the plateau's middle (at least two on each side,
+	// the nearest ones if the window has fewer), if it opens downwards and lies among those points.
+	const double H = s.dh / 0.002, W = 0.03 * H;
+	const size_t np = s.back_points.size();
+	// Points inside the chord's span and on the envelope (not a fold in front of it).
+	auto usable = [&](size_t i) {
+		Vec2 p = s.back_points[i];
+		int k = int(lround((p.y - s.h0) / s.dh));
+		return p.y > hk0 && p.y < hk1 && k >= 0 && k < s.count && p.x <= s.back[size_t(k)] + 0.002 * H;
+	};
+	// The window's centre: the deepest of the section's points on the plateau.
+	double hc = h_out, best_depth = -DBL_MAX;
+	for (size_t i = 0; i < np; ++i) {
+		Vec2 p = s.back_points[i];
+		if (usable(i) && p.y >= s.h0 + a * s.dh && p.y <= s.h0 + b * s.dh && p.x - chord(p.y) > best_depth) {
+			best_depth = p.x - chord(p.y);
+			hc = p.y;
+		}
+	}
+	double m[3][4] = {};
+	int below = 0, above = 0;
+	double lo = DBL_MAX, hi = -DBL_MAX;
+	auto add = [&](Vec2 p) {
+		double x = (p.y - hc) / W, y = (p.x - chord(p.y)) / W;
+		double row[3] = {x * x, x, 1};
+		for (int r = 0; r < 3; ++r) {
+			for (int c = 0; c < 3; ++c) m[r][c] += row[r] * row[c];
+			m[r][3] += row[r] * y;
+		}
+		lo = std::min(lo, p.y);
+		hi = std::max(hi, p.y);
+	};
+	size_t first = np; // first usable point above hc
+	for (size_t i = 0; i < np; ++i) {
+		if (!usable(i)) continue;
+		Vec2 p = s.back_points[i];
+		if (p.y > hc && first == np) first = i;
+		if (fabs(p.y - hc) > W) continue;
+		add(p);
+		if (p.y != hc) (p.y < hc ? below : above)++;
+	}
+	for (size_t i = first; i-- > 0 && below < 1;)
+		if (usable(i) && hc - s.back_points[i].y > W) {
+			add(s.back_points[i]);
+			++below;
+		}
+	for (size_t i = first; i < np && above < 1; ++i)
+		if (usable(i) && s.back_points[i].y - hc > W) {
+			add(s.back_points[i]);
+			++above;
+		}
+	if (below < 1 || above < 1) return true;
+	double coef[3];
+	if (!solve3(m, coef) || !(coef[0] < 0)) return true;
+	double h = hc - 0.5 * coef[1] / coef[0] * W;
+	if (!(h > lo && h < hi)) return true;
+	h_out = h;
+	int k = std::min(std::max(int(lround((h - s.h0) / s.dh)), 0), s.count - 1);
+	d_out = s.back[size_t(k)];
 	return true;
 }
 
@@ -3144,12 +3261,10 @@ static void torso_points(const Silhouette& s, double h_skull, TorsoPoints& tp) {
 	int ko = envelope_extremum(s, s.back, h_skull - 0.05 * S, h_skull + 0.25 * S, -1, occ_found);
 	// The hollows are the maxima of the back's depth below the chord between the neighbouring bulges: a weak
 	// lordosis (a straight neck) still has a well-defined deepest point that way.
-	tp.found[TorsoPoints::LUMBAR] = hollow(s, tp.h[TorsoPoints::SACROILIAC], tp.h[TorsoPoints::BACK], k);
-	tp.h[TorsoPoints::LUMBAR] = s.h0 + k * s.dh;
-	tp.d[TorsoPoints::LUMBAR] = s.back[size_t(k)];
-	tp.found[TorsoPoints::NECK] = hollow(s, tp.h[TorsoPoints::BACK], s.h0 + ko * s.dh, k);
-	tp.h[TorsoPoints::NECK] = s.h0 + k * s.dh;
-	tp.d[TorsoPoints::NECK] = s.back[size_t(k)];
+	tp.found[TorsoPoints::LUMBAR] = hollow(s, tp.h[TorsoPoints::SACROILIAC], tp.h[TorsoPoints::BACK],
+	                                       tp.h[TorsoPoints::LUMBAR], tp.d[TorsoPoints::LUMBAR]);
+	tp.found[TorsoPoints::NECK] =
+	    hollow(s, tp.h[TorsoPoints::BACK], s.h0 + ko * s.dh, tp.h[TorsoPoints::NECK], tp.d[TorsoPoints::NECK]);
 	bool dummy;
 	k = envelope_extremum(s, s.front, tp.h[TorsoPoints::BACK], tp.h[TorsoPoints::NECK], -1, dummy);
 	tp.h[TorsoPoints::THROAT] = s.h0 + k * s.dh;

@@ -133,7 +133,41 @@ Run fit(const skelfit_io::ObjMesh& mesh, bool hints) {
 }
 
 // Fits the mesh in both modes into c.
+// --save-meshes DIR: every mesh made here (not read from the data folder) is also written to DIR as NAME.obj,
+// with its truth as NAME.hanim.joints, so that a table row can be reproduced with the command-line tool.
+std::string save_dir;
+
+void save_mesh(const Case& c, const skelfit_io::ObjMesh& mesh) {
+	std::string obj = "# skelfit_eval: " + c.name + (c.note.empty() ? "" : " (" + c.note + ")") + "\n";
+	char line[96];
+	for (size_t i = 0; i + 2 < mesh.positions.size(); i += 3) {
+		snprintf(line, sizeof(line), "v %.9g %.9g %.9g\n", double(mesh.positions[i]), double(mesh.positions[i + 1]),
+		         double(mesh.positions[i + 2]));
+		obj += line;
+	}
+	for (size_t i = 0; i + 2 < mesh.indices.size(); i += 3) {
+		snprintf(line, sizeof(line), "f %u %u %u\n", mesh.indices[i] + 1, mesh.indices[i + 1] + 1,
+		         mesh.indices[i + 2] + 1);
+		obj += line;
+	}
+	std::string joints = "# name x y z\n";
+	for (int32_t j = 0; j < SKELFIT_JOINT_COUNT; j++) {
+		if (!c.has_truth[j]) continue;
+		snprintf(line, sizeof(line), "%s %.9g %.9g %.9g\n", skelfit_joint_name(j), c.truth[j][0], c.truth[j][1],
+		         c.truth[j][2]);
+		joints += line;
+	}
+	for (const auto& file : {std::make_pair(save_dir + "/" + c.name + ".obj", &obj),
+	                         std::make_pair(save_dir + "/" + c.name + ".hanim.joints", &joints)}) {
+		FILE* f = fopen(file.first.c_str(), "wb");
+		bool ok = f && fwrite(file.second->data(), 1, file.second->size(), f) == file.second->size();
+		if (f && fclose(f) != 0) ok = false;
+		if (!ok) fprintf(stderr, "skelfit_eval: cannot write %s\n", file.first.c_str());
+	}
+}
+
 void fit_both(Case& c, const skelfit_io::ObjMesh& mesh, bool quiet) {
+	if (!save_dir.empty() && c.obj.empty()) save_mesh(c, mesh);
 	c.loaded = true;
 	c.triangles = mesh.indices.size() / 3;
 	if (!c.nominal) c.nominal = c.triangles;
@@ -783,7 +817,7 @@ void print_synth_tessellations(const std::vector<Case>& synth, size_t reference_
 
 const char* const usage_text =
     "usage: skelfit_eval [--data DIR] [--joint NAME]... [--section corpus|pose|tessellation|all] "
-    "[--quiet]\n";
+    "[--quiet] [--save-meshes DIR]\n";
 
 int usage_error(const std::string& message) {
 	fprintf(stderr, "skelfit_eval: %s\n%s", message.c_str(), usage_text);
@@ -804,22 +838,27 @@ int main(int argc, char** argv) {
 		std::string arg = argv[i];
 		if (arg == "-h" || arg == "--help") {
 			printf("%s", usage_text);
-			printf("Evaluates the fit, with and without up/front hints, in mm:\n"
-			       "  corpus        errors against the ground truth of the meshes of DIR (default ../shared/data or\n"
-			       "                $SKELFIT_DATA), per mesh and per joint\n"
-			       "  pose          segment lengths of synthetic humans over 20 arm/leg poses (paper §4)\n"
-			       "  tessellation  each tessellation's result against the 27k-triangle result (paper Table 1), for\n"
-			       "                the corpus groups and for synthetic humans\n"
-			       "--joint limits the per-mesh, per-joint and 'all joints' columns to the named H-Anim joints;\n"
-			       "--quiet leaves out the progress lines, the per-mesh table and the per-pose tables.\n");
+			printf(
+			    "Evaluates the fit, with and without up/front hints, in mm:\n"
+			    "  corpus        errors against the ground truth of the meshes of DIR (default ../shared/data or\n"
+			    "                $SKELFIT_DATA), per mesh and per joint\n"
+			    "  pose          segment lengths of synthetic humans over 20 arm/leg poses (paper §4)\n"
+			    "  tessellation  each tessellation's result against the 27k-triangle result (paper Table 1), for\n"
+			    "                the corpus groups and for synthetic humans\n"
+			    "--joint limits the per-mesh, per-joint and 'all joints' columns to the named H-Anim joints;\n"
+			    "--quiet leaves out the progress lines, the per-mesh table and the per-pose tables;\n"
+			    "--save-meshes writes every mesh made here (decimated, clustered, synthetic) with its truth to DIR.\n");
 			return 0;
 		} else if (arg == "--quiet") {
 			quiet = true;
-		} else if (arg == "--data" || arg == "--joint" || arg == "--section") {
+		} else if (arg == "--data" || arg == "--joint" || arg == "--section" || arg == "--save-meshes") {
 			if (i + 1 >= argc) return usage_error(arg + " needs a value");
 			std::string value = argv[++i];
 			if (arg == "--data") {
 				data = value;
+			} else if (arg == "--save-meshes") {
+				if (!is_directory(value)) return usage_error("--save-meshes: no folder '" + value + "'");
+				save_dir = value;
 			} else if (arg == "--section") {
 				if (value != "corpus" && value != "pose" && value != "tessellation" && value != "all")
 					return usage_error("unknown section '" + value + "'");

@@ -242,7 +242,8 @@ void print_vector(FILE* f, const char* label, const float* v) {
 }
 
 // A human-readable summary of everything the report holds.
-void print_report(FILE* f, const skelfit_report& r, double milliseconds) {
+void print_report(FILE* f, const skelfit_report& r, const skelfit_joint* joints, uint32_t joint_count,
+                  double milliseconds) {
 	fprintf(f, "skelfit report: %s, %.1f ms\n", r.status == SKELFIT_OK ? "ok" : skelfit_status_string(r.status),
 	        milliseconds);
 	if (r.status != SKELFIT_OK) fprintf(f, "  failed stage: %s\n", stage_name(r.failed_stage));
@@ -285,6 +286,17 @@ void print_report(FILE* f, const skelfit_report& r, double milliseconds) {
 	for (int l = 0; l < 4; l++)
 		fprintf(f, "  %-10s %u slices, length %.4f, smallest angle %.1f deg\n", limb_names[l], r.limbs[l].slice_count,
 		        double(r.limbs[l].length), double(r.limbs[l].knee_or_elbow_angle_degrees));
+	// The fitted joints, with how each was placed.
+	if (joint_count) fprintf(f, "joints: position, confidence, how placed\n");
+	static const char* const flag_names[] = {"valid", "feature", "fallback", "prealigned", "rough", "derived"};
+	for (uint32_t i = 0; i < joint_count; i++) {
+		const skelfit_joint& j = joints[i];
+		std::string how;
+		for (uint32_t bit = 1; bit < 6; bit++)
+			if (j.flags & (1u << bit)) how += std::string(how.empty() ? "" : ",") + flag_names[bit];
+		fprintf(f, "  %-22s %10.4f %10.4f %10.4f  %.2f  %s\n", skelfit_joint_name(j.id), double(j.position[0]),
+		        double(j.position[1]), double(j.position[2]), double(j.confidence), how.empty() ? "-" : how.c_str());
+	}
 }
 
 // The second heading line of the --svg picture: mesh size and how the body frame was found.
@@ -343,7 +355,7 @@ int main(int argc, char** argv) {
 	                mesh.positions.data(), mesh.positions.size() / 3, 3 * sizeof(float),
 	                rough.empty() ? nullptr : rough.data(), rough.size(), &options, &report);
 	double milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-	if (args.report) print_report(stderr, report, milliseconds);
+	if (args.report) print_report(stderr, report, joints.data(), status == SKELFIT_OK ? joint_count : 0, milliseconds);
 	if (status != SKELFIT_OK) {
 		std::string message = args.mesh + ": " + skelfit_status_string(status);
 		if (report.failed_stage != SKELFIT_STAGE_NONE)

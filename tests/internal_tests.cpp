@@ -13,4 +13,5 @@
 #include "internal_curves.inl"
 #include "internal_prepare.inl"
 #include "internal_sections.inl"
+#include "internal_torso.inl"
 #include "internal_prealign.inl"

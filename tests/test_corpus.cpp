@@ -214,3 +214,33 @@ TEST_CASE("corpus: tessellation barely moves the skull base and C7/T1 (paper Tab
 			CHECK(skelfit_test::distance(f.joints[id].position, ref.joints[id].position) < 0.012);
 	}
 }
+
+TEST_CASE("corpus: paper Table 1 — mean difference of all 46 joints against the 27k result at most 5 mm from 3k up") {
+	if (!have_data("MakeHuman corpus")) return;
+	const auto& bs = bodies("makehuman/corpus");
+	auto find = [&](const char* n) -> const Body* {
+		for (const Body& b : bs)
+			if (b.name == n) return &b;
+		return nullptr;
+	};
+	const Body* base = find("male_average");
+	REQUIRE(base != nullptr);
+	for (bool hinted : {true, false}) {
+		CAPTURE(hinted);
+		skelfit_test::Fit ref = fit_body(*base, hinted);
+		REQUIRE(ref.status == SKELFIT_OK);
+		// The corpus's own tessellations of the body: the 3k proxy (a separately modelled surface) and the 107k
+		// subdivision.
+		for (const char* other : {"male_average__male1591", "male_average__sub1"}) {
+			const Body* b = find(other);
+			REQUIRE(b != nullptr);
+			CAPTURE(other);
+			skelfit_test::Fit f = fit_body(*b, hinted);
+			REQUIRE(f.status == SKELFIT_OK);
+			double sum = 0;
+			for (int id = 0; id < SKELFIT_JOINT_COUNT; ++id)
+				sum += skelfit_test::distance(f.joints[id].position, ref.joints[id].position);
+			CHECK(sum / SKELFIT_JOINT_COUNT < 0.005);
+		}
+	}
+}

@@ -1,0 +1,80 @@
+// Torso: the small dense solver and the lumbar hollow's estimate on coarse section points.
+
+namespace skelfit_itest {
+
+using namespace skelfit;
+
+TEST_CASE("torso: solve3 solves well-posed 3x3 systems and refuses singular ones") {
+	Rng rng(11);
+	for (int trial = 0; trial < 200; ++trial) {
+		double a[3][3], x[3], m[3][4], got[3];
+		for (int r = 0; r < 3; ++r) {
+			x[r] = rng.uniform(-5, 5);
+			for (int c = 0; c < 3; ++c) a[r][c] = rng.uniform(-1, 1) + (r == c ? 2.0 : 0.0);
+		}
+		for (int r = 0; r < 3; ++r) {
+			m[r][3] = 0;
+			for (int c = 0; c < 3; ++c) {
+				m[r][c] = a[r][c];
+				m[r][3] += a[r][c] * x[c];
+			}
+		}
+		REQUIRE(solve3(m, got));
+		for (int r = 0; r < 3; ++r) CHECK(fabs(got[r] - x[r]) < 1e-9);
+	}
+	// Rows 0 and 2 equal: singular.
+	double m[3][4] = {{1, 2, 3, 1}, {0, 1, 4, 2}, {1, 2, 3, 5}}, got[3];
+	CHECK_FALSE(solve3(m, got));
+	double zero[3][4] = {};
+	CHECK_FALSE(solve3(zero, got));
+}
+
+// A back whose lumbar hollow is a skewed bump d(h) = base + D x^2 (1 - x)^3 / max, x = (h - ha) / (hb - ha), deepest
+// at x = 0.4; seen through a coarse mesh: section points every `spacing` (vertices on the surface), the envelope
+// between them straight (the facets), as torso_silhouette builds it.
+static double hollow_estimate(Arena& arena, double spacing, double phase, double H) {
+	const double ha = 0.50 * H, hb = 0.80 * H, D = 0.014 * H, base = -0.04 * H;
+	auto bump = [&](double h) {
+		double x = std::min(std::max((h - ha) / (hb - ha), 0.0), 1.0);
+		return base + D * x * x * (1 - x) * (1 - x) * (1 - x) / (0.16 * 0.216);
+	};
+	Silhouette s(arena);
+	s.dh = 0.002 * H;
+	s.h0 = 0.40 * H;
+	s.count = int(0.5 * H / s.dh) + 1;
+	REQUIRE(s.back.resize(size_t(s.count)));
+	REQUIRE(s.front.resize(size_t(s.count)));
+	std::vector<Vec2> pts;
+	for (double h = s.h0 + phase * spacing; h < s.h0 + s.count * s.dh; h += spacing) pts.push_back(Vec2(bump(h), h));
+	for (Vec2 p : pts) REQUIRE(s.back_points.push_back(p));
+	for (int k = 0; k < s.count; ++k) {
+		double h = s.h0 + k * s.dh;
+		size_t i = 0;
+		while (i + 2 < pts.size() && pts[i + 1].y < h) ++i;
+		double t = std::min(std::max((h - pts[i].y) / (pts[i + 1].y - pts[i].y), 0.0), 1.0);
+		s.back[size_t(k)] = pts[i].x + t * (pts[i + 1].x - pts[i].x);
+		s.front[size_t(k)] = 0.1 * H;
+	}
+	double h = 0, d = 0;
+	REQUIRE(hollow(s, ha, hb, h, d));
+	return h - (ha + 0.4 * (hb - ha));
+}
+
+TEST_CASE("torso: the lumbar hollow is found between coarse section points, whatever their phase") {
+	Arena arena(nullptr);
+	const double H = 1.75;
+	// Points 1 cm apart (a fine mesh) and 5..9 cm apart (a 3k proxy's back): the deepest point within a tenth of
+	// the spacing (at least 2 mm) of the true one in every phase. The deepest section point alone is off by up to
+	// half the spacing (45 mm), and so was the hollow's estimate before (14 mm on male1591, a 3k proxy).
+	for (double spacing : {0.01, 0.05, 0.07, 0.09}) {
+		for (double phase = 0; phase < 1; phase += 0.125) {
+			CAPTURE(spacing);
+			CAPTURE(phase);
+			CHECK(fabs(hollow_estimate(arena, spacing, phase, H)) < std::max(0.002, 0.1 * spacing));
+		}
+	}
+	// Scale invariant: the same body at 1/1000 of the size.
+	CHECK(fabs(hollow_estimate(arena, 0.07e-3, 0.375, H * 1e-3)) < 0.007e-3);
+}
+
+} // namespace skelfit_itest
