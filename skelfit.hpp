@@ -244,6 +244,14 @@ typedef struct skelfit_limb_report {
 } skelfit_limb_report;
 
 #define SKELFIT_MAX_SPINE_CONTROL_POINTS 8
+#define SKELFIT_MAX_LIMB_SLICES 64
+
+/* One Plumber slice of a limb (§3.3): the section curve where a sphere around the limb's axis cuts it. */
+typedef struct skelfit_slice {
+	float centroid[3];  /* barycentre of the section curve */
+	float perimeter;    /* its length */
+	float diameters[2]; /* its extents along its two principal axes in the section's plane ([0] the first) */
+} skelfit_slice;
 
 typedef struct skelfit_report {
 	uint32_t struct_size; /* sizeof(skelfit_report) or 0; filled by the library */
@@ -290,6 +298,12 @@ typedef struct skelfit_report {
 	/* the cues for the front's sign (§3.1), > 0 votes for the chosen front's head axis: [0] face (sharpest
 	 * protrusion, the nose), [1] feet (pointing forward from the ankles), [2] neck (behind the head), [3] unused */
 	float front_votes[4];
+
+	/* the Plumber slices of each limb (order as limbs[]), proximal to distal: limb_slices_stored[i] of them,
+	 * all limbs[i].slice_count when that is at most SKELFIT_MAX_LIMB_SLICES, else an evenly spaced subset
+	 * that keeps the first and the last */
+	uint32_t limb_slices_stored[4];
+	skelfit_slice limb_slices[4][SKELFIT_MAX_LIMB_SLICES];
 
 	uint32_t reserved[60];
 } skelfit_report;

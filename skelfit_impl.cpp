@@ -4446,6 +4446,16 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 			double len = 0;
 			for (int i = 1; i < limb.count; ++i) len += distance(limb.s[i].centroid, limb.s[i - 1].centroid);
 			report->limbs[li].length = float(len);
+			int stored = std::min(limb.count, SKELFIT_MAX_LIMB_SLICES);
+			report->limb_slices_stored[li] = uint32_t(stored);
+			for (int k = 0; k < stored; ++k) {
+				int i = stored > 1 ? int(lround(double(k) * (limb.count - 1) / (stored - 1))) : 0;
+				skelfit_slice& out = report->limb_slices[li][k];
+				store(out.centroid, limb.s[i].centroid);
+				out.perimeter = float(limb.s[i].perimeter);
+				out.diameters[0] = float(limb.s[i].diameter[0]);
+				out.diameters[1] = float(limb.s[i].diameter[1]);
+			}
 		}
 		if (leg) {
 			Vec3 ankle;

@@ -45,7 +45,7 @@ class Report(ctypes.Structure):
 	            ("warnings", ctypes.c_uint32), ("stages_done", ctypes.c_uint32), ("message", ctypes.c_char * 124),
 	            ("input_vertices", ctypes.c_uint32), ("input_triangles", ctypes.c_uint32),
 	            ("prepare_rest", ctypes.c_uint32 * 6), ("bbox_min", Vec3), ("bbox_max", Vec3), ("frame", Frame),
-	            ("rest", ctypes.c_uint8 * 1256)]
+	            ("rest", ctypes.c_uint8 * 7416)]
 
 
 def load_library(path):

@@ -283,9 +283,18 @@ void print_report(FILE* f, const skelfit_report& r, const skelfit_joint* joints,
 		if (r.points[i].valid) print_vector(f, point_names[i], r.points[i].position);
 	fprintf(f, "spine control points: %u\n", r.spine_control_count);
 	static const char* const limb_names[4] = {"left leg", "right leg", "left arm", "right arm"};
-	for (int l = 0; l < 4; l++)
+	for (int l = 0; l < 4; l++) {
 		fprintf(f, "  %-10s %u slices, length %.4f, smallest angle %.1f deg\n", limb_names[l], r.limbs[l].slice_count,
 		        double(r.limbs[l].length), double(r.limbs[l].knee_or_elbow_angle_degrees));
+		// The slices themselves: centroid, perimeter, the two diameters.
+		uint32_t stored = std::min<uint32_t>(r.limb_slices_stored[l], SKELFIT_MAX_LIMB_SLICES);
+		for (uint32_t k = 0; k < stored; k++) {
+			const skelfit_slice& s = r.limb_slices[l][k];
+			fprintf(f, "    %2u %10.4f %10.4f %10.4f  perimeter %.4f  diameters %.4f %.4f\n", k, double(s.centroid[0]),
+			        double(s.centroid[1]), double(s.centroid[2]), double(s.perimeter), double(s.diameters[0]),
+			        double(s.diameters[1]));
+		}
+	}
 	// The fitted joints, with how each was placed.
 	if (joint_count) fprintf(f, "joints: position, confidence, how placed\n");
 	static const char* const flag_names[] = {"valid", "feature", "fallback", "prealigned", "rough", "derived"};

@@ -328,6 +328,31 @@ inline void overlay(std::string& s, const Input& in, const View& view, bool labe
 		s += "/>\n";
 	}
 	s += "</g>\n";
+	// The limbs' Plumber slices: their centroids joined proximal to distal, a dot each.
+	s += "<g class=\"slices\">\n";
+	for (int l = 0; l < 4; l++) {
+		uint32_t stored = std::min<uint32_t>(r.limb_slices_stored[l], SKELFIT_MAX_LIMB_SLICES);
+		if (stored < 2) continue;
+		s += "<polyline points=\"";
+		for (uint32_t k = 0; k < stored; k++) {
+			const float* c = r.limb_slices[l][k].centroid;
+			if (!finite3(c)) continue;
+			number(s, view.x(c));
+			s += ',';
+			number(s, view.y(c));
+			s += ' ';
+		}
+		s += "\"/>\n";
+		for (uint32_t k = 0; k < stored; k++) {
+			const float* c = r.limb_slices[l][k].centroid;
+			if (!finite3(c)) continue;
+			s += "<circle";
+			attribute(s, "cx", view.x(c));
+			attribute(s, "cy", view.y(c));
+			s += " r=\"1.3\"/>\n";
+		}
+	}
+	s += "</g>\n";
 	// The spine control polygon.
 	uint32_t controls = std::min<uint32_t>(r.spine_control_count, SKELFIT_MAX_SPINE_CONTROL_POINTS);
 	if (controls > 0) {
@@ -462,6 +487,19 @@ inline void legend(std::string& s, const Input& in, double x, double y) {
 	attribute(s, "y", row - 6.5);
 	s += " width=\"5\" height=\"5\"/></g>\n";
 	label("spine control points");
+	s += "<g class=\"slices\"><polyline points=\"";
+	number(s, x + 1);
+	s += ',';
+	number(s, row - 4);
+	s += ' ';
+	number(s, x + 15);
+	s += ',';
+	number(s, row - 4);
+	s += "\"/><circle";
+	attribute(s, "cx", x + 8);
+	attribute(s, "cy", row - 4);
+	s += " r=\"1.3\"/></g>\n";
+	label("limb slice centroids (Plumber)");
 	s += "<g class=\"points\"><path d=\"M";
 	number(s, x + 5);
 	s += ' ';
@@ -600,6 +638,7 @@ inline Picture render(const Input& in) {
 	     ".seed{fill:none;stroke:#9a9a9a;stroke-width:1;stroke-dasharray:2 1.5;opacity:0.8}\n"
 	     ".spine polyline{fill:none;stroke:#c2185b;stroke-width:1.2}.spine rect{fill:#c2185b}\n"
 	     ".points path{fill:none;stroke:#5e35b1;stroke-width:1.4}\n"
+	     ".slices polyline{fill:none;stroke:#00838f;stroke-width:0.8}.slices circle{fill:#00838f}\n"
 	     ".title{font-size:15px;font-weight:bold;fill:#222}.subtitle{font-size:11px;fill:#444}\n"
 	     ".heading{font-size:13px;font-weight:bold;fill:#222}.side-note{font-size:10px;fill:#666}\n"
 	     ".key{font-size:11px;fill:#333}.note{font-size:10px;fill:#555}.label{font-size:9px;fill:#4527a0}\n"

@@ -89,6 +89,12 @@ C99_CHECK_LAYOUT(skelfit_frame, up_cue, 52);
 C99_CHECK_LAYOUT(skelfit_frame, front_cue, 56);
 C99_CHECK_LAYOUT(skelfit_frame, reserved, 60);
 
+/* skelfit_slice */
+C99_CHECK(sizeof(skelfit_slice) == 24);
+C99_CHECK_LAYOUT(skelfit_slice, centroid, 0);
+C99_CHECK_LAYOUT(skelfit_slice, perimeter, 12);
+C99_CHECK_LAYOUT(skelfit_slice, diameters, 16);
+
 /* skelfit_limb_report */
 C99_CHECK(sizeof(skelfit_limb_report) == 16);
 C99_CHECK_LAYOUT(skelfit_limb_report, slice_count, 0);
@@ -97,7 +103,7 @@ C99_CHECK_LAYOUT(skelfit_limb_report, knee_or_elbow_angle_degrees, 8);
 C99_CHECK_LAYOUT(skelfit_limb_report, flags, 12);
 
 /* skelfit_report: fixed-width fields only, so the layout is the same on every common ABI. */
-C99_CHECK(sizeof(skelfit_report) == 1520);
+C99_CHECK(sizeof(skelfit_report) == 7680);
 C99_CHECK_LAYOUT(skelfit_report, struct_size, 0);
 C99_CHECK_LAYOUT(skelfit_report, status, 4);
 C99_CHECK_LAYOUT(skelfit_report, failed_stage, 8);
@@ -127,7 +133,9 @@ C99_CHECK_LAYOUT(skelfit_report, spine_control, 1100);
 C99_CHECK_LAYOUT(skelfit_report, spine_control_count, 1196);
 C99_CHECK_LAYOUT(skelfit_report, limbs, 1200);
 C99_CHECK_LAYOUT(skelfit_report, front_votes, 1264);
-C99_CHECK_LAYOUT(skelfit_report, reserved, 1280);
+C99_CHECK_LAYOUT(skelfit_report, limb_slices_stored, 1280);
+C99_CHECK_LAYOUT(skelfit_report, limb_slices, 1296);
+C99_CHECK_LAYOUT(skelfit_report, reserved, 7440);
 
 /* The structs holding pointers have these layouts on the 64-bit ABIs (LP64) that CI runs. */
 #if defined(__x86_64__) || defined(__aarch64__)

@@ -24,6 +24,7 @@ c_int32, c_uint32, c_uint64, c_float = ctypes.c_int32, ctypes.c_uint32, ctypes.c
 JOINT_COUNT = 46
 POINT_COUNT = 16
 MAX_SPINE_CONTROL_POINTS = 8
+MAX_LIMB_SLICES = 64
 ALLOCATE = ctypes.CFUNCTYPE(ctypes.c_void_p, ctypes.c_void_p, ctypes.c_size_t)
 DEALLOCATE = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_void_p)
 
@@ -60,6 +61,10 @@ class LimbReport(ctypes.Structure):
 	            ("flags", c_uint32)]
 
 
+class Slice(ctypes.Structure):
+	_fields_ = [("centroid", c_float * 3), ("perimeter", c_float), ("diameters", c_float * 2)]
+
+
 class Report(ctypes.Structure):
 	_fields_ = [
 		("struct_size", c_uint32), ("status", c_int32), ("failed_stage", c_int32), ("warnings", c_uint32),
@@ -75,13 +80,14 @@ class Report(ctypes.Structure):
 		("spine_control_count", c_uint32),
 		("limbs", LimbReport * 4),
 		("front_votes", c_float * 4),
+		("limb_slices_stored", c_uint32 * 4), ("limb_slices", (Slice * MAX_LIMB_SLICES) * 4),
 		("reserved", c_uint32 * 60),
 	]
 
 
 MIRRORS = {"skelfit_joint": Joint, "skelfit_input_joint": InputJoint, "skelfit_allocator": Allocator,
            "skelfit_options": Options, "skelfit_point": Point, "skelfit_frame": Frame,
-           "skelfit_limb_report": LimbReport, "skelfit_report": Report}
+           "skelfit_limb_report": LimbReport, "skelfit_slice": Slice, "skelfit_report": Report}
 
 # Sizes and offsets as in tests/c99_check.c; the pointer-holding structs only for 64-bit pointers.
 LAYOUT = {
@@ -91,14 +97,16 @@ LAYOUT = {
 	"skelfit_frame": (64, {"origin": 0, "up": 12, "front": 24, "left": 36, "height": 48, "up_cue": 52,
 	                       "front_cue": 56, "reserved": 60}),
 	"skelfit_limb_report": (16, {"slice_count": 0, "length": 4, "knee_or_elbow_angle_degrees": 8, "flags": 12}),
-	"skelfit_report": (1520, {
+	"skelfit_slice": (24, {"centroid": 0, "perimeter": 12, "diameters": 16}),
+	"skelfit_report": (7680, {
 		"struct_size": 0, "status": 4, "failed_stage": 8, "warnings": 12, "stages_done": 16, "message": 20,
 		"input_vertices": 144, "input_triangles": 148, "welded_vertices": 152, "degenerate_triangles": 156,
 		"component_count": 160, "body_component_count": 164, "body_triangles": 168, "open_edges": 172,
 		"bbox_min": 176, "bbox_max": 188, "frame": 200, "prealign": 264, "prealign_mask": 816,
 		"sweep_slices": 824, "reserved0": 828, "head_slice_count": 832, "head_stop_reason": 836,
 		"head_max_diameter": 840, "points": 844, "spine_control": 1100, "spine_control_count": 1196,
-		"limbs": 1200, "front_votes": 1264, "reserved": 1280}),
+		"limbs": 1200, "front_votes": 1264, "limb_slices_stored": 1280, "limb_slices": 1296,
+		"reserved": 7440}),
 }
 LAYOUT_64 = {
 	"skelfit_allocator": (24, {"allocate": 0, "deallocate": 8, "user_data": 16}),

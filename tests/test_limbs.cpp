@@ -603,3 +603,49 @@ TEST_CASE("limbs: a coarse synthetic human (2k triangles) still gets every limb 
 		      0.06 * h.height);
 	}
 }
+
+TEST_CASE("limbs: the report holds each limb's Plumber slices, proximal to distal, along the generator's bones") {
+	for (double arms : {30.0, 90.0}) {
+		CAPTURE(arms);
+		skelfit_synth::Human h = synth(arms, 5);
+		skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
+		REQUIRE(f.status == SKELFIT_OK);
+		const double H = f.report.frame.height;
+		static const char* const bones[4][3] = {{"l_hip", "l_knee", "l_talocrural"},
+		                                        {"r_hip", "r_knee", "r_talocrural"},
+		                                        {"l_shoulder", "l_elbow", "l_radiocarpal"},
+		                                        {"r_shoulder", "r_elbow", "r_radiocarpal"}};
+		for (int li = 0; li < 4; ++li) {
+			CAPTURE(li);
+			uint32_t count = f.report.limbs[li].slice_count, stored = f.report.limb_slices_stored[li];
+			CHECK(stored == std::min<uint32_t>(count, SKELFIT_MAX_LIMB_SLICES));
+			CHECK(stored >= 12);
+			const double* a = h.find(bones[li][0])->position;
+			const double* b = h.find(bones[li][1])->position;
+			const double* c = h.find(bones[li][2])->position;
+			auto dist = [](const double* p, const double* q) {
+				return std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+				                 (p[2] - q[2]) * (p[2] - q[2]));
+			};
+			double first = 0, last = 0;
+			for (uint32_t k = 0; k < stored; ++k) {
+				const skelfit_slice& s = f.report.limb_slices[li][k];
+				// A closed curve's length is at least twice its extent in any direction.
+				CHECK(s.diameters[0] > 0);
+				CHECK(s.diameters[1] > 0);
+				CHECK(s.perimeter >= 1.99f * std::max(s.diameters[0], s.diameters[1]));
+				// Between the root and the end joint, each centroid lies near the bones (limb radii are under
+				// 0.05 H; a centroid sits well inside its tube).
+				double along = skelfit_test::distance(s.centroid, a) / dist(c, a);
+				if (k == 0) first = skelfit_test::distance(s.centroid, a);
+				if (k + 1 == stored) last = skelfit_test::distance(s.centroid, a);
+				if (along > 0.15 && along < 0.95)
+					CHECK(std::min(skelfit_test::segment_distance(s.centroid, a, b),
+					               skelfit_test::segment_distance(s.centroid, b, c)) < 0.03 * H);
+			}
+			// Proximal to distal: the last slice lies beyond the end joint's distance, the first near the root.
+			CHECK(first < 0.1 * H);
+			CHECK(last > 0.9 * dist(c, a));
+		}
+	}
+}

@@ -40,6 +40,21 @@ inline double distance(const float* a, const float* b) {
 	return std::sqrt(dx * dx + dy * dy + dz * dz);
 }
 
+// Distance from p to the segment a-b.
+inline double segment_distance(const float* p, const double* a, const double* b) {
+	double ab[3], ap[3], t = 0, len2 = 0;
+	for (int k = 0; k < 3; ++k) {
+		ab[k] = b[k] - a[k];
+		ap[k] = p[k] - a[k];
+		t += ab[k] * ap[k];
+		len2 += ab[k] * ab[k];
+	}
+	t = len2 > 0 ? std::min(1.0, std::max(0.0, t / len2)) : 0;
+	double d2 = 0;
+	for (int k = 0; k < 3; ++k) d2 += (ap[k] - t * ab[k]) * (ap[k] - t * ab[k]);
+	return std::sqrt(d2);
+}
+
 // Names NAME (sorted) of the NAME.obj files in dir that have a NAME.hanim.joints ground truth next to them.
 inline std::vector<std::string> meshes_with_truth(const std::string& dir) {
 	std::vector<std::string> names;
