@@ -250,7 +250,7 @@ typedef struct skelfit_limb_report {
 typedef struct skelfit_slice {
 	float centroid[3];  /* barycentre of the section curve */
 	float perimeter;    /* its length */
-	float diameters[2]; /* its extents along its two principal axes in the section's plane ([0] the first) */
+	float diameters[2]; /* its extents along its two principal axes: [0] the width >= [1] the thickness */
 } skelfit_slice;
 
 typedef struct skelfit_report {

@@ -3452,7 +3452,7 @@ struct GridIndex {
 struct LimbSlice {
 	Vec3 centroid;
 	double perimeter = 0;
-	double diameter[2] = {0, 0}; // principal diameters of the section curve
+	double diameter[2] = {0, 0}; // extents of the section curve along its principal axes: [0] width >= [1] thickness
 	Vec3 axis[2];                // their directions
 };
 
@@ -3465,6 +3465,13 @@ static LimbSlice slice_of(const Loop& l) {
 	for (int k = 0; k < 2; ++k) {
 		s.diameter[k] = l.diameter[k];
 		s.axis[k] = l.axis[k];
+	}
+	// The principal axes come ordered by the curve's second moment, its extents need not be: a nearly round
+	// section (a coarse wrist) can be wider across its second axis. Width is the larger extent, thickness the
+	// smaller (a 3k synthetic arm: the swapped pair put the wrist 47 mm up the forearm).
+	if (s.diameter[1] > s.diameter[0]) {
+		std::swap(s.diameter[0], s.diameter[1]);
+		std::swap(s.axis[0], s.axis[1]);
 	}
 	return s;
 }

@@ -1,4 +1,4 @@
-// Torso: the small dense solver and the lumbar hollow's estimate on coarse section points.
+// Torso and limb internals: the small dense solver, the lumbar hollow on coarse section points, slice measures.
 
 namespace skelfit_itest {
 
@@ -75,6 +75,37 @@ TEST_CASE("torso: the lumbar hollow is found between coarse section points, what
 	}
 	// Scale invariant: the same body at 1/1000 of the size.
 	CHECK(fabs(hollow_estimate(arena, 0.07e-3, 0.375, H * 1e-3)) < 0.007e-3);
+}
+
+} // namespace skelfit_itest
+
+namespace skelfit_itest {
+
+using namespace skelfit;
+
+TEST_CASE("limbs: a slice's width is its larger extent and its thickness the smaller, whatever the axes' order") {
+	Loop l;
+	l.centroid = Vec3(1, 2, 3);
+	l.perimeter = 0.2;
+	l.axis[0] = Vec3(1, 0, 0);
+	l.axis[1] = Vec3(0, 1, 0);
+	l.axis[2] = Vec3(0, 0, 1);
+	// A nearly round section whose second-moment order disagrees with its extents (a coarse wrist).
+	l.diameter[0] = 0.050;
+	l.diameter[1] = 0.053;
+	LimbSlice s = slice_of(l);
+	CHECK(s.diameter[0] == doctest::Approx(0.053));
+	CHECK(s.diameter[1] == doctest::Approx(0.050));
+	CHECK(s.axis[0].y == doctest::Approx(1.0));
+	CHECK(s.axis[1].x == doctest::Approx(1.0));
+	// Already in order: unchanged.
+	l.diameter[0] = 0.07;
+	l.diameter[1] = 0.04;
+	s = slice_of(l);
+	CHECK(s.diameter[0] == doctest::Approx(0.07));
+	CHECK(s.axis[0].x == doctest::Approx(1.0));
+	CHECK(s.perimeter == doctest::Approx(0.2));
+	CHECK(distance(s.centroid, Vec3(1, 2, 3)) == doctest::Approx(0.0));
 }
 
 } // namespace skelfit_itest
