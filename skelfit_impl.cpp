@@ -3125,6 +3125,80 @@ static int plateau_centre(const Silhouette& s, const Buf<double>& env, int best,
 	return (a + b) / 2;
 }
 
+// Departure, for coarse meshes. Between two vertices a facet cuts straight across a curved contour — inside a
+// bulge, outside a hollow — so the section's most extreme point is whichever vertex lies nearest the true
+// extremum (male1591, a 3k proxy of male_average: its lumbar hollow 14 mm above the 27k mesh's, with vertices 4
+// and 9 cm away on either side). The vertices lie on the surface, so the extremum is estimated from the
+// section's own points: the vertex of the least-squares parabola of value(p) over height through those within
+// 3% of H of the most extreme one on the plateau [pa, pb] (and at least the nearest one on each side beyond
+// that), if it opens downwards and lies among them. Only points strictly inside (ha, hb) and on the envelope (not
+// a fold in front of it) take part. On a fine mesh this is a local quadratic fit at a fixed scale. Used for the
+// hollows only: on the broad, flat bulges (buttocks, upper back) the parabola's vertex moved with the
+// tessellation instead (Table 1 on male1591 4.2 -> 7.2 mm, on a 6k decimation 2.7 -> 6.4 mm), so they keep the
+// plateau's middle.
+template <class Value>
+static bool refine_on_points(const Silhouette& s, double ha, double hb, double pa, double pb, Value value, double& h) {
+	const double H = s.dh / 0.002, W = 0.03 * H;
+	const size_t np = s.back_points.size();
+	auto usable = [&](size_t i) {
+		Vec2 p = s.back_points[i];
+		int k = int(lround((p.y - s.h0) / s.dh));
+		return p.y > ha && p.y < hb && k >= 0 && k < s.count && p.x <= s.back[size_t(k)] + 0.002 * H;
+	};
+	double hc = 0, best = -DBL_MAX;
+	for (size_t i = 0; i < np; ++i) {
+		Vec2 p = s.back_points[i];
+		if (usable(i) && p.y >= pa && p.y <= pb && value(p) > best) {
+			best = value(p);
+			hc = p.y;
+		}
+	}
+	if (best == -DBL_MAX) return false;
+	double m[3][4] = {};
+	int below = 0, above = 0;
+	double lo = DBL_MAX, hi = -DBL_MAX;
+	auto add = [&](Vec2 p) {
+		double x = (p.y - hc) / W, y = value(p) / W;
+		double row[3] = {x * x, x, 1};
+		for (int r = 0; r < 3; ++r) {
+			for (int c = 0; c < 3; ++c) m[r][c] += row[r] * row[c];
+			m[r][3] += row[r] * y;
+		}
+		lo = std::min(lo, p.y);
+		hi = std::max(hi, p.y);
+	};
+	size_t first = np; // first usable point above hc
+	for (size_t i = 0; i < np; ++i) {
+		if (!usable(i)) continue;
+		Vec2 p = s.back_points[i];
+		if (p.y > hc && first == np) first = i;
+		if (fabs(p.y - hc) > W) continue;
+		add(p);
+		if (p.y != hc) (p.y < hc ? below : above)++;
+	}
+	for (size_t i = first; i-- > 0 && below < 1;)
+		if (usable(i) && hc - s.back_points[i].y > W) {
+			add(s.back_points[i]);
+			++below;
+		}
+	for (size_t i = first; i < np && above < 1; ++i)
+		if (usable(i) && s.back_points[i].y - hc > W) {
+			add(s.back_points[i]);
+			++above;
+		}
+	if (below < 1 || above < 1) return false;
+	double coef[3];
+	if (!solve3(m, coef) || !(coef[0] < 0)) return false;
+	double v = hc - 0.5 * coef[1] / coef[0] * W;
+	if (!(v > lo && v < hi)) return false;
+	h = v;
+	return true;
+}
+
+static double envelope_at(const Silhouette& s, const Buf<double>& env, double h) {
+	return env[size_t(std::min(std::max(int(lround((h - s.h0) / s.dh)), 0), s.count - 1))];
+}
+
 // Extremum of an envelope over heights [ha, hb]: sign +1 maximum, -1 minimum. Sets `interior` when it is a
 // true local extremum (not at a window end).
 static int envelope_extremum(const Silhouette& s, const Buf<double>& env, double ha, double hb, int sign,
@@ -3175,69 +3249,13 @@ static bool hollow(const Silhouette& s, double ha, double hb, double& h_out, dou
 	while (b < k1 - 1 && depth_at(b + 1) >= depth - tol) ++b;
 	best = (a + b) / 2;
 	done(best);
-	// Departure, for coarse meshes: a hollow is concave, so between two vertices the mesh's facet cuts across it
-	// and the section's deepest point is whichever vertex lies nearest the true bottom (male1591, a 3k proxy of
-	// male_average: 14 mm above the 27k mesh's, with vertices 4 and 9 cm away on either side). The vertices lie on
-	// the surface, so the bottom is estimated from them: the vertex of the least-squares parabola of depth over
-	// height through the section's own points within 3% of H of the plateau's middle (at least two on each side,
-	// the nearest ones if the window has fewer), if it opens downwards and lies among those points.
-	const double H = s.dh / 0.002, W = 0.03 * H;
-	const size_t np = s.back_points.size();
-	// Points inside the chord's span and on the envelope (not a fold in front of it).
-	auto usable = [&](size_t i) {
-		Vec2 p = s.back_points[i];
-		int k = int(lround((p.y - s.h0) / s.dh));
-		return p.y > hk0 && p.y < hk1 && k >= 0 && k < s.count && p.x <= s.back[size_t(k)] + 0.002 * H;
-	};
-	// The window's centre: the deepest of the section's points on the plateau.
-	double hc = h_out, best_depth = -DBL_MAX;
-	for (size_t i = 0; i < np; ++i) {
-		Vec2 p = s.back_points[i];
-		if (usable(i) && p.y >= s.h0 + a * s.dh && p.y <= s.h0 + b * s.dh && p.x - chord(p.y) > best_depth) {
-			best_depth = p.x - chord(p.y);
-			hc = p.y;
-		}
+	// On a coarse mesh, between the section's own points (refine_on_points).
+	double h = 0;
+	if (refine_on_points(
+	        s, hk0, hk1, s.h0 + a * s.dh, s.h0 + b * s.dh, [&](Vec2 p) { return p.x - chord(p.y); }, h)) {
+		h_out = h;
+		d_out = envelope_at(s, s.back, h);
 	}
-	double m[3][4] = {};
-	int below = 0, above = 0;
-	double lo = DBL_MAX, hi = -DBL_MAX;
-	auto add = [&](Vec2 p) {
-		double x = (p.y - hc) / W, y = (p.x - chord(p.y)) / W;
-		double row[3] = {x * x, x, 1};
-		for (int r = 0; r < 3; ++r) {
-			for (int c = 0; c < 3; ++c) m[r][c] += row[r] * row[c];
-			m[r][3] += row[r] * y;
-		}
-		lo = std::min(lo, p.y);
-		hi = std::max(hi, p.y);
-	};
-	size_t first = np; // first usable point above hc
-	for (size_t i = 0; i < np; ++i) {
-		if (!usable(i)) continue;
-		Vec2 p = s.back_points[i];
-		if (p.y > hc && first == np) first = i;
-		if (fabs(p.y - hc) > W) continue;
-		add(p);
-		if (p.y != hc) (p.y < hc ? below : above)++;
-	}
-	for (size_t i = first; i-- > 0 && below < 1;)
-		if (usable(i) && hc - s.back_points[i].y > W) {
-			add(s.back_points[i]);
-			++below;
-		}
-	for (size_t i = first; i < np && above < 1; ++i)
-		if (usable(i) && s.back_points[i].y - hc > W) {
-			add(s.back_points[i]);
-			++above;
-		}
-	if (below < 1 || above < 1) return true;
-	double coef[3];
-	if (!solve3(m, coef) || !(coef[0] < 0)) return true;
-	double h = hc - 0.5 * coef[1] / coef[0] * W;
-	if (!(h > lo && h < hi)) return true;
-	h_out = h;
-	int k = std::min(std::max(int(lround((h - s.h0) / s.dh)), 0), s.count - 1);
-	d_out = s.back[size_t(k)];
 	return true;
 }
 
