@@ -22,7 +22,8 @@ namespace {
 const int exit_usage = 2, exit_io = 3, exit_fit = 4;
 
 const char* const usage_text =
-    "usage: skelfit MESH.obj [-s ROUGH.joints] [-o OUT.joints] [--svg OUT.svg] [--up A] [--front A] [--report]\n"
+    "usage: skelfit MESH.obj [-s ROUGH.joints] [-o OUT.(joints|json)] [--svg OUT.svg] [--up A] [--front A]\n"
+    "               [--report]\n"
     "       skelfit -h | --help | --version\n"
     "\n"
     "Fits an anatomical H-Anim skeleton (46 joints) to the triangle mesh of a standing human and writes\n"
@@ -30,6 +31,8 @@ const char* const usage_text =
     "\n"
     "  -s FILE.joints  rough skeleton near the mesh (\"name x y z [parent]\"; H-Anim names give roles)\n"
     "  -o FILE.joints  write the result to FILE instead of stdout\n"
+    "  -o FILE.json    write it as JSON: the joints with their parents, confidences and how each was placed,\n"
+    "                  the body frame, the warnings, the characteristic points and the limbs' slices\n"
     "  --svg FILE.svg  also draw front and side views of the mesh outline, the joints, the spine and the\n"
     "                  characteristic points into FILE, to check the fit at a glance\n"
     "  --up A          body up axis hint (towards the head)\n"
@@ -133,7 +136,7 @@ bool parse_arguments(int argc, char** argv, Arguments& args, std::string& error)
 		error = "-s: .bvh skeletons are not supported yet (use .joints)";
 		return false;
 	}
-	if (ends_with(args.output, ".bvh") || ends_with(args.output, ".json")) {
+	if (ends_with(args.output, ".bvh")) {
 		error = "-o: " + args.output.substr(args.output.rfind('.')) + " output is not supported yet (use .joints)";
 		return false;
 	}
@@ -237,6 +240,11 @@ std::string warning_names(uint32_t warnings) {
 	return s.empty() ? "none" : s;
 }
 
+// Names of the report's characteristic points (skelfit_point_id order) and limbs (skelfit_report.limbs order).
+const char* const point_names[] = {"head centroid", "head top", "occipital", "neck",     "back",    "lumbar",
+                                   "sacroiliac",    "throat",   "crotch",    "l armpit", "r armpit"};
+const char* const limb_names[4] = {"left leg", "right leg", "left arm", "right arm"};
+
 void print_vector(FILE* f, const char* label, const float* v) {
 	fprintf(f, "  %-22s %10.4f %10.4f %10.4f\n", label, double(v[0]), double(v[1]), double(v[2]));
 }
@@ -276,13 +284,10 @@ void print_report(FILE* f, const skelfit_report& r, const skelfit_joint* joints,
 	static const char* const head_stops[] = {"none", "diameter shrink", "axes turned", "sweep limit"};
 	fprintf(f, "head: %u slices, stopped by %s, max diameter %.4f\n", r.head_slice_count,
 	        r.head_stop_reason < 4 ? head_stops[r.head_stop_reason] : "?", double(r.head_max_diameter));
-	static const char* const point_names[] = {"head centroid", "head top", "occipital", "neck",     "back",    "lumbar",
-	                                          "sacroiliac",    "throat",   "crotch",    "l armpit", "r armpit"};
 	fprintf(f, "characteristic points:\n");
 	for (size_t i = 0; i < sizeof(point_names) / sizeof(point_names[0]); i++)
 		if (r.points[i].valid) print_vector(f, point_names[i], r.points[i].position);
 	fprintf(f, "spine control points: %u\n", r.spine_control_count);
-	static const char* const limb_names[4] = {"left leg", "right leg", "left arm", "right arm"};
 	for (int l = 0; l < 4; l++) {
 		fprintf(f, "  %-10s %u slices, length %.4f, smallest angle %.1f deg\n", limb_names[l], r.limbs[l].slice_count,
 		        double(r.limbs[l].length), double(r.limbs[l].knee_or_elbow_angle_degrees));
@@ -306,6 +311,103 @@ void print_report(FILE* f, const skelfit_report& r, const skelfit_joint* joints,
 		fprintf(f, "  %-22s %10.4f %10.4f %10.4f  %.2f  %s\n", skelfit_joint_name(j.id), double(j.position[0]),
 		        double(j.position[1]), double(j.position[2]), double(j.confidence), how.empty() ? "-" : how.c_str());
 	}
+}
+
+// [SECTION] -o FILE.json
+
+// A JSON string literal.
+std::string json_string(const std::string& v) {
+	std::string out = "\"";
+	for (unsigned char c : v) {
+		if (c == '"' || c == '\\') {
+			out += '\\';
+			out += char(c);
+		} else if (c < 0x20) {
+			char buffer[8];
+			snprintf(buffer, sizeof(buffer), "\\u%04x", c);
+			out += buffer;
+		} else {
+			out += char(c);
+		}
+	}
+	return out + "\"";
+}
+
+// A number as JSON: 9 significant digits (floats read back exactly); null where it is not finite.
+std::string json_number(double v) {
+	if (!std::isfinite(v)) return "null";
+	char buffer[32];
+	snprintf(buffer, sizeof(buffer), "%.9g", v);
+	return buffer;
+}
+
+std::string json_vector(const float* v) {
+	return "[" + json_number(v[0]) + ", " + json_number(v[1]) + ", " + json_number(v[2]) + "]";
+}
+
+// How a joint was placed, from its flags: "feature", "fallback", "derived", "rough" or "prealigned".
+const char* placed_by(uint32_t flags) {
+	if (flags & SKELFIT_JOINT_FLAG_FALLBACK) return "fallback";
+	if (flags & SKELFIT_JOINT_FLAG_FEATURE) return "feature";
+	if (flags & SKELFIT_JOINT_FLAG_FROM_ROUGH) return "rough";
+	if (flags & SKELFIT_JOINT_FLAG_DERIVED) return "derived";
+	if (flags & SKELFIT_JOINT_FLAG_PREALIGNED) return "prealigned";
+	return "unknown";
+}
+
+// The whole result as one JSON document (an object; coordinates in the mesh's units and frame).
+std::string format_json(const std::string& mesh, const char* version, const skelfit_joint* joints, uint32_t joint_count,
+                        const skelfit_report& r) {
+	std::string j = "{\n  \"generator\": " + json_string(std::string("skelfit ") + version) +
+	                ",\n  \"mesh\": " + json_string(mesh) + ",\n  \"units\": \"mesh\",\n";
+	j += "  \"frame\": {\"origin\": " + json_vector(r.frame.origin) + ", \"up\": " + json_vector(r.frame.up) +
+	     ", \"front\": " + json_vector(r.frame.front) + ", \"left\": " + json_vector(r.frame.left) +
+	     ", \"height\": " + json_number(r.frame.height) + ", \"up_cue\": " + json_string(cue_name(r.frame.up_cue)) +
+	     ", \"front_cue\": " + json_string(cue_name(r.frame.front_cue)) + "},\n";
+	j += "  \"warnings\": [";
+	std::string warnings = warning_names(r.warnings);
+	if (warnings != "none") {
+		size_t start = 0;
+		for (size_t comma; (comma = warnings.find(", ", start)) != std::string::npos; start = comma + 2)
+			j += json_string(warnings.substr(start, comma - start)) + ", ";
+		j += json_string(warnings.substr(start));
+	}
+	j += "],\n  \"joints\": [\n";
+	for (uint32_t i = 0; i < joint_count; i++) {
+		const skelfit_joint& q = joints[i];
+		const char* parent = q.parent >= 0 ? skelfit_joint_name(q.parent) : nullptr;
+		j += "    {\"name\": " + json_string(skelfit_joint_name(q.id)) +
+		     ", \"parent\": " + (parent ? json_string(parent) : std::string("null")) +
+		     ", \"position\": " + json_vector(q.position) +
+		     ", \"confidence\": " + json_number(std::round(double(q.confidence) * 1000) / 1000) +
+		     ", \"placed\": " + json_string(placed_by(q.flags)) + "}" + (i + 1 < joint_count ? ",\n" : "\n");
+	}
+	j += "  ],\n  \"points\": {";
+	bool first = true;
+	for (int p = 0; p < SKELFIT_POINT_COUNT; p++) {
+		if (!r.points[p].valid || p >= int(sizeof(point_names) / sizeof(point_names[0]))) continue;
+		j += std::string(first ? "" : ", ") + json_string(point_names[p]) + ": " + json_vector(r.points[p].position);
+		first = false;
+	}
+	j += "},\n  \"spine_control\": [";
+	uint32_t controls = std::min<uint32_t>(r.spine_control_count, SKELFIT_MAX_SPINE_CONTROL_POINTS);
+	for (uint32_t i = 0; i < controls; i++) j += (i ? ", " : "") + json_vector(r.spine_control[i]);
+	j += "],\n  \"limbs\": [\n";
+	for (int l = 0; l < 4; l++) {
+		const skelfit_limb_report& limb = r.limbs[l];
+		j += "    {\"name\": " + json_string(limb_names[l]) + ", \"slice_count\": " + std::to_string(limb.slice_count) +
+		     ", \"length\": " + json_number(limb.length) +
+		     ", \"smallest_angle_degrees\": " + json_number(limb.knee_or_elbow_angle_degrees) + ", \"slices\": [";
+		uint32_t stored = std::min<uint32_t>(r.limb_slices_stored[l], SKELFIT_MAX_LIMB_SLICES);
+		for (uint32_t k = 0; k < stored; k++) {
+			const skelfit_slice& sl = r.limb_slices[l][k];
+			j += std::string(k ? ",\n      " : "\n      ") + "{\"centroid\": " + json_vector(sl.centroid) +
+			     ", \"perimeter\": " + json_number(sl.perimeter) + ", \"diameters\": [" + json_number(sl.diameters[0]) +
+			     ", " + json_number(sl.diameters[1]) + "]}";
+		}
+		j += std::string(stored ? "\n    " : "") + "]}" + (l < 3 ? ",\n" : "\n");
+	}
+	return j + "  ]\n}\n";
 }
 
 // The second heading line of the --svg picture: mesh size and how the body frame was found.
@@ -394,8 +496,11 @@ int main(int argc, char** argv) {
 	};
 	char version[32];
 	snprintf(version, sizeof(version), "%d.%d.%d", SKELFIT_VERSION_MAJOR, SKELFIT_VERSION_MINOR, SKELFIT_VERSION_PATCH);
-	std::string text = std::string("# skelfit ") + version + ": H-Anim joints fitted to " + args.mesh +
-	                   "\n# name x y z parent (mesh units)\n" + skelfit_io::format_joints(joints.data(), joint_count);
+	std::string text = ends_with(args.output, ".json")
+	                       ? format_json(args.mesh, version, joints.data(), joint_count, report)
+	                       : std::string("# skelfit ") + version + ": H-Anim joints fitted to " + args.mesh +
+	                             "\n# name x y z parent (mesh units)\n" +
+	                             skelfit_io::format_joints(joints.data(), joint_count);
 	if (args.output.empty()) {
 		if (fwrite(text.data(), 1, text.size(), stdout) != text.size() || fflush(stdout) != 0) {
 			undo_svg();

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -248,11 +249,11 @@ TEST_CASE("cli: --help prints the usage on stdout and exits 0; --version names t
 	CHECK(version.out.compare(0, strlen(expected), expected) == 0);
 }
 
-TEST_CASE("cli: .bvh and .json files are refused as not supported yet, exit 2") {
+TEST_CASE("cli: .bvh files are refused as not supported yet, exit 2") {
 	TempDir dir;
 	REQUIRE(!dir.path.empty());
 	std::string mesh = dir.write("t.obj", triangle_obj);
-	const char* arguments[] = {"-s rough.bvh", "-o out.bvh", "-o out.json"};
+	const char* arguments[] = {"-s rough.bvh", "-o out.bvh"};
 	for (const char* a : arguments) {
 		CAPTURE(a);
 		Result r = run(dir, "'" + mesh + "' " + a);
@@ -338,6 +339,65 @@ TEST_CASE("cli: a synthetic human gives 46 joints on stdout equal to the library
 	CHECK(o.status == 0);
 	CHECK(o.out.empty());
 	CHECK(read_text(out) == r.out);
+	// -o FILE.json: the same joints (exact coordinates), their parents, confidences and how each was placed;
+	// the frame and the limbs' slices. Read back field by field; the brackets balance outside strings.
+	std::string json_path = dir.file("out.json");
+	Result jr = run(dir, "'" + mesh + "' -o '" + json_path + "'");
+	CHECK(jr.status == 0);
+	CHECK(jr.out.empty());
+	std::string json = read_text(json_path);
+	int depth = 0, min_depth = 0;
+	bool in_string = false;
+	for (size_t i = 0; i < json.size(); i++) {
+		char c = json[i];
+		if (in_string) {
+			if (c == '\\') i++;
+			else if (c == '"') in_string = false;
+		} else if (c == '"') {
+			in_string = true;
+		} else if (c == '{' || c == '[') {
+			depth++;
+		} else if (c == '}' || c == ']') {
+			min_depth = std::min(min_depth, --depth);
+		}
+	}
+	CHECK(depth == 0);
+	CHECK(min_depth == 0);
+	CHECK(json.find("nan") == std::string::npos);
+	CHECK(json.find("\"up_cue\": \"") != std::string::npos);
+	size_t at = json.find("\"joints\": [");
+	REQUIRE(at != std::string::npos);
+	for (int32_t i = 0; i < SKELFIT_JOINT_COUNT; i++) {
+		CAPTURE(i);
+		std::string key = std::string("{\"name\": \"") + skelfit_joint_name(i) + "\", \"parent\": ";
+		at = json.find(key, at);
+		REQUIRE(at != std::string::npos);
+		at += key.size();
+		int32_t parent = skelfit_joint_parent(i);
+		std::string parent_text = parent < 0 ? "null" : std::string("\"") + skelfit_joint_name(parent) + "\"";
+		CHECK(json.compare(at, parent_text.size(), parent_text) == 0);
+		size_t pos = json.find("\"position\": [", at);
+		REQUIRE(pos != std::string::npos);
+		float xyz[3], confidence = -1;
+		char placed[16] = {};
+		REQUIRE(sscanf(json.c_str() + pos, "\"position\": [%f, %f, %f], \"confidence\": %f, \"placed\": \"%15[a-z]\"",
+		               &xyz[0], &xyz[1], &xyz[2], &confidence, placed) == 5);
+		for (int k = 0; k < 3; k++) CHECK(xyz[k] == direct.joints[i].position[k]);
+		CHECK(std::fabs(confidence - direct.joints[i].confidence) < 0.0006);
+		uint32_t flags = direct.joints[i].flags;
+		std::string expected = (flags & SKELFIT_JOINT_FLAG_FALLBACK)  ? "fallback"
+		                       : (flags & SKELFIT_JOINT_FLAG_FEATURE) ? "feature"
+		                       : (flags & SKELFIT_JOINT_FLAG_DERIVED) ? "derived"
+		                                                              : "prealigned";
+		CHECK(std::string(placed) == expected);
+	}
+	for (int l = 0; l < 4; l++) {
+		static const char* const names[4] = {"left leg", "right leg", "left arm", "right arm"};
+		std::string key = std::string("{\"name\": \"") + names[l] + "\", \"slice_count\": ";
+		size_t p = json.find(key);
+		REQUIRE(p != std::string::npos);
+		CHECK(strtoul(json.c_str() + p + key.size(), nullptr, 10) == direct.report.limbs[l].slice_count);
+	}
 	// --report goes to stderr only.
 	Result report = run(dir, "'" + mesh + "' --report");
 	CHECK(report.status == 0);
