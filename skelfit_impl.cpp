@@ -2497,7 +2497,22 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 			fmax = std::max(fmax, e);
 		}
 		if (!(fmax > fmin)) fmin = fmax = f_centre;
-		Vec3 ball = reject(fb.centroid, f.front) + f.front * (fmin + 0.72 * (fmax - fmin));
+		double f_ball = fmin + 0.72 * (fmax - fmin);
+		// Across the foot: the middle of the forefoot's width at the ball (the metatarsal heads span it, the third
+		// near its middle), from the extremes of the same corners within 2% of H of the ball's line — not the sole
+		// section's centroid, which on a coarse mesh covers only the part of the foot that reaches the floor
+		// (a 3k proxy: 12 mm off sideways).
+		double lmin = DBL_MAX, lmax = -DBL_MAX;
+		for (size_t q = 0; q < m.triangles.size(); ++q) {
+			Vec3 p = m.vertices[m.triangles[q]];
+			if (dot(p, f.up) - f.h_min > 0.03 * H || fabs(dot(p, f.left) - l_centre) > 0.06 * H) continue;
+			if (fabs(dot(p, f.front) - f_ball) > 0.02 * H) continue;
+			lmin = std::min(lmin, dot(p, f.left));
+			lmax = std::max(lmax, dot(p, f.left));
+		}
+		Vec3 across =
+		    lmax > lmin ? f.left * (0.5 * (lmin + lmax)) + f.up * dot(fb.centroid, f.up) : reject(fb.centroid, f.front);
+		Vec3 ball = across + f.front * f_ball;
 		sk.set(hip + 3, reject(ball, f.up) + f.up * (f.h_min + 0.02 * H), pre, 0.2f);
 	}
 	// Pelvis and root: the torso's centroid at hip height.
