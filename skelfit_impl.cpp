@@ -4121,6 +4121,18 @@ static bool fit_wrist(const Limb& limb, double u_elbow, Vec3& wrist) {
 		for (int j = i + 1; j < nt && tk[j] >= tk[i]; ++j) rmax = std::max(rmax, tk[j]);
 		double prom = std::min(lmax, rmax) - tk[i];
 		double u = ua + i * du;
+		{
+			// ... and on the slices themselves: next to a sharp drop (the hand splitting into fingers) the spline
+			// rings and dips between slices of equal thickness (a heavy body whose palm is as thick as its wrist:
+			// a dip 1.8 slices into the hand, the wrist 27 mm off). A minimum counts only where the slices around
+			// it rise by the same 5%.
+			int k0 = int(ceil(ua)), k1 = int(floor(ub)), kl = int(floor(u)), kr = kl + 1;
+			kl = std::max(kl, k0), kr = std::min(kr, k1);
+			double v = std::min(limb.s[kl].diameter[1], limb.s[kr].diameter[1]), lm = v, rm = v;
+			for (int k = kl; k >= k0 && limb.s[k].diameter[1] >= v; --k) lm = std::max(lm, limb.s[k].diameter[1]);
+			for (int k = kr; k <= k1 && limb.s[k].diameter[1] >= v; ++k) rm = std::max(rm, limb.s[k].diameter[1]);
+			prom = std::min(prom, std::min(lm, rm) - v);
+		}
 		if (prom >= 0.05 * tk[i] && fabs(u - u_width) < best_d) {
 			best_d = fabs(u - u_width);
 			best_u = u;

@@ -109,3 +109,50 @@ TEST_CASE("limbs: a slice's width is its larger extent and its thickness the sma
 }
 
 } // namespace skelfit_itest
+
+namespace skelfit_itest {
+
+using namespace skelfit;
+
+// The left arm's slices of a generated MakeHuman body (heavy, short; its palm as thick as its wrist), from
+// the 0.9 of the forearm on: centroid, perimeter, width, thickness. Its wrist lies at slice 11.
+static void heavy_forearm(Arena& arena, Limb& limb) {
+	static const double rows[][6] = {
+	    {0.1752, 0.3371, 0.0173, 0.4867, 0.1547, 0.1395}, {0.1939, 0.3296, 0.0150, 0.3752, 0.1188, 0.1077},
+	    {0.2212, 0.3072, 0.0134, 0.3232, 0.1089, 0.0915}, {0.2479, 0.2797, 0.0174, 0.3059, 0.1025, 0.0873},
+	    {0.2745, 0.2535, 0.0228, 0.2935, 0.0985, 0.0863}, {0.2978, 0.2327, 0.0312, 0.2711, 0.0937, 0.0816},
+	    {0.3204, 0.2125, 0.0538, 0.2623, 0.0883, 0.0774}, {0.3401, 0.1947, 0.0774, 0.2589, 0.0845, 0.0795},
+	    {0.3609, 0.1738, 0.1002, 0.2431, 0.0782, 0.0748}, {0.3804, 0.1555, 0.1248, 0.2197, 0.0715, 0.0675},
+	    {0.3974, 0.1396, 0.1487, 0.1972, 0.0633, 0.0613}, {0.4120, 0.1248, 0.1708, 0.1742, 0.0582, 0.0506},
+	    {0.4203, 0.1128, 0.1887, 0.1808, 0.0622, 0.0466}, {0.4260, 0.1009, 0.2055, 0.2281, 0.0721, 0.0466},
+	    {0.4313, 0.0879, 0.2334, 0.2919, 0.0904, 0.0466}, {0.4425, 0.0678, 0.2884, 0.0603, 0.0202, 0.0184},
+	    {0.4423, 0.0615, 0.2954, 0.0522, 0.0167, 0.0163}, {0.4426, 0.0555, 0.3029, 0.0475, 0.0155, 0.0149},
+	    {0.4423, 0.0481, 0.3104, 0.0418, 0.0139, 0.0112}};
+	limb.count = int(sizeof(rows) / sizeof(rows[0]));
+	std::vector<Vec3> pts, mea;
+	for (int i = 0; i < limb.count; ++i) {
+		const double* r = rows[i];
+		limb.s[i].centroid = Vec3(r[0], r[1], r[2]);
+		limb.s[i].perimeter = r[3];
+		limb.s[i].diameter[0] = r[4];
+		limb.s[i].diameter[1] = r[5];
+		pts.push_back(limb.s[i].centroid);
+		mea.push_back(Vec3(r[3], r[4], r[5]));
+	}
+	REQUIRE(bspline_interpolate(arena, pts.data(), pts.size(), false, limb.centroid));
+	REQUIRE(bspline_interpolate(arena, mea.data(), mea.size(), false, limb.measures));
+}
+
+TEST_CASE("limbs: a wrist is not taken in the spline's dip between slices of equal thickness before the fingers") {
+	Arena arena(nullptr);
+	Limb* limb = new Limb();
+	heavy_forearm(arena, *limb);
+	Vec3 wrist;
+	REQUIRE(fit_wrist(*limb, 5.0, wrist));
+	// MakeHuman's wrist joint of that body: (0.4177, 0.1222, 0.1770); slice 11 is 7 mm from it. The ringing
+	// spline's dip lay 1.8 slices into the hand, 27 mm off.
+	CHECK(distance(wrist, Vec3(0.4177, 0.1222, 0.1770)) < 0.012);
+	delete limb;
+}
+
+} // namespace skelfit_itest
