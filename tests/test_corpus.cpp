@@ -193,28 +193,6 @@ TEST_CASE("corpus: all 24 vertebral joints and the sacrum lie inside the body, d
 	}
 }
 
-TEST_CASE("corpus: tessellation barely moves the skull base and C7/T1 (paper Table 1 protocol, from 3k up)") {
-	if (!have_data("MakeHuman corpus")) return;
-	const auto& bs = bodies("makehuman/corpus");
-	auto find = [&](const char* n) -> const Body* {
-		for (const Body& b : bs)
-			if (b.name == n) return &b;
-		return nullptr;
-	};
-	const Body* base = find("male_average");
-	REQUIRE(base != nullptr);
-	skelfit_test::Fit ref = fit_body(*base, true);
-	for (const char* other : {"male_average__male1591", "male_average__sub1"}) {
-		const Body* b = find(other);
-		REQUIRE(b != nullptr);
-		CAPTURE(other);
-		skelfit_test::Fit f = fit_body(*b, true);
-		REQUIRE(f.status == SKELFIT_OK);
-		for (int id : {SKELFIT_JOINT_SKULLBASE, SKELFIT_JOINT_VC7})
-			CHECK(skelfit_test::distance(f.joints[id].position, ref.joints[id].position) < 0.012);
-	}
-}
-
 TEST_CASE("corpus: paper Table 1 — mean difference of all 46 joints against the 27k result at most 5 mm from 3k up") {
 	if (!have_data("MakeHuman corpus")) return;
 	const auto& bs = bodies("makehuman/corpus");
@@ -241,6 +219,9 @@ TEST_CASE("corpus: paper Table 1 — mean difference of all 46 joints against th
 			for (int id = 0; id < SKELFIT_JOINT_COUNT; ++id)
 				sum += skelfit_test::distance(f.joints[id].position, ref.joints[id].position);
 			CHECK(sum / SKELFIT_JOINT_COUNT < 0.005);
+			// The head's and the neck's joints, on which the spine hangs, each barely move.
+			for (int id : {SKELFIT_JOINT_SKULLBASE, SKELFIT_JOINT_VC7})
+				CHECK(skelfit_test::distance(f.joints[id].position, ref.joints[id].position) < 0.012);
 		}
 	}
 }
