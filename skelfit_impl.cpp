@@ -2099,12 +2099,13 @@ struct LegTracks {
 	int first = 0, crotch = -1; // lowest tracked level; first level of the merged pelvis
 };
 
-static bool track_legs(const Sweep& sw, const Frame& f, LegTracks& lt) {
+static bool track_legs_from(const Sweep& sw, const Frame& f, double start_h, LegTracks& lt) {
 	for (int s = 0; s < 2; ++s)
 		for (int i = 0; i < kSweepLevels; ++i) lt.blob[s][i] = -1;
+	lt.first = 0;
+	lt.crotch = -1;
 	const double H = f.height;
-	// Start above the feet (toes may split into several loops), at 6% of H: two shins.
-	int start = sw.level_at(0.06 * H, H);
+	int start = sw.level_at(start_h, H);
 	const Level& L0 = sw.levels[size_t(start)];
 	if (L0.count < 2 || L0.blobs[1].perimeter < 0.4 * L0.blobs[0].perimeter) return false;
 	lt.blob[0][start] = 0;
@@ -2141,6 +2142,14 @@ static bool track_legs(const Sweep& sw, const Frame& f, LegTracks& lt) {
 		lt.first = i;
 	}
 	return true;
+}
+
+// Start above the feet (toes may split into several loops), at 6% of H: two shins. Where a hole opens a shin
+// there (a scan's missing patch: "no two legs"), higher up the shins, then just above the ankles.
+static bool track_legs(const Sweep& sw, const Frame& f, LegTracks& lt) {
+	for (double start : {0.06, 0.10, 0.14, 0.18, 0.03})
+		if (track_legs_from(sw, f, start * f.height, lt)) return true;
+	return false;
 }
 
 static Vec3 leg_centroid(const Sweep& sw, const LegTracks& lt, int side, int level) {

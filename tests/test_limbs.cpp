@@ -649,3 +649,28 @@ TEST_CASE("limbs: the report holds each limb's Plumber slices, proximal to dista
 		}
 	}
 }
+
+TEST_CASE("limbs: a hole across one shin where the legs' tracking starts still gives both legs") {
+	// The probe's case: a round patch of 2% over a shin at 6% of H, where the pre-alignment's leg tracking began,
+	// was refused as "no two legs" (female_average, hinted or not). The tracking now starts higher up where
+	// that level shows no two shins.
+	skelfit_synth::Human h = synth(45, 5);
+	skelfit_test::Fit intact = skelfit_test::fit(h.positions, h.indices);
+	REQUIRE(intact.status == SKELFIT_OK);
+	const double H = intact.report.frame.height;
+	const double* an = h.find("l_talocrural")->position;
+	const double* kn = h.find("l_knee")->position;
+	double t = (0.06 * H - an[1]) / (kn[1] - an[1]);
+	for (double fraction : {0.01, 0.02}) {
+		CAPTURE(fraction);
+		const double target[3] = {an[0] + t * (kn[0] - an[0]), an[1] + t * (kn[1] - an[1]), an[2] + 0.03 * H};
+		skelfit_test::Fit f = skelfit_test::fit(h.positions, without_patch(h, target, fraction));
+		REQUIRE(f.status == SKELFIT_OK);
+		for (const char* name : kLimbs) {
+			int id = skelfit_joint_from_name(name);
+			std::string joint = name;
+			CAPTURE(joint);
+			CHECK(skelfit_test::distance(f.joints[id].position, intact.joints[id].position) < 0.045);
+		}
+	}
+}
