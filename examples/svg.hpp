@@ -474,8 +474,9 @@ inline void legend(std::string& s, const Input& in, double x, double y) {
 	attribute(s, "cy", row - 4);
 	s += " r=\"5\"/>\n";
 	label("pre-alignment seed");
-	// A two-point polyline for a key glyph.
-	auto segment = [&](const char* group, double y0, double y1) {
+	// A two-point polyline for a key glyph, then its mark: an element with two position attributes and the rest.
+	auto segment = [&](const char* group, double y0, double y1, const char* element, const char* ax, double vx,
+	                   const char* ay, double vy, const char* rest) {
 		s += std::string("<g class=\"") + group + "\"><polyline points=\"";
 		number(s, x + 1);
 		s += ',';
@@ -484,19 +485,14 @@ inline void legend(std::string& s, const Input& in, double x, double y) {
 		number(s, x + 15);
 		s += ',';
 		number(s, y1);
-		s += "\"/>";
+		s += std::string("\"/><") + element;
+		attribute(s, ax, vx);
+		attribute(s, ay, vy);
+		s += std::string(rest) + "/></g>\n";
 	};
-	segment("spine", row - 1, row - 7);
-	s += "<rect";
-	attribute(s, "x", x + 5.5);
-	attribute(s, "y", row - 6.5);
-	s += " width=\"5\" height=\"5\"/></g>\n";
+	segment("spine", row - 1, row - 7, "rect", "x", x + 5.5, "y", row - 6.5, " width=\"5\" height=\"5\"");
 	label("spine control points");
-	segment("slices", row - 4, row - 4);
-	s += "<circle";
-	attribute(s, "cx", x + 8);
-	attribute(s, "cy", row - 4);
-	s += " r=\"1.3\"/></g>\n";
+	segment("slices", row - 4, row - 4, "circle", "cx", x + 8, "cy", row - 4, " r=\"1.3\"");
 	label("limb slice centroids (Plumber)");
 	s += "<g class=\"points\"><path d=\"M";
 	number(s, x + 5);
