@@ -2497,10 +2497,12 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 		const Blob& fb = sole.blobs[lt.blob[side][lt.first]];
 		double fmin = DBL_MAX, fmax = -DBL_MAX;
 		double f_centre = dot(fb.centroid, f.front), l_centre = dot(fb.centroid, f.left);
+		Buf<Vec2> low(arena); // (front, left) of the corners below 3% of H around this foot, for both passes
 		for (size_t q = 0; q < m.triangles.size(); ++q) {
 			Vec3 p = m.vertices[m.triangles[q]];
 			if (dot(p, f.up) - f.h_min > 0.03 * H || fabs(dot(p, f.left) - l_centre) > 0.06 * H) continue;
 			double e = dot(p, f.front);
+			if (!low.push_back(Vec2(e, dot(p, f.left)))) return SKELFIT_ERROR_OUT_OF_MEMORY;
 			if (fabs(e - f_centre) > 0.15 * H) continue;
 			fmin = std::min(fmin, e);
 			fmax = std::max(fmax, e);
@@ -2512,12 +2514,10 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 		// section's centroid, which on a coarse mesh covers only the part of the foot that reaches the floor
 		// (a 3k proxy: 12 mm off sideways).
 		double lmin = DBL_MAX, lmax = -DBL_MAX;
-		for (size_t q = 0; q < m.triangles.size(); ++q) {
-			Vec3 p = m.vertices[m.triangles[q]];
-			if (dot(p, f.up) - f.h_min > 0.03 * H || fabs(dot(p, f.left) - l_centre) > 0.06 * H) continue;
-			if (fabs(dot(p, f.front) - f_ball) > 0.02 * H) continue;
-			lmin = std::min(lmin, dot(p, f.left));
-			lmax = std::max(lmax, dot(p, f.left));
+		for (Vec2 p : low) {
+			if (fabs(p.x - f_ball) > 0.02 * H) continue;
+			lmin = std::min(lmin, p.y);
+			lmax = std::max(lmax, p.y);
 		}
 		Vec3 across =
 		    lmax > lmin ? f.left * (0.5 * (lmin + lmax)) + f.up * dot(fb.centroid, f.up) : reject(fb.centroid, f.front);

@@ -345,11 +345,11 @@ std::string json_vector(const float* v) {
 	return "[" + json_number(v[0]) + ", " + json_number(v[1]) + ", " + json_number(v[2]) + "]";
 }
 
-// How a joint was placed, from its flags: "feature", "fallback", "derived", "rough" or "prealigned".
+// How a joint was placed, from its flags: the picture's classes ("feature", "fallback", "rough", "derived"), with
+// the pre-aligned joints told apart from the derived ones.
 const char* placed_by(uint32_t flags) {
-	if (flags & SKELFIT_JOINT_FLAG_FALLBACK) return "fallback";
-	if (flags & SKELFIT_JOINT_FLAG_FEATURE) return "feature";
-	if (flags & SKELFIT_JOINT_FLAG_FROM_ROUGH) return "rough";
+	const char* picture_class = skelfit_svg::detail::joint_class(flags);
+	if (strcmp(picture_class, "derived") != 0) return picture_class;
 	if (flags & SKELFIT_JOINT_FLAG_DERIVED) return "derived";
 	if (flags & SKELFIT_JOINT_FLAG_PREALIGNED) return "prealigned";
 	return "unknown";
