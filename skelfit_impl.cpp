@@ -4011,6 +4011,52 @@ static bool find_armpit(Arena& arena, const Mesh& m, const Frame& f, double late
 	return found;
 }
 
+// The torso's side: how far out from the median plane (towards `side`) the torso's outline reaches in the
+// transverse section at height h above the lowest point; false if that section has no outline straddling the
+// median plane.
+static bool torso_side(Arena& arena, const Mesh& m, const Frame& f, double lateral, double side, double h,
+                       double& reach) {
+	Section s(arena);
+	if (!section_mesh(arena, m, nullptr, 0, PlaneCut{f.up, f.h_min + h}, s)) return false;
+	double per = 0;
+	for (size_t li = 0; li < s.loops.size(); ++li) {
+		const Loop& l = s.loops[li];
+		if (!l.closed || l.perimeter <= per) continue;
+		double lo = DBL_MAX, hi = -DBL_MAX;
+		for (uint32_t i = l.first; i < l.first + l.count; ++i) {
+			double x = side * (dot(s.points[i], f.left) - lateral);
+			lo = std::min(lo, x);
+			hi = std::max(hi, x);
+		}
+		if (lo < 0 && hi > 0) { // the largest outline across the median plane: the torso
+			per = l.perimeter;
+			reach = hi;
+		}
+	}
+	return per > 0;
+}
+
+// A raised arm stretches the skin under it into a web between the arm's underside and the chest wall, and the
+// frontal outline's sharpest turn then lies at the web's outer end, out along the arm. Measured on MakeHuman
+// bodies (23 at rest, 17 posed): with the arms hanging at 40..44 degrees the armpit lies 0.000..0.022 H
+// lateral of the torso's side 8% of H below the shoulder (and within 20 mm of the joint's lateral position);
+// raised to 65 degrees and T-pose, 0.009..0.054 H (the shoulder then up to 84 mm out along the arm). The
+// torso's side there does not move with the arm, so from 45 degrees of abduction on the armpit is held within
+// a bound that narrows to 2% of H beyond it at 65 degrees and above. (Where the arm touches the torso at that
+// height the section's torso outline takes the arm in, and the bound is loose.)
+static void bound_armpit(Arena& arena, const Mesh& m, const Frame& f, double lateral, double side, Vec3 shoulder,
+                         Vec3 elbow, Vec3& armpit) {
+	const double H = f.height;
+	Vec3 arm = normalize(elbow - shoulder);
+	double abduction = acos(std::min(1.0, std::max(-1.0, -dot(arm, f.up)))) * 180 / kPi;
+	if (abduction <= 45) return;
+	double reach = 0, h = dot(shoulder, f.up) - f.h_min - 0.08 * H;
+	if (!torso_side(arena, m, f, lateral, side, h, reach)) return;
+	double allowed = reach + 0.02 * H + 0.05 * H * std::min(1.0, (65 - std::min(65.0, abduction)) / 20);
+	double lat = side * (dot(armpit, f.left) - lateral);
+	if (lat > allowed) armpit += f.left * (side * (allowed - lat));
+}
+
 // Parameter u (slice index scale) of the point of a limb's centroid spline nearest to p.
 static double nearest_u(const Limb& limb, Vec3 p) {
 	double best = 0, bd = DBL_MAX;
@@ -4530,7 +4576,9 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 			if (report) report->limbs[li].knee_or_elbow_angle_degrees = float(angle);
 		} else {
 			Vec3 armpit, shoulder, on_line;
-			if (find_armpit(arena, mesh, frame, lateral, sk.p[root], side, armpit) &&
+			bool armpit_found = find_armpit(arena, mesh, frame, lateral, sk.p[root], side, armpit);
+			if (armpit_found) bound_armpit(arena, mesh, frame, lateral, side, sk.p[root], sk.p[mid], armpit);
+			if (armpit_found &&
 			    fit_shoulder(arena, mesh, limb, frame, armpit, sk.p[root], sk.p[mid], shoulder, on_line) &&
 			    distance(shoulder, sk.p[root]) < 0.08 * frame.height) {
 				sk.set(root, shoulder, feat, 0.8f);

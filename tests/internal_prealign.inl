@@ -233,4 +233,49 @@ TEST_CASE("prealign: spine_fraction runs from 0 at the sacrum to 1 at the skull 
 	CHECK(distance(along(poly, 0, 1), Vec3()) == 0);
 }
 
+TEST_CASE("limbs: a raised arm's armpit is held near the torso's side, a hanging arm's is left where it was found") {
+	skelfit_synth::Params p = human_params();
+	p.arm_abduction_deg = 90;
+	PreparedHuman h(p);
+	REQUIRE(h.status == SKELFIT_OK);
+	Frame f = frame_along(h.mesh, Vec3(0, 1, 0));
+	f.front = Vec3(0, 0, 1);
+	f.left = Vec3(1, 0, 0); // the generator's +X is the body's left
+	const double H = f.height;
+	Vec3 sh = h.joint("l_shoulder"), elbow_up = h.joint("l_elbow");
+	// The torso's side 8% of H below the shoulder: inside the shoulder's lateral position, outside the neck.
+	double reach = 0;
+	REQUIRE(torso_side(h.arena, h.mesh, f, 0, 1, sh.y - f.h_min - 0.08 * H, reach));
+	CHECK(reach > 0.05 * H);
+	CHECK(reach < sh.x);
+	// Right side: the mirror image (the generator is symmetric).
+	double reach_r = 0;
+	REQUIRE(torso_side(h.arena, h.mesh, f, 0, -1, sh.y - f.h_min - 0.08 * H, reach_r));
+	CHECK(fabs(reach_r - reach) < 0.002 * H);
+	// An armpit found far out along the raised arm (a skin web) comes back to 2% of H beyond the side; its
+	// height and depth stay.
+	Vec3 web(reach + 0.06 * H, sh.y - 0.03 * H, 0.01);
+	Vec3 a = web;
+	bound_armpit(h.arena, h.mesh, f, 0, 1, sh, elbow_up, a);
+	CHECK(fabs(a.x - (reach + 0.02 * H)) < 1e-9);
+	CHECK(a.y == web.y);
+	CHECK(a.z == web.z);
+	// One within the bound stays put.
+	Vec3 near(reach + 0.01 * H, sh.y - 0.03 * H, 0.01);
+	a = near;
+	bound_armpit(h.arena, h.mesh, f, 0, 1, sh, elbow_up, a);
+	CHECK(distance(a, near) == 0);
+	// The same far armpit under an arm hanging at 40 degrees is left alone; at 55 degrees the bound is half-way
+	// open (2% + 2.5% of H).
+	for (double deg : {40.0, 55.0}) {
+		CAPTURE(deg);
+		double r = deg * kPi / 180;
+		Vec3 elbow = sh + Vec3(sin(r), -cos(r), 0) * 0.3;
+		a = web;
+		bound_armpit(h.arena, h.mesh, f, 0, 1, sh, elbow, a);
+		if (deg < 45) CHECK(distance(a, web) == 0);
+		else CHECK(fabs(a.x - (reach + 0.045 * H)) < 1e-9);
+	}
+}
+
 } // namespace skelfit_itest

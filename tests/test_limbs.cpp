@@ -88,6 +88,35 @@ TEST_CASE("limbs: MakeHuman corpus and posed bodies within 20 mm mean and 45 mm 
 	}
 }
 
+TEST_CASE("limbs: MakeHuman's T-pose shoulders within 18 mm, its skin web under the arm notwithstanding") {
+	if (skelfit_test::data_dir().empty()) {
+		MESSAGE("skipped: ../shared/data is absent");
+		return;
+	}
+	std::vector<Mesh> posed = load("makehuman/posed");
+	const Mesh* tpose = nullptr;
+	for (const Mesh& m : posed)
+		if (m.name == "male_average__tpose") tpose = &m;
+	REQUIRE(tpose != nullptr);
+	// Without the armpit's bound the sharpest turn of the outline lay out on the web and both shoulders were
+	// 22 mm off (along the arm); 14.8 mm with it.
+	for (bool hints : {true, false}) {
+		CAPTURE(hints);
+		skelfit_options o = {};
+		if (hints) {
+			o.up[1] = 1;
+			o.front[2] = 1;
+		}
+		skelfit_test::Fit f = skelfit_test::fit(tpose->mesh.positions, tpose->mesh.indices, &o);
+		REQUIRE(f.status == SKELFIT_OK);
+		for (const char* j : {"l_shoulder", "r_shoulder"}) {
+			CAPTURE(j);
+			CHECK(skelfit_test::distance(f.joints[skelfit_joint_from_name(j)].position, tpose->truth.at(j).data()) <
+			      0.018);
+		}
+	}
+}
+
 TEST_CASE("limbs: tessellation moves the limb joints little (paper Table 1, male_average 3k and 107k vs 27k)") {
 	if (skelfit_test::data_dir().empty()) {
 		MESSAGE("skipped: ../shared/data is absent");
