@@ -2685,6 +2685,8 @@ struct HeadSlice {
 	double diameter = 0;                       // extent along the major axis
 	double elongation = 1;                     // ratio of the principal second moments (major / minor)
 	uint32_t first_point = 0, point_count = 0; // into HeadResult::points (2D, transverse basis)
+	uint32_t first_loop = 0, loop_count = 0;   // into HeadResult::loop_start
+	bool open = false; // an open chain (a hole in the head) closed by its chord is among the slice's loops
 };
 
 struct HeadResult {
@@ -2748,12 +2750,20 @@ static bool extract_head(Arena& arena, const Mesh& m, const AxisIndex& index, co
 		double h = H - (k + 0.5) * step;
 		s.clear();
 		if (!index.section(arena, m, f.h_min + h, s)) return false;
-		// The head's loops: at the top, the longest loop; further down those near the previous centroid. Only
-		// closed loops: a head open at the top (a scan without the crown) gives arcs of its rim there, whose
-		// axes would stop the sweep after a few slices (a 0.5% hole at the crown: no head found).
+		// The head's loops: at the top, the longest loop; further down those near the previous centroid. Closed
+		// loops, and open chains that are most of an outline (their ends closer than their length): a hole over
+		// the face or the chin cuts the slices through it open (a 5% hole there: no head found). Shorter arcs
+		// stay out: a head open at the top (a scan without the crown) gives arcs of its rim there, whose axes
+		// would stop the sweep after a few slices (a 0.5% hole at the crown: no head found). An open chain's
+		// moments and extent are those of the outline closed by its chord.
+		auto usable = [&](const Loop& l) {
+			if (l.closed) return true;
+			if (l.count < 8) return false;
+			return distance(s.points[l.first], s.points[l.first + l.count - 1]) < 0.5 * l.perimeter;
+		};
 		size_t seed = SIZE_MAX;
 		for (size_t i = 0; i < s.loops.size(); ++i) {
-			if (!s.loops[i].closed) continue;
+			if (!usable(s.loops[i])) continue;
 			if (seed == SIZE_MAX ||
 			    (have_prev ? distance(s.loops[i].centroid, prev) < distance(s.loops[seed].centroid, prev)
 			               : s.loops[i].perimeter > s.loops[seed].perimeter))
@@ -2769,7 +2779,8 @@ static bool extract_head(Arena& arena, const Mesh& m, const AxisIndex& index, co
 		for (size_t i = 0; i < s.loops.size(); ++i) {
 			const Loop& l = s.loops[i];
 			if (l.blob != s.loops[seed].blob && distance(l.centroid, s.loops[seed].centroid) > 0.05 * H) continue;
-			if (l.count < 3 || !l.closed) continue;
+			if (l.count < 3 || !usable(l)) continue;
+			hs.open = hs.open || !l.closed;
 			out.loop_start.push_back(uint32_t(out.points.size()));
 			for (uint32_t q = 0; q < l.count; ++q)
 				out.points.push_back(plane_coords(s.points[l.first + q], out.u, out.w));
@@ -2782,6 +2793,8 @@ static bool extract_head(Arena& arena, const Mesh& m, const AxisIndex& index, co
 		hs.centroid = c * (1 / per);
 		hs.perimeter = per;
 		size_t nloops = out.loop_start.size() - first_loop;
+		hs.first_loop = first_loop;
+		hs.loop_count = uint32_t(nloops);
 		out.loop_start.push_back(uint32_t(out.points.size())); // sentinel, popped below
 		Moments2 mo = wire_moments(out.points.data, out.loop_start.data + first_loop, nloops);
 		out.loop_start.count--;
@@ -2796,20 +2809,25 @@ static bool extract_head(Arena& arena, const Mesh& m, const AxisIndex& index, co
 		}
 		hs.diameter = hi - lo;
 		// Termination (§3.1), tested against the maximal slice so far.
-		if (!out.slices.empty()) {
+		// A slice cut open by a hole has lost part of its outline (perhaps the nose, the chin): it neither stops
+		// the sweep nor sets the maximum; the next intact slice decides.
+		// Where the hole spans the chin and the neck, the next intact slice is the shoulders': a slice a third
+		// wider than the head after open ones ends the head there, without a neck.
+		if (!out.slices.empty() && !hs.open && out.max_diameter > 0) {
 			const HeadSlice& mx = out.slices[out.max_slice];
 			bool shrunk = hs.diameter < 0.8 * out.max_diameter;
 			bool turned = hs.elongation > 1.15 && mx.elongation > 1.15 && fabs(dot(hs.axis, mx.axis)) < 0.5;
-			if (shrunk || turned) {
+			bool torso = out.slices[out.slices.size() - 1].open && hs.diameter > 1.33 * out.max_diameter;
+			if (shrunk || turned || torso) {
 				out.stop_reason = shrunk ? 1 : 2;
 				out.neck_centroid = hs.centroid;
-				out.has_neck = true;
+				out.has_neck = !torso;
 				out.points.count = hs.first_point;
 				out.loop_start.count = first_loop;
 				break;
 			}
 		}
-		if (hs.diameter > out.max_diameter) {
+		if (!hs.open && hs.diameter > out.max_diameter) {
 			out.max_diameter = hs.diameter;
 			out.max_slice = uint32_t(out.slices.size());
 		}
@@ -2820,7 +2838,8 @@ static bool extract_head(Arena& arena, const Mesh& m, const AxisIndex& index, co
 	if (arena.failed) return false;
 	if (out.stop_reason == 0) out.stop_reason = 3;
 	out.loop_start.push_back(uint32_t(out.points.size()));
-	return out.slices.size() >= 5;
+	// A head needs some intact slices: their maximum is its width.
+	return out.slices.size() >= 5 && out.max_diameter > 0;
 }
 
 // Width of the 2D outline (loops of one slice) along the line {q : dot(q, a) = t}: max - min of the crossings'
@@ -2856,10 +2875,33 @@ struct FrameResult {
 // the front axis. Its sign, in order of strength: the caller's hint; the face, i.e. the side of the sharpest
 // protrusion (the nose: at 1% of H behind the extreme point its chord is narrow, while the occiput's is wide);
 // agreement of the feet (prealign) and the neck (behind the head's centroid). left = up x front.
-static void frame_from_head(const HeadResult& hr, const Frame& pre, const Vec3* front_hint, FrameResult& out) {
+static void frame_from_head(Arena& arena, const HeadResult& hr, const Frame& pre, const Vec3* front_hint,
+                            FrameResult& out) {
 	Frame f = pre;
 	const double H = f.height;
-	Moments2 mo = wire_moments(hr.points.data, hr.loop_start.data, hr.loop_start.size() - 1);
+	// Slices cut open by a hole (closed by their chords) have lost part of their outline, perhaps the nose:
+	// where the head has intact slices, the axes and the face come from those alone (a hole over the face
+	// turned the axis 30 degrees and the face's sign around: a mirrored skeleton, 778 mm off).
+	bool any_closed = false;
+	for (size_t k = 0; k < hr.slices.size(); ++k) any_closed = any_closed || !hr.slices[k].open;
+	auto counts = [&](const HeadSlice& hs) { return !any_closed || !hs.open; };
+	Moments2 mo;
+	{
+		Buf<Vec2> pts(arena);
+		Buf<uint32_t> starts(arena);
+		for (size_t k = 0; k < hr.slices.size(); ++k) {
+			const HeadSlice& hs = hr.slices[k];
+			if (!counts(hs)) continue;
+			for (uint32_t l = hs.first_loop; l < hs.first_loop + hs.loop_count; ++l) {
+				starts.push_back(uint32_t(pts.size()));
+				for (uint32_t q = hr.loop_start[l]; q < hr.loop_start[l + 1]; ++q) pts.push_back(hr.points[q]);
+			}
+		}
+		starts.push_back(uint32_t(pts.size()));
+		if (arena.failed || pts.size() == 0)
+			mo = wire_moments(hr.points.data, hr.loop_start.data, hr.loop_start.size() - 1);
+		else mo = wire_moments(pts.data, starts.data, starts.size() - 1);
+	}
 	Eigen2 e = eigen_symmetric2(mo.xx, mo.xy, mo.yy);
 	Vec2 a = e.vectors[0], b = e.vectors[1];
 	Vec3 major = normalize(hr.u * a.x + hr.w * a.y);
@@ -2868,7 +2910,7 @@ static void frame_from_head(const HeadResult& hr, const Frame& pre, const Vec3* 
 	double narrow[2] = {DBL_MAX, DBL_MAX};
 	for (size_t k = 0; k < hr.slices.size(); ++k) {
 		const HeadSlice& hs = hr.slices[k];
-		if (hs.diameter < 0.85 * hr.max_diameter) continue;
+		if (hs.diameter < 0.85 * hr.max_diameter || hs.open) continue;
 		for (int side = 0; side < 2; ++side) {
 			Vec2 dir = side == 0 ? a : a * -1.0;
 			double ext = -DBL_MAX;
@@ -2923,6 +2965,7 @@ struct SkullResult {
 	Vec3 centroid, projected, occipital_center, joint, tip;
 	uint32_t nose_slice = 0;
 	bool circle_ok = false;
+	bool nose_by_feature = true; // false: the skull base's height from the head's proportions (face open)
 };
 
 static bool fit_skull(Arena& arena, const HeadResult& hr, const Frame& f, SkullResult& out) {
@@ -2961,6 +3004,23 @@ static bool fit_skull(Arena& arena, const HeadResult& hr, const Frame& f, SkullR
 		while (lo > 0 && ext(lo - 1) >= ext_best - 0.004 * f.height) --lo;
 		while (hi + 1 < hr.slices.size() && ext(hi + 1) >= ext_best - 0.004 * f.height) ++hi;
 		out.nose_slice = uint32_t((lo + hi) / 2);
+	}
+	// A hole over the face (open slices below the crown's top 30%) may have taken the nose: its forward extent
+	// is then unknown, and the largest one left may be the forehead's (71 mm high). The skull base then lies
+	// 0.090 H below the top of the head (sd 0.006 H over 27 MakeHuman bodies; ANSUR's tragion 13 cm below the
+	// vertex at 1.75 m, the atlanto-occipital joint 1.5..2 cm lower): the slice nearest that height.
+	bool face_open = false;
+	for (size_t k = 0; k < hr.slices.size(); ++k)
+		face_open = face_open || (hr.slices[k].open &&
+		                          hr.slices[k].h < f.height - 0.3 * (f.height - hr.slices[hr.slices.size() - 1].h));
+	out.nose_by_feature = !face_open;
+	if (face_open) {
+		double want = f.height - 0.090 * f.height, bd = DBL_MAX;
+		for (size_t k = 0; k < hr.slices.size(); ++k)
+			if (fabs(hr.slices[k].h - want) < bd) {
+				bd = fabs(hr.slices[k].h - want);
+				out.nose_slice = uint32_t(k);
+			}
 	}
 	const HeadSlice& ns = hr.slices[out.nose_slice];
 	out.projected = reject(out.centroid, f.up) + f.up * (f.h_min + ns.h);
@@ -4943,7 +5003,7 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 		return fail(SKELFIT_ERROR_NOT_HUMAN, SKELFIT_STAGE_FRAME, report,
 		            "the top of the body is too wide to be a head");
 	FrameResult fr;
-	frame_from_head(head, pa.frame, has_front ? &front_hint : nullptr, fr);
+	frame_from_head(arena, head, pa.frame, has_front ? &front_hint : nullptr, fr);
 	const Frame& frame = fr.frame;
 	// The head may overrule the feet on the front's sign: then left and right swap.
 	if (dot(frame.front, pa.frame.front) < 0 && !rough_count) mirror_sides(sk);
@@ -4964,7 +5024,9 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 	SkullResult skull;
 	if (!fit_skull(arena, head, frame, skull))
 		return fail(SKELFIT_ERROR_STAGE_FAILED, SKELFIT_STAGE_HEAD, report, "skull base");
-	sk.set(SKELFIT_JOINT_SKULLBASE, skull.joint, SKELFIT_JOINT_FLAG_FEATURE, skull.circle_ok ? 0.9f : 0.5f);
+	if (skull.nose_by_feature)
+		sk.set(SKELFIT_JOINT_SKULLBASE, skull.joint, SKELFIT_JOINT_FLAG_FEATURE, skull.circle_ok ? 0.9f : 0.5f);
+	else sk.set(SKELFIT_JOINT_SKULLBASE, skull.joint, SKELFIT_JOINT_FLAG_FALLBACK, 0.5f);
 	sk.set(SKELFIT_JOINT_SKULL_TIP, skull.tip, SKELFIT_JOINT_FLAG_FEATURE, 0.8f);
 	if (report) {
 		store(report->points[SKELFIT_POINT_HEAD_CENTROID].position, skull.centroid);

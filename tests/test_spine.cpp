@@ -9,6 +9,7 @@
 
 #include "skelfit.hpp"
 #include "tests/synth.hpp"
+#include "tests/test_data.hpp"
 #include "tests/test_util.hpp"
 
 namespace {
@@ -150,5 +151,71 @@ TEST_CASE("spine: a head open at the crown (a scan without the top of the head) 
 		for (int id :
 		     {SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_L_KNEE, SKELFIT_JOINT_L_SHOULDER, SKELFIT_JOINT_L_RADIOCARPAL})
 			CHECK(skelfit_test::distance(f.joints[id].position, intact.joints[id].position) < 0.045);
+	}
+}
+
+namespace {
+
+// The body's most forward point in its top 8% (the nose), where a hole over the face is centred.
+void nose_of(const std::vector<float>& pos, double height, double out[3]) {
+	double top = -1e9;
+	for (size_t i = 1; i < pos.size(); i += 3) top = std::max(top, double(pos[i]));
+	double best = -1e9;
+	for (size_t i = 0; i + 2 < pos.size(); i += 3)
+		if (pos[i + 1] > top - 0.08 * height && pos[i + 2] > best) {
+			best = pos[i + 2];
+			out[0] = pos[i], out[1] = pos[i + 1], out[2] = pos[i + 2];
+		}
+}
+
+} // namespace
+
+TEST_CASE("spine: a hole over the face leaves the head, its front and the skull base") {
+	// The triangles nearest the nose removed: the head's slices through the face are open chains. Before, the
+	// sweep took closed loops only and found no head ("no head found" on MakeHuman bodies with 5% of their
+	// triangles gone there), or a head cut short whose skull base lay up to 71 mm high. Now the chains that are
+	// most of an outline count, closed by their chords; they neither end the sweep nor give the face's sign, and
+	// the skull base's height comes from the head's proportions when the nose may be gone.
+	skelfit_synth::Human h = body();
+	skelfit_test::Fit intact = skelfit_test::fit(h.positions, h.indices);
+	REQUIRE(intact.status == SKELFIT_OK);
+	double nose[3];
+	nose_of(h.positions, h.height, nose);
+	for (double fraction : {0.005, 0.01, 0.02}) {
+		CAPTURE(fraction);
+		std::vector<uint32_t> kept = skelfit_test::without_patch(h.positions, h.indices, nose, fraction);
+		skelfit_test::Fit f = skelfit_test::fit(h.positions, kept); // no hints: the front must still be found
+		REQUIRE(f.status == SKELFIT_OK);
+		CHECK(f.report.open_edges > 16);
+		CHECK(f.report.frame.front[2] > 0.95f);
+		CHECK(skelfit_test::distance(f.joints[SKELFIT_JOINT_SKULLBASE].position, h.find("skullbase")->position) <
+		      0.030);
+		for (int id : {SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_L_SHOULDER, SKELFIT_JOINT_R_SHOULDER, SKELFIT_JOINT_L_KNEE})
+			CHECK(skelfit_test::distance(f.joints[id].position, intact.joints[id].position) < 0.030);
+	}
+}
+
+TEST_CASE("spine: a hole over the face of MakeHuman bodies: fitted, the front right, the skull base within 35 mm") {
+	if (skelfit_test::data_dir().empty()) {
+		MESSAGE("skipped: ../shared/data is absent");
+		return;
+	}
+	for (const auto& b : skelfit_test::truth_meshes("makehuman/corpus")) {
+		if (b.name != "male_average" && b.name != "female_average" && b.name != "male_old_thin") continue;
+		CAPTURE(b.name);
+		double nose[3];
+		nose_of(b.mesh.positions, b.height, nose);
+		for (double fraction : {0.02, 0.05}) {
+			CAPTURE(fraction);
+			std::vector<uint32_t> kept = skelfit_test::without_patch(b.mesh.positions, b.mesh.indices, nose, fraction);
+			skelfit_test::Fit f = skelfit_test::fit(b.mesh.positions, kept);
+			REQUIRE(f.status == SKELFIT_OK);
+			CHECK(f.report.frame.front[2] > 0.95f);
+			CHECK(skelfit_test::distance(f.joints[SKELFIT_JOINT_SKULLBASE].position, b.truth.at("skullbase").data()) <
+			      0.035);
+			for (const char* j : {"l_hip", "r_hip", "l_shoulder", "r_shoulder", "l_radiocarpal", "r_radiocarpal"})
+				CHECK(skelfit_test::distance(f.joints[skelfit_joint_from_name(j)].position, b.truth.at(j).data()) <
+				      0.045);
+		}
 	}
 }
