@@ -442,30 +442,35 @@ static Pca3 pca3(const Vec3* points, const double* weights, size_t n) {
 // [SECTION] banded solver
 namespace skelfit {
 
-// Solves the 3 x 3 system whose augmented matrix [A | b] is m (m is overwritten) by Gaussian elimination with
+// Solves the N x N system whose augmented matrix [A | b] is m (m is overwritten) by Gaussian elimination with
 // partial pivoting; false for a (numerically) singular A.
-static bool solve3(double m[3][4], double x[3]) {
+template <int N>
+static bool solve_small(double (*m)[N + 1], double* x) {
 	double scale = 0;
-	for (int r = 0; r < 3; ++r)
-		for (int c = 0; c < 3; ++c) scale = std::max(scale, fabs(m[r][c]));
+	for (int r = 0; r < N; ++r)
+		for (int c = 0; c < N; ++c) scale = std::max(scale, fabs(m[r][c]));
 	if (!(scale > 0)) return false;
-	for (int c = 0; c < 3; ++c) {
+	for (int c = 0; c < N; ++c) {
 		int p = c;
-		for (int r = c + 1; r < 3; ++r)
+		for (int r = c + 1; r < N; ++r)
 			if (fabs(m[r][c]) > fabs(m[p][c])) p = r;
 		if (!(fabs(m[p][c]) > 1e-12 * scale)) return false;
-		for (int k = 0; k < 4; ++k) std::swap(m[c][k], m[p][k]);
-		for (int r = c + 1; r < 3; ++r) {
+		for (int k = 0; k <= N; ++k) std::swap(m[c][k], m[p][k]);
+		for (int r = c + 1; r < N; ++r) {
 			double f = m[r][c] / m[c][c];
-			for (int k = c; k < 4; ++k) m[r][k] -= f * m[c][k];
+			for (int k = c; k <= N; ++k) m[r][k] -= f * m[c][k];
 		}
 	}
-	for (int r = 2; r >= 0; --r) {
-		double v = m[r][3];
-		for (int k = r + 1; k < 3; ++k) v -= m[r][k] * x[k];
+	for (int r = N - 1; r >= 0; --r) {
+		double v = m[r][N];
+		for (int k = r + 1; k < N; ++k) v -= m[r][k] * x[k];
 		x[r] = v / m[r][r];
 	}
 	return true;
+}
+
+static bool solve3(double m[3][4], double x[3]) {
+	return solve_small<3>(m, x);
 }
 
 // Solves A x = b in place (b becomes x) for an n x n band matrix with kl sub- and ku super-diagonals,
@@ -2957,6 +2962,60 @@ static void frame_from_head(Arena& arena, const HeadResult& hr, const Frame& pre
 	out.frame = f;
 }
 
+// Least-squares sphere through n points (the algebraic fit |p|^2 = 2 c.p + k, on the points centred on their
+// mean); false for fewer than 4 points or a degenerate (planar, collinear) set.
+static bool fit_sphere(const Vec3* p, size_t n, Vec3& center, double& radius) {
+	if (n < 4) return false;
+	Vec3 mean;
+	for (size_t i = 0; i < n; ++i) mean += p[i];
+	mean = mean * (1.0 / double(n));
+	double m[4][5] = {};
+	for (size_t i = 0; i < n; ++i) {
+		Vec3 q = p[i] - mean;
+		double row[5] = {2 * q.x, 2 * q.y, 2 * q.z, 1, dot(q, q)};
+		for (int r = 0; r < 4; ++r)
+			for (int c = 0; c < 5; ++c) m[r][c] += row[r] * row[c];
+	}
+	double x[4];
+	if (!solve_small<4>(m, x)) return false;
+	Vec3 c(x[0], x[1], x[2]);
+	double r2 = x[3] + dot(c, c);
+	if (!(r2 > 0)) return false;
+	center = mean + c;
+	radius = sqrt(r2);
+	return true;
+}
+
+// A head open at the crown (a scan without the top of the head, a hole there): the body's top is then the
+// hole's rim, lower than the vertex by up to the hole's depth, and every proportion of the height moves with it
+// (C7/T1 at 0.856 H: 30 mm low for a crown cut 2% of H deep). The cranial vault is close to a sphere: fitted to
+// the head slices' points within 6% of H below the rim, its top is the vertex (MakeHuman corpus and held-out
+// bodies with the top 1% and 2% of H cut away: within 8 and 9 mm, against 17 and 35 mm unextrapolated; the fit
+// lies 2..8 mm above an intact crown, so it is used only where the rim reaches the top). Returns the height of
+// the vertex above h_min: the mesh's own top where the crown is closed or the fit is implausible.
+static double crown_height(Arena& arena, const Mesh& m, const HeadResult& hr, const Frame& f) {
+	const double H = f.height;
+	if (m.on_rim.empty()) return H;
+	double rim_top = -DBL_MAX;
+	for (size_t v = 0; v < m.on_rim.size(); ++v)
+		if (m.on_rim[v]) rim_top = std::max(rim_top, dot(m.vertices[v], f.up) - f.h_min);
+	if (rim_top < H - 0.01 * H) return H; // the crown is closed (a hole elsewhere, perhaps on the face)
+	Buf<Vec3> pts(arena);
+	for (size_t k = 0; k < hr.slices.size(); ++k) {
+		const HeadSlice& hs = hr.slices[k];
+		if (hs.h < H - 0.06 * H) continue;
+		for (uint32_t q = hs.first_point; q < hs.first_point + hs.point_count; ++q)
+			pts.push_back(hr.u * hr.points[q].x + hr.w * hr.points[q].y + f.up * (f.h_min + hs.h));
+	}
+	Vec3 c;
+	double r = 0;
+	if (arena.failed || !fit_sphere(pts.data, pts.size(), c, r)) return H;
+	double top = dot(c, f.up) - f.h_min + r;
+	// A skull's radius is 0.04..0.06 H; a vertex above the rim by more than 5% of H is no extrapolation.
+	if (r < 0.03 * H || r > 0.12 * H || top <= H || top > H + 0.05 * H) return H;
+	return top;
+}
+
 // Skull base (§3.1): the head centroid (perimeter-weighted mean of the slice centroids) projected onto the
 // slice of largest forward extent (the nose), averaged with the centre of a least-squares circle fitted to the
 // back of that slice (the occiput, whose centre lies near the joint; the paper's Fig. 2). skull_tip is
@@ -5004,6 +5063,13 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 		            "the top of the body is too wide to be a head");
 	FrameResult fr;
 	frame_from_head(arena, head, pa.frame, has_front ? &front_hint : nullptr, fr);
+	{
+		double crown = crown_height(arena, mesh, head, fr.frame);
+		if (crown > fr.frame.height) {
+			fr.frame.h_max = fr.frame.h_min + crown;
+			fr.frame.height = crown;
+		}
+	}
 	const Frame& frame = fr.frame;
 	// The head may overrule the feet on the front's sign: then left and right swap.
 	if (dot(frame.front, pa.frame.front) < 0 && !rough_count) mirror_sides(sk);

@@ -29,6 +29,30 @@ TEST_CASE("torso: solve3 solves well-posed 3x3 systems and refuses singular ones
 	CHECK_FALSE(solve3(zero, got));
 }
 
+TEST_CASE("head: fit_sphere recovers a sphere from a cap of its points and refuses planar points") {
+	Rng rng(5);
+	Arena arena(nullptr);
+	const Vec3 c(0.3, 1.62, -0.05);
+	const double r = 0.093;
+	Buf<Vec3> cap(arena);
+	// The top third of the sphere (a crown's rim and above), with noise of 0.1 mm.
+	for (int i = 0; i < 400; ++i) {
+		double z = rng.uniform(0.3, 1), phi = rng.uniform(0, 2 * kPi), s = sqrt(1 - z * z);
+		Vec3 n(s * cos(phi), z, s * sin(phi));
+		cap.push_back(c + n * (r + rng.uniform(-1e-4, 1e-4)));
+	}
+	Vec3 got;
+	double radius = 0;
+	REQUIRE(fit_sphere(cap.data, cap.size(), got, radius));
+	CHECK(distance(got, c) < 0.002);
+	CHECK(fabs(radius - r) < 0.002);
+	CHECK(fabs(got.y + radius - (c.y + r)) < 0.0005); // the vertex
+	Buf<Vec3> flat(arena);
+	for (int i = 0; i < 50; ++i) flat.push_back(Vec3(rng.uniform(-1, 1), 0.5, rng.uniform(-1, 1)));
+	CHECK_FALSE(fit_sphere(flat.data, flat.size(), got, radius));
+	CHECK_FALSE(fit_sphere(cap.data, 3, got, radius));
+}
+
 // A back whose lumbar hollow is a skewed bump d(h) = base + D x^2 (1 - x)^3 / max, x = (h - ha) / (hb - ha), deepest
 // at x = 0.4; seen through a coarse mesh: section points every `spacing` (vertices on the surface), the envelope
 // between them straight (the facets), as torso_silhouette builds it.

@@ -219,3 +219,37 @@ TEST_CASE("spine: a hole over the face of MakeHuman bodies: fitted, the front ri
 		}
 	}
 }
+
+TEST_CASE("spine: a crown cut away is extrapolated: the body's height and C7/T1 as with the head whole") {
+	// All triangles above a plane 1% and 2% of H below the top removed (a scan without the top of the head).
+	// Before, the body's top was the cut's rim: the height 17 and 35 mm short on MakeHuman bodies and C7/T1,
+	// placed at 0.856 of it, 15 and 30 mm low. The generator's head is less round than a skull: its vertex comes
+	// back within 5 and 15 mm.
+	skelfit_synth::Human h = body();
+	skelfit_test::Fit intact = skelfit_test::fit(h.positions, h.indices);
+	REQUIRE(intact.status == SKELFIT_OK);
+	double top = -1e9, bottom = 1e9;
+	for (size_t i = 1; i < h.positions.size(); i += 3) {
+		top = std::max(top, double(h.positions[i]));
+		bottom = std::min(bottom, double(h.positions[i]));
+	}
+	for (double depth : {0.01, 0.02}) {
+		CAPTURE(depth);
+		const double cut = top - depth * (top - bottom);
+		std::vector<uint32_t> kept;
+		for (size_t t = 0; t + 2 < h.indices.size(); t += 3) {
+			bool below = true;
+			for (int k = 0; k < 3; ++k) below = below && h.positions[3 * h.indices[t + size_t(k)] + 1] < cut;
+			if (below) kept.insert(kept.end(), {h.indices[t], h.indices[t + 1], h.indices[t + 2]});
+		}
+		skelfit_test::Fit f = skelfit_test::fit(h.positions, kept);
+		REQUIRE(f.status == SKELFIT_OK);
+		CHECK(f.report.open_edges > 16);
+		CHECK(std::fabs(f.report.frame.height - intact.report.frame.height) < 0.018);
+		CHECK(std::fabs(f.joints[SKELFIT_JOINT_SKULL_TIP].position[1] - float(top)) < 0.018);
+		CHECK(skelfit_test::distance(f.joints[SKELFIT_JOINT_VC7].position, intact.joints[SKELFIT_JOINT_VC7].position) <
+		      0.016);
+		CHECK(skelfit_test::distance(f.joints[SKELFIT_JOINT_SKULLBASE].position,
+		                             intact.joints[SKELFIT_JOINT_SKULLBASE].position) < 0.015);
+	}
+}
