@@ -2751,6 +2751,7 @@ static bool extract_head(Arena& arena, const Mesh& m, const AxisIndex& index, co
 	Section s(arena);
 	Vec3 prev;
 	bool have_prev = false;
+	double open_max = 0; // the widest slice cut open by a hole
 	for (int k = 0; k * step < 0.3 * H; ++k) {
 		double h = H - (k + 0.5) * step;
 		s.clear();
@@ -2761,7 +2762,11 @@ static bool extract_head(Arena& arena, const Mesh& m, const AxisIndex& index, co
 		// stay out: a head open at the top (a scan without the crown) gives arcs of its rim there, whose axes
 		// would stop the sweep after a few slices (a 0.5% hole at the crown: no head found). An open chain's
 		// moments and extent are those of the outline closed by its chord.
+		// Below the first slice, a loop under a quarter of the previous slice's outline is a fragment (a piece
+		// left between holes), not the head: taken for it, it set the head's width to 17 mm.
+		const double min_perimeter = out.slices.empty() ? 0.0 : 0.25 * out.slices[out.slices.size() - 1].perimeter;
 		auto usable = [&](const Loop& l) {
+			if (l.perimeter < min_perimeter) return false;
 			if (l.closed) return true;
 			if (l.count < 8) return false;
 			return distance(s.points[l.first], s.points[l.first + l.count - 1]) < 0.5 * l.perimeter;
@@ -2818,15 +2823,22 @@ static bool extract_head(Arena& arena, const Mesh& m, const AxisIndex& index, co
 		// the sweep nor sets the maximum; the next intact slice decides.
 		// Where the hole spans the chin and the neck, the next intact slice is the shoulders': a slice a third
 		// wider than the head after open ones ends the head there, without a neck.
+		bool after_open = !out.slices.empty() && out.slices[out.slices.size() - 1].open;
+		if (!hs.open && after_open && hs.diameter > 1.33 * std::max(out.max_diameter, open_max)) {
+			out.stop_reason = 2;
+			out.points.count = hs.first_point;
+			out.loop_start.count = first_loop;
+			break;
+		}
+		if (hs.open) open_max = std::max(open_max, hs.diameter);
 		if (!out.slices.empty() && !hs.open && out.max_diameter > 0) {
 			const HeadSlice& mx = out.slices[out.max_slice];
 			bool shrunk = hs.diameter < 0.8 * out.max_diameter;
 			bool turned = hs.elongation > 1.15 && mx.elongation > 1.15 && fabs(dot(hs.axis, mx.axis)) < 0.5;
-			bool torso = out.slices[out.slices.size() - 1].open && hs.diameter > 1.33 * out.max_diameter;
-			if (shrunk || turned || torso) {
+			if (shrunk || turned) {
 				out.stop_reason = shrunk ? 1 : 2;
 				out.neck_centroid = hs.centroid;
-				out.has_neck = !torso;
+				out.has_neck = true;
 				out.points.count = hs.first_point;
 				out.loop_start.count = first_loop;
 				break;
