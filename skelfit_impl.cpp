@@ -5223,6 +5223,16 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 			// Shoulder joints lie 0.10..0.12 H from the median plane (MakeHuman corpus; biacromial breadth
 			// 0.23 H, ANSUR II): one beyond 0.18 H is an elbow or a hand taken for it.
 			else if (fabs(lat(sh)) > 0.18 * frame.height) bad = "a shoulder joint far out from the torso";
+			// ... and one within 0.05 H lies inside the neck: the arm's trace ended at the elbow and the shoulder
+			// went on along it (a forearm folded up against the upper arm: the shoulder 25 mm from the median
+			// plane, 170 mm off).
+			else if (fabs(lat(sh)) < 0.05 * frame.height) bad = "a shoulder joint inside the neck";
+			// The arm's trace follows elbows bent up to about 90 degrees. Folded further, the slices round the
+			// bend take in upper arm and forearm together and the elbow's corner is cut (bent 130 degrees: the
+			// elbow 64 mm off, the shoulder and wrist by fallbacks): refused, as the limits in the README say.
+			else if (acos(std::max(-1.0, std::min(1.0, dot(normalize(sk.p[sh] - sk.p[sh + 1]),
+			                                               normalize(sk.p[sh + 2] - sk.p[sh + 1]))))) < 75 * kPi / 180)
+				bad = "an elbow bent past 105 degrees";
 			// An elbow hangs beside the torso (waist half-width 0.08..0.1 H, Winter) or further out; one within
 			// 0.05 H of the median plane is inside the torso: an arm traced into the body (a hand cut off by a
 			// hole gave an elbow on the median plane, 320 mm off).

@@ -408,6 +408,30 @@ TEST_CASE("limbs: forearms folded back past 90 degrees are refused, not fitted")
 		CHECK((why.find("far from every limb") != std::string::npos ||
 		       why.find("shoulder joint far out") != std::string::npos));
 	}
+	// Folded further, up towards the shoulder: the trace follows the whole arm but the bend's slices take in both
+	// segments. Before, 130 degrees was fitted with the elbow 64 mm off, and 140 degrees with the shoulder on the
+	// neck (170 mm off) and the elbow 341 mm off, both without a refusal.
+	for (double elbows : {130.0, 140.0}) {
+		CAPTURE(elbows);
+		skelfit_synth::Params p;
+		p.arm_abduction_deg = 45;
+		p.elbow_flexion_deg = elbows;
+		skelfit_synth::Human h = skelfit_synth::generate(p);
+		skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
+		CHECK(f.status == SKELFIT_ERROR_NOT_HUMAN);
+		CHECK(f.report.failed_stage == SKELFIT_STAGE_JOINTS);
+		std::string why = f.report.message;
+		CHECK((why.find("elbow bent past 105 degrees") != std::string::npos ||
+		       why.find("shoulder joint inside the neck") != std::string::npos));
+	}
+	// Bent 90 degrees (forearms forward) is within the method's reach: fitted, the elbow within 20 mm.
+	skelfit_synth::Params p;
+	p.arm_abduction_deg = 45;
+	p.elbow_flexion_deg = 90;
+	skelfit_synth::Human h = skelfit_synth::generate(p);
+	skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
+	REQUIRE(f.status == SKELFIT_OK);
+	CHECK(skelfit_test::distance(f.joints[SKELFIT_JOINT_L_ELBOW].position, h.find("l_elbow")->position) < 0.020);
 }
 
 TEST_CASE("limbs: a box held at the fingertips (a separate part) is dropped: the arms are fitted as without it") {
