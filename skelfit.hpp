@@ -284,7 +284,8 @@ typedef struct skelfit_report {
 
 	/* head (§3.1) */
 	uint32_t head_slice_count;
-	uint32_t head_stop_reason; /* 0 none, 1 chin->throat diameter shrink, 2 axes turned, 3 sweep limit */
+	uint32_t head_stop_reason; /* 0 none, 1 chin->throat diameter shrink, 2 axes turned, 3 sweep limit,
+	                              4 widened again below a thick neck */
 	float head_max_diameter;
 
 	/* torso and spine (§3.2) */

@@ -2751,7 +2751,8 @@ static bool extract_head(Arena& arena, const Mesh& m, const AxisIndex& index, co
 	Section s(arena);
 	Vec3 prev;
 	bool have_prev = false;
-	double open_max = 0; // the widest slice cut open by a hole
+	double open_max = 0;      // the widest slice cut open by a hole
+	size_t narrow = SIZE_MAX; // the narrowest intact slice below the widest one, once there is one
 	for (int k = 0; k * step < 0.3 * H; ++k) {
 		double h = H - (k + 0.5) * step;
 		s.clear();
@@ -2843,8 +2844,25 @@ static bool extract_head(Arena& arena, const Mesh& m, const AxisIndex& index, co
 				out.loop_start.count = first_loop;
 				break;
 			}
+			// A thick neck (a heavy body: 86% of a round head's width) meets neither test; below it the outline
+			// widens again into the shoulders. Once it has narrowed under 95% of the maximum, a slice wider than
+			// the maximum ends the head at the narrowest slice between, the neck (a sweep run on into the torso
+			// refused a third of the synthetic bodies of girth 1.35..1.5 as "too wide to be a head").
+			if (narrow < out.slices.size() && out.slices[narrow].diameter < 0.95 * out.max_diameter &&
+			    hs.diameter > out.max_diameter && narrow >= 5) {
+				const HeadSlice& nk = out.slices[narrow];
+				out.stop_reason = 4;
+				out.neck_centroid = nk.centroid;
+				out.has_neck = true;
+				out.points.count = nk.first_point;
+				out.loop_start.count = nk.first_loop;
+				out.slices.count = narrow;
+				break;
+			}
+			if (narrow >= out.slices.size() || hs.diameter < out.slices[narrow].diameter) narrow = out.slices.size();
 		}
 		if (!hs.open && hs.diameter > out.max_diameter) {
+			narrow = SIZE_MAX; // the narrowest slice below a new maximum is yet to come
 			out.max_diameter = hs.diameter;
 			out.max_slice = uint32_t(out.slices.size());
 		}
@@ -4387,12 +4405,13 @@ static bool outline_top(const Section& s, const Frame& f, double h_lo, double h_
 // the upper-arm line nearest to (lateral: the armpit's, height: the outline's top there - 1.2 x the half-width).
 // The line is fitted to the middle of the upper arm (35..90% of the way to the elbow seed, weighted by girth),
 // where the slices are clean tubes: nearer the armpit they take in skin folds of the axilla and tilt it.
-static bool fit_shoulder(Arena& arena, const Mesh& m, const Limb& limb, const Frame& f, Vec3 armpit, Vec3 seed,
-                         Vec3 elbow, Vec3& shoulder, Vec3& on_line) {
-	const double H = f.height;
+// The upper arm's axis: a line fitted to the middle of the upper arm (35..90% of the way from the shoulder seed to
+// the elbow seed, weighted by girth), pointing towards the elbow, and the arm's half-width (20..50%).
+static bool upper_arm_line(Arena& arena, const Limb& limb, Vec3 seed, Vec3 elbow, Line3& line, double& half_width) {
 	Buf<Vec3> pts(arena);
 	Buf<double> wts(arena);
-	double L = distance(seed, elbow), half_width = 0, n_width = 0;
+	double L = distance(seed, elbow), n_width = 0;
+	half_width = 0;
 	if (L <= 0) return false;
 	Vec3 axis = (elbow - seed) * (1 / L);
 	for (int i = 0; i < limb.count; ++i) {
@@ -4408,9 +4427,35 @@ static bool fit_shoulder(Arena& arena, const Mesh& m, const Limb& limb, const Fr
 	}
 	if (arena.failed || pts.size() < 2 || n_width == 0) return false;
 	half_width /= n_width;
-	Line3 line = fit_line(pts.data, wts.data, pts.size());
+	line = fit_line(pts.data, wts.data, pts.size());
+	if (dot(line.direction, axis) < 0) line.direction = -line.direction;
+	return true;
+}
+
+// Where no armpit is found (an arm lying against the torso up to the shoulder, or a hole there), the pre-alignment's
+// seed is where the arm's trace left the torso, which for an arm hanging close to the body is far below the
+// joint (synthetic bodies with the arms at 10..29 degrees: shoulders 115..191 mm off, all of them narrow-
+// shouldered). The glenohumeral centre lies at 0.80 H (MakeHuman corpus 0.797 +- 0.010 H; the generator's
+// 0.812 H; Winter's acromion 0.818 H, the joint centre 3..4 cm below it): the point of the upper arm's axis at
+// that height. False where the axis is too flat to cross it near the seed.
+static bool shoulder_at_stature(Arena& arena, const Limb& limb, const Frame& f, Vec3 seed, Vec3 elbow, Vec3& shoulder) {
+	Line3 line;
+	double half_width;
+	if (!upper_arm_line(arena, limb, seed, elbow, line, half_width)) return false;
+	double rise = dot(line.direction, f.up);
+	if (fabs(rise) < 0.5) return false; // an arm raised past 60 degrees has its armpit in the open
+	double t = (f.h_min + 0.80 * f.height - dot(line.point, f.up)) / rise;
+	shoulder = line.point + line.direction * t;
+	return distance(shoulder, seed) < 0.12 * f.height;
+}
+
+static bool fit_shoulder(Arena& arena, const Mesh& m, const Limb& limb, const Frame& f, Vec3 armpit, Vec3 seed,
+                         Vec3 elbow, Vec3& shoulder, Vec3& on_line) {
+	const double H = f.height;
+	Line3 line;
+	double half_width;
+	if (!upper_arm_line(arena, limb, seed, elbow, line, half_width)) return false;
 	Vec3 a = line.direction;
-	if (dot(a, axis) < 0) a = -a;
 	double lat = dot(armpit, f.left), h_armpit = dot(armpit, f.up) - f.h_min, top = 0;
 	// One sagittal section at the armpit's lateral position serves the shoulder's top and its depth.
 	Section sag(arena);
@@ -4722,6 +4767,9 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 					report->points[pid].valid = 1;
 				}
 			} else {
+				Vec3 at;
+				if (shoulder_at_stature(arena, limb, frame, sk.p[root], sk.p[mid], at))
+					arm_root[li] = seed_root[li] = sk.p[root] = at;
 				fallback(root);
 			}
 		}

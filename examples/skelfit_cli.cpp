@@ -281,9 +281,9 @@ void print_report(FILE* f, const skelfit_report& r, const skelfit_joint* joints,
 	for (int32_t j = 0; j < SKELFIT_JOINT_COUNT; j++)
 		if (r.prealign_mask & (uint64_t(1) << j)) print_vector(f, skelfit_joint_name(j), r.prealign[j]);
 	// Head, torso, spine and limbs.
-	static const char* const head_stops[] = {"none", "diameter shrink", "axes turned", "sweep limit"};
+	static const char* const head_stops[] = {"none", "diameter shrink", "axes turned", "sweep limit", "widened again"};
 	fprintf(f, "head: %u slices, stopped by %s, max diameter %.4f\n", r.head_slice_count,
-	        r.head_stop_reason < 4 ? head_stops[r.head_stop_reason] : "?", double(r.head_max_diameter));
+	        r.head_stop_reason < 5 ? head_stops[r.head_stop_reason] : "?", double(r.head_max_diameter));
 	fprintf(f, "characteristic points:\n");
 	for (size_t i = 0; i < sizeof(point_names) / sizeof(point_names[0]); i++)
 		if (r.points[i].valid) print_vector(f, point_names[i], r.points[i].position);

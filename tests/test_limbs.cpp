@@ -374,6 +374,37 @@ TEST_CASE("limbs: hands against the thighs (arms at 8 degrees): the arm's length
 	}
 }
 
+TEST_CASE("limbs: arms lying against a narrow torso: no armpit, the shoulders at the stature's shoulder height") {
+	// Arms hanging at 10..20 degrees beside narrow shoulders touch the torso up to the shoulder: no armpit on the
+	// outline. The shoulder then fell back to where the arm's trace left the torso, far down the arm: 121..189 mm
+	// off, the elbows 35..73 mm. Now it is the upper arm's axis at 0.80 H, flagged as a fallback.
+	struct Body {
+		double height, girth, shoulders, arms;
+		int triangles;
+	};
+	for (Body b : {Body{1.75, 1.0, 0.85, 12, 30000}, Body{2.0, 1.0, 0.9, 10, 30000}, Body{1.5, 1.15, 0.85, 22, 5000}}) {
+		CAPTURE(b.height);
+		CAPTURE(b.arms);
+		skelfit_synth::Params p;
+		p.height = b.height;
+		p.girth = b.girth;
+		p.shoulder_width = b.shoulders;
+		p.arm_abduction_deg = b.arms;
+		p.target_triangles = b.triangles;
+		skelfit_synth::Human h = skelfit_synth::generate(p);
+		skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
+		REQUIRE(f.status == SKELFIT_OK);
+		for (const char* j : {"l_shoulder", "r_shoulder"}) {
+			CAPTURE(j);
+			const skelfit_joint& got = f.joints[skelfit_joint_from_name(j)];
+			CHECK((got.flags & SKELFIT_JOINT_FLAG_FALLBACK) != 0);
+			CHECK(skelfit_test::distance(got.position, h.find(j)->position) < 0.045);
+		}
+		CHECK(skelfit_test::distance(f.joints[SKELFIT_JOINT_L_ELBOW].position, h.find("l_elbow")->position) < 0.025);
+		CHECK((f.report.warnings & SKELFIT_WARNING_FALLBACK_USED) != 0);
+	}
+}
+
 TEST_CASE("limbs: forearms folded back past 90 degrees are refused, not fitted") {
 	// The arm trace takes the elbow for the hand there; the skeleton's proportions give it away.
 	for (double elbows : {105.0, 120.0}) {
