@@ -253,3 +253,27 @@ TEST_CASE("spine: a crown cut away is extrapolated: the body's height and C7/T1 
 		                             intact.joints[SKELFIT_JOINT_SKULLBASE].position) < 0.015);
 	}
 }
+
+TEST_CASE("spine: a heavy body's thick neck still ends the head: fitted, the skull base and limbs near the truth") {
+	// The synthetic body at girth 1.35..1.45: a round head (its widest slice only 1.13 times longer than wide) on a
+	// neck 86% as wide, so neither the chin -> throat shrink nor the turned axes end the sweep, which ran on into the
+	// shoulders: refused as "the top of the body is too wide to be a head". Now the outline widening again past the
+	// head's width ends it at the neck.
+	for (double girth : {1.35, 1.45}) {
+		CAPTURE(girth);
+		skelfit_synth::Params p;
+		p.girth = girth;
+		skelfit_synth::Human h = skelfit_synth::generate(p);
+		skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
+		REQUIRE(f.status == SKELFIT_OK);
+		CHECK(f.report.head_max_diameter < 0.15f * float(h.height));
+		CHECK(skelfit_test::distance(f.joints[SKELFIT_JOINT_SKULLBASE].position, h.find("skullbase")->position) <
+		      0.030);
+		// (The hips and knees of these bodies are not checked here: their thighs touch far down, the crotch is
+		// found 85 mm low at girth 1.45 and the hips with it; see the README's limits.)
+		for (const char* j : {"l_talocrural", "l_shoulder", "r_shoulder", "r_elbow", "l_radiocarpal"}) {
+			CAPTURE(std::string(j));
+			CHECK(skelfit_test::distance(f.joints[skelfit_joint_from_name(j)].position, h.find(j)->position) < 0.045);
+		}
+	}
+}
