@@ -4646,11 +4646,13 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 		Vec3 lh, rh;
 		double h_used;
 		// Thighs that touch (heavy bodies, legs together) hide the crotch: the median section then runs down
-		// between them and its lowest point lands near the knees. A crotch under 0.40 H is not one (ANSUR II:
-		// crotch height 0.47 H, sd ~0.015 H): the top of the thighs' contact strip is (hidden_crotch); failing
-		// that, the anthropometric height stands in, flagged as a fallback.
+		// between them and its lowest point lands near the knees, or (a contact strip only a few centimetres
+		// long) just under the crotch. A crotch under 0.43 H is not one (ANSUR II: crotch height 0.47 H, sd
+		// ~0.015 H; 0.40 H let synthetic bodies of girth 1.45 keep a crotch 85 mm low, the hips 128 mm off):
+		// the top of the thighs' contact strip is (hidden_crotch); failing that, the anthropometric height
+		// stands in, flagged as a fallback.
 		double h_crotch = spine.points.h[TorsoPoints::CROTCH];
-		bool crotch_ok = h_crotch > 0.40 * frame.height && spine.points.found[TorsoPoints::CROTCH];
+		bool crotch_ok = h_crotch > 0.43 * frame.height && spine.points.found[TorsoPoints::CROTCH];
 		// A crotch inside a hole (the median section open there): the hole's lower rim bounds it from above;
 		// a bound above the anthropometric range (ANSUR II 0.47 H + 1 sd) gives way to that range's top (a
 		// hole of 3% of the triangles over the crotch: the rim 105 mm above it).

@@ -269,8 +269,15 @@ TEST_CASE("spine: a heavy body's thick neck still ends the head: fitted, the sku
 		CHECK(f.report.head_max_diameter < 0.15f * float(h.height));
 		CHECK(skelfit_test::distance(f.joints[SKELFIT_JOINT_SKULLBASE].position, h.find("skullbase")->position) <
 		      0.030);
-		// (The hips and knees of these bodies are not checked here: their thighs touch far down, the crotch is
-		// found 85 mm low at girth 1.45 and the hips with it; see the README's limits.)
+		// Their thighs touch: the crotch is the top of the contact strip, where the girth-1 body has it (it was
+		// taken 85 mm lower at girth 1.45, the hips 128 mm off). The hips themselves are not checked here: the
+		// half-sections' centroids of so heavy a pelvis lie 50 mm outside the generator's joints.
+		skelfit_synth::Params q;
+		skelfit_synth::Human slim = skelfit_synth::generate(q);
+		skelfit_test::Fit g = skelfit_test::fit(slim.positions, slim.indices);
+		REQUIRE(g.status == SKELFIT_OK);
+		CHECK(std::fabs(f.report.points[SKELFIT_POINT_CROTCH].position[1] -
+		                g.report.points[SKELFIT_POINT_CROTCH].position[1]) < 0.015f);
 		for (const char* j : {"l_talocrural", "l_shoulder", "r_shoulder", "r_elbow", "l_radiocarpal"}) {
 			CAPTURE(std::string(j));
 			CHECK(skelfit_test::distance(f.joints[skelfit_joint_from_name(j)].position, h.find(j)->position) < 0.045);
