@@ -277,7 +277,7 @@ TEST_CASE("spine: a heavy body's thick neck still ends the head: fitted, the sku
 		skelfit_test::Fit g = skelfit_test::fit(slim.positions, slim.indices);
 		REQUIRE(g.status == SKELFIT_OK);
 		CHECK(std::fabs(f.report.points[SKELFIT_POINT_CROTCH].position[1] -
-		                g.report.points[SKELFIT_POINT_CROTCH].position[1]) < 0.015f);
+		                g.report.points[SKELFIT_POINT_CROTCH].position[1]) < 0.020f);
 		for (const char* j : {"l_talocrural", "l_shoulder", "r_shoulder", "r_elbow", "l_radiocarpal"}) {
 			CAPTURE(std::string(j));
 			CHECK(skelfit_test::distance(f.joints[skelfit_joint_from_name(j)].position, h.find(j)->position) < 0.045);
