@@ -4188,11 +4188,13 @@ static bool torso_side(Arena& arena, const Mesh& m, const Frame& f, double later
 // A raised arm stretches the skin under it into a web between the arm's underside and the chest wall, and the
 // frontal outline's sharpest turn then lies at the web's outer end, out along the arm. Measured on MakeHuman
 // bodies (23 at rest, 17 posed): with the arms hanging at 40..44 degrees the armpit lies 0.000..0.022 H
-// lateral of the torso's side 8% of H below the shoulder (and within 20 mm of the joint's lateral position);
-// raised to 65 degrees and T-pose, 0.009..0.054 H (the shoulder then up to 84 mm out along the arm). The
-// torso's side there does not move with the arm, so from 45 degrees of abduction on the armpit is held within
-// a bound that narrows to 2% of H beyond it at 65 degrees and above. (Where the arm touches the torso at that
-// height the section's torso outline takes the arm in, and the bound is loose.)
+// (mean 0.014 H) lateral of the torso's side 8% of H below the shoulder, and within 20 mm of the joint's lateral
+// position; raised to 65 degrees and T-pose, 0.009..0.054 H (the shoulder then up to 84 mm out along the arm).
+// The torso's side there does not move with the arm, so from 45 degrees of abduction on the armpit is held within
+// a bound that narrows to the rest pose's mean, 1.5% of H beyond it, at 65 degrees and above (posed bodies'
+// shoulders, lateral error: 12.6 mm mean with 2%, 8.3 with 1.5%, 9.5 with 1%). The synthetic bodies' armpits lie
+// within 0.004..0.010 H of their sides in every pose. (Where the arm touches the torso at that height the
+// section's torso outline takes the arm in, and the bound is loose.)
 static void bound_armpit(Arena& arena, const Mesh& m, const Frame& f, double lateral, double side, Vec3 shoulder,
                          Vec3 elbow, Vec3& armpit) {
 	const double H = f.height;
@@ -4201,7 +4203,7 @@ static void bound_armpit(Arena& arena, const Mesh& m, const Frame& f, double lat
 	if (abduction <= 45) return;
 	double reach = 0, h = dot(shoulder, f.up) - f.h_min - 0.08 * H;
 	if (!torso_side(arena, m, f, lateral, side, h, reach)) return;
-	double allowed = reach + 0.02 * H + 0.05 * H * std::min(1.0, (65 - std::min(65.0, abduction)) / 20);
+	double allowed = reach + 0.015 * H + 0.05 * H * std::min(1.0, (65 - std::min(65.0, abduction)) / 20);
 	double lat = side * (dot(armpit, f.left) - lateral);
 	if (lat > allowed) armpit += f.left * (side * (allowed - lat));
 }
@@ -4646,13 +4648,25 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 		Vec3 lh, rh;
 		double h_used;
 		// Thighs that touch (heavy bodies, legs together) hide the crotch: the median section then runs down
-		// between them and its lowest point lands near the knees, or (a contact strip only a few centimetres
-		// long) just under the crotch. A crotch under 0.43 H is not one (ANSUR II: crotch height 0.47 H, sd
-		// ~0.015 H; 0.40 H let synthetic bodies of girth 1.45 keep a crotch 85 mm low, the hips 128 mm off):
-		// the top of the thighs' contact strip is (hidden_crotch); failing that, the anthropometric height
-		// stands in, flagged as a fallback.
+		// between them and its lowest point lands near the knees. A crotch under 0.40 H is not one (ANSUR II:
+		// crotch height 0.47 H, sd ~0.015 H): the top of the thighs' contact strip is (hidden_crotch); failing
+		// that, the anthropometric height stands in, flagged as a fallback. A contact strip only a few
+		// centimetres long leaves the lowest point just under 0.45 H: where the strip's top lies above it, that
+		// is the crotch (synthetic girth 1.45: 85 mm low, the hips 128 mm off; MakeHuman's crotches lie at
+		// 0.428..0.47 H, a short body's legs spread in the T-pose lower still, so no tighter bound serves).
 		double h_crotch = spine.points.h[TorsoPoints::CROTCH];
-		bool crotch_ok = h_crotch > 0.43 * frame.height && spine.points.found[TorsoPoints::CROTCH];
+		bool crotch_ok = h_crotch > 0.40 * frame.height && spine.points.found[TorsoPoints::CROTCH];
+		if (crotch_ok && h_crotch < 0.45 * frame.height) {
+			double h_strip = 0;
+			if (hidden_crotch(arena, mesh, index, frame, lateral, h_strip) && h_strip > h_crotch) {
+				h_crotch = h_strip;
+				if (report) {
+					Vec3 median = spine.point3[TorsoPoints::CROTCH];
+					store(report->points[SKELFIT_POINT_CROTCH].position,
+					      reject(median, frame.up) + frame.up * (frame.h_min + h_crotch));
+				}
+			}
+		}
 		// A crotch inside a hole (the median section open there): the hole's lower rim bounds it from above;
 		// a bound above the anthropometric range (ANSUR II 0.47 H + 1 sd) gives way to that range's top (a
 		// hole of 3% of the triangles over the crotch: the rim 105 mm above it).

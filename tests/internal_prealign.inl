@@ -252,12 +252,12 @@ TEST_CASE("limbs: a raised arm's armpit is held near the torso's side, a hanging
 	double reach_r = 0;
 	REQUIRE(torso_side(h.arena, h.mesh, f, 0, -1, sh.y - f.h_min - 0.08 * H, reach_r));
 	CHECK(fabs(reach_r - reach) < 0.002 * H);
-	// An armpit found far out along the raised arm (a skin web) comes back to 2% of H beyond the side; its
+	// An armpit found far out along the raised arm (a skin web) comes back to 1.5% of H beyond the side; its
 	// height and depth stay.
 	Vec3 web(reach + 0.06 * H, sh.y - 0.03 * H, 0.01);
 	Vec3 a = web;
 	bound_armpit(h.arena, h.mesh, f, 0, 1, sh, elbow_up, a);
-	CHECK(fabs(a.x - (reach + 0.02 * H)) < 1e-9);
+	CHECK(fabs(a.x - (reach + 0.015 * H)) < 1e-9);
 	CHECK(a.y == web.y);
 	CHECK(a.z == web.z);
 	// One within the bound stays put.
@@ -266,7 +266,7 @@ TEST_CASE("limbs: a raised arm's armpit is held near the torso's side, a hanging
 	bound_armpit(h.arena, h.mesh, f, 0, 1, sh, elbow_up, a);
 	CHECK(distance(a, near) == 0);
 	// The same far armpit under an arm hanging at 40 degrees is left alone; at 55 degrees the bound is half-way
-	// open (2% + 2.5% of H).
+	// open (1.5% + 2.5% of H).
 	for (double deg : {40.0, 55.0}) {
 		CAPTURE(deg);
 		double r = deg * kPi / 180;
@@ -274,7 +274,7 @@ TEST_CASE("limbs: a raised arm's armpit is held near the torso's side, a hanging
 		a = web;
 		bound_armpit(h.arena, h.mesh, f, 0, 1, sh, elbow, a);
 		if (deg < 45) CHECK(distance(a, web) == 0);
-		else CHECK(fabs(a.x - (reach + 0.045 * H)) < 1e-9);
+		else CHECK(fabs(a.x - (reach + 0.04 * H)) < 1e-9);
 	}
 }
 

@@ -99,7 +99,7 @@ TEST_CASE("limbs: MakeHuman's T-pose shoulders within 18 mm, its skin web under 
 		if (m.name == "male_average__tpose") tpose = &m;
 	REQUIRE(tpose != nullptr);
 	// Without the armpit's bound the sharpest turn of the outline lay out on the web and both shoulders were
-	// 22 mm off (along the arm); 14.8 mm with it.
+	// 22 mm off (along the arm); 10.6 mm with it.
 	for (bool hints : {true, false}) {
 		CAPTURE(hints);
 		skelfit_options o = {};
