@@ -38,6 +38,21 @@ skelfit_synth::Human synth(double arms, double legs, int tris = 30000, double gi
 	return skelfit_synth::generate(p);
 }
 
+// The synthetic body with the arms at `arms` degrees and the elbows bent `elbows` degrees forward, and its fit.
+struct Posed {
+	skelfit_synth::Human human;
+	skelfit_test::Fit fit;
+};
+Posed bent_arms(double arms, double elbows, double legs = 4.0) {
+	skelfit_synth::Params p;
+	p.arm_abduction_deg = arms;
+	p.elbow_flexion_deg = elbows;
+	p.leg_spread_deg = legs;
+	Posed r{skelfit_synth::generate(p), {}};
+	r.fit = skelfit_test::fit(r.human.positions, r.human.indices);
+	return r;
+}
+
 double seg(const skelfit_test::Fit& f, int a, int b) {
 	return skelfit_test::distance(f.joints[a].position, f.joints[b].position);
 }
@@ -409,11 +424,7 @@ TEST_CASE("limbs: forearms folded back past 90 degrees are refused, not fitted")
 	// The arm trace takes the elbow for the hand there; the skeleton's proportions give it away.
 	for (double elbows : {105.0, 120.0}) {
 		CAPTURE(elbows);
-		skelfit_synth::Params p;
-		p.arm_abduction_deg = 45;
-		p.elbow_flexion_deg = elbows;
-		skelfit_synth::Human h = skelfit_synth::generate(p);
-		skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
+		skelfit_test::Fit f = bent_arms(45, elbows).fit;
 		CHECK(f.status == SKELFIT_ERROR_NOT_HUMAN);
 		CHECK(f.report.failed_stage == SKELFIT_STAGE_JOINTS);
 		CHECK(f.count == 0);
@@ -426,12 +437,7 @@ TEST_CASE("limbs: forearms folded back past 90 degrees are refused, not fitted")
 	for (Pose pose : {Pose{90, 120, 0}, Pose{90, 90, 25}, Pose{20, 120, 0}}) {
 		CAPTURE(pose.arms);
 		CAPTURE(pose.elbows);
-		skelfit_synth::Params p;
-		p.arm_abduction_deg = pose.arms;
-		p.elbow_flexion_deg = pose.elbows;
-		p.leg_spread_deg = pose.legs;
-		skelfit_synth::Human h = skelfit_synth::generate(p);
-		skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
+		skelfit_test::Fit f = bent_arms(pose.arms, pose.elbows, pose.legs).fit;
 		CHECK(f.status == SKELFIT_ERROR_NOT_HUMAN);
 		CHECK(f.report.failed_stage == SKELFIT_STAGE_JOINTS);
 		// The coverage check or the shoulder's distance from the torso, whichever sees it first, says why.
@@ -444,11 +450,7 @@ TEST_CASE("limbs: forearms folded back past 90 degrees are refused, not fitted")
 	// neck (170 mm off) and the elbow 341 mm off, both without a refusal.
 	for (double elbows : {130.0, 140.0}) {
 		CAPTURE(elbows);
-		skelfit_synth::Params p;
-		p.arm_abduction_deg = 45;
-		p.elbow_flexion_deg = elbows;
-		skelfit_synth::Human h = skelfit_synth::generate(p);
-		skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
+		skelfit_test::Fit f = bent_arms(45, elbows).fit;
 		CHECK(f.status == SKELFIT_ERROR_NOT_HUMAN);
 		CHECK(f.report.failed_stage == SKELFIT_STAGE_JOINTS);
 		std::string why = f.report.message;
@@ -456,13 +458,10 @@ TEST_CASE("limbs: forearms folded back past 90 degrees are refused, not fitted")
 		       why.find("shoulder joint inside the neck") != std::string::npos));
 	}
 	// Bent 90 degrees (forearms forward) is within the method's reach: fitted, the elbow within 20 mm.
-	skelfit_synth::Params p;
-	p.arm_abduction_deg = 45;
-	p.elbow_flexion_deg = 90;
-	skelfit_synth::Human h = skelfit_synth::generate(p);
-	skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
-	REQUIRE(f.status == SKELFIT_OK);
-	CHECK(skelfit_test::distance(f.joints[SKELFIT_JOINT_L_ELBOW].position, h.find("l_elbow")->position) < 0.020);
+	Posed right = bent_arms(45, 90);
+	REQUIRE(right.fit.status == SKELFIT_OK);
+	CHECK(skelfit_test::distance(right.fit.joints[SKELFIT_JOINT_L_ELBOW].position,
+	                             right.human.find("l_elbow")->position) < 0.020);
 }
 
 TEST_CASE("limbs: a box held at the fingertips (a separate part) is dropped: the arms are fitted as without it") {
