@@ -5134,9 +5134,15 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 	}
 	// A human head is about 0.11 H long (Winter: head and neck 0.182 H); a top wider than 0.2 H is no head
 	// (a table, a box): refuse rather than fit a garbage skeleton.
-	if (head.max_diameter > 0.2 * pa.frame.height)
-		return fail(SKELFIT_ERROR_NOT_HUMAN, SKELFIT_STAGE_FRAME, report,
-		            "the top of the body is too wide to be a head");
+	if (head.max_diameter > 0.2 * pa.frame.height) {
+		// Where the slices above were cut open by a hole, the wide ones are the shoulders under a head the hole
+		// has mostly taken.
+		bool open_above = false;
+		for (size_t k = 0; k < head.slices.size() && k <= head.max_slice; ++k) open_above |= head.slices[k].open;
+		return fail(open_above ? SKELFIT_ERROR_FRAME : SKELFIT_ERROR_NOT_HUMAN, SKELFIT_STAGE_FRAME, report,
+		            open_above ? "no head found at the top of the body (a hole takes most of it)"
+		                       : "the top of the body is too wide to be a head");
+	}
 	FrameResult fr;
 	frame_from_head(arena, head, pa.frame, has_front ? &front_hint : nullptr, fr);
 	{

@@ -284,3 +284,25 @@ TEST_CASE("spine: a heavy body's thick neck still ends the head: fitted, the sku
 		}
 	}
 }
+
+TEST_CASE("spine: a hole that takes most of the head is refused as such, not as a top too wide for a head") {
+	// The triangles nearest a point inside the head removed until the hole spans the crown and the face: the
+	// slices left are open arcs down to the shoulders, the first wide closed one. The refusal says why.
+	skelfit_synth::Human h = body();
+	double top = -1e9;
+	for (size_t i = 1; i < h.positions.size(); i += 3) top = std::max(top, double(h.positions[i]));
+	const double centre[3] = {0, top - 0.05 * h.height, 0.05};
+	bool saw = false;
+	for (double fraction : {0.04, 0.06, 0.08}) {
+		CAPTURE(fraction);
+		std::vector<uint32_t> kept = skelfit_test::without_patch(h.positions, h.indices, centre, fraction);
+		skelfit_test::Fit f = skelfit_test::fit(h.positions, kept);
+		std::string why = f.report.message;
+		CHECK(why.find("too wide to be a head") == std::string::npos);
+		if (f.status == SKELFIT_OK) continue;
+		CHECK(f.status == SKELFIT_ERROR_FRAME);
+		CHECK(why.find("no head found") != std::string::npos);
+		saw = true;
+	}
+	CHECK(saw);
+}
