@@ -2700,7 +2700,8 @@ struct HeadResult {
 	Buf<uint32_t> loop_start; // per loop: index into points (closed loops), terminated by points.size()
 	Vec3 u, w;                // transverse basis used for `points`
 	uint32_t max_slice = 0;
-	uint32_t stop_reason = 0; // 1 diameter shrink (chin -> throat), 2 axes turned (head -> torso), 3 limit
+	uint32_t stop_reason = 0; // 1 diameter shrink (chin -> throat), 2 axes turned (head -> torso), 3 limit,
+	                          // 4 widened again below a thick neck (the head ends at the neck)
 	double max_diameter = 0;
 	Vec3 neck_centroid; // centroid of the first slice below the head (the throat), for the front cue
 	bool has_neck = false;
@@ -2758,7 +2759,8 @@ static bool extract_head(Arena& arena, const Mesh& m, const AxisIndex& index, co
 		s.clear();
 		if (!index.section(arena, m, f.h_min + h, s)) return false;
 		// The head's loops: at the top, the longest loop; further down those near the previous centroid. Closed
-		// loops, and open chains that are most of an outline (their ends closer than their length): a hole over
+		// loops, and open chains that are most of an outline (their ends closer than half their length, an arc
+		// of about 225 degrees or more of a round outline): a hole over
 		// the face or the chin cuts the slices through it open (a 5% hole there: no head found). Shorter arcs
 		// stay out: a head open at the top (a scan without the crown) gives arcs of its rim there, whose axes
 		// would stop the sweep after a few slices (a 0.5% hole at the crown: no head found). An open chain's
@@ -2807,6 +2809,7 @@ static bool extract_head(Arena& arena, const Mesh& m, const AxisIndex& index, co
 		hs.first_loop = first_loop;
 		hs.loop_count = uint32_t(nloops);
 		out.loop_start.push_back(uint32_t(out.points.size())); // sentinel, popped below
+		if (arena.failed) return false;
 		Moments2 mo = wire_moments(out.points.data, out.loop_start.data + first_loop, nloops);
 		out.loop_start.count--;
 		Eigen2 e = eigen_symmetric2(mo.xx, mo.xy, mo.yy);
@@ -4651,14 +4654,17 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 		// between them and its lowest point lands near the knees. A crotch under 0.40 H is not one (ANSUR II:
 		// crotch height 0.47 H, sd ~0.015 H): the top of the thighs' contact strip is (hidden_crotch); failing
 		// that, the anthropometric height stands in, flagged as a fallback. A contact strip only a few
-		// centimetres long leaves the lowest point just under 0.45 H: where the strip's top lies above it, that
-		// is the crotch (synthetic girth 1.45: 85 mm low, the hips 128 mm off; MakeHuman's crotches lie at
-		// 0.428..0.47 H, a short body's legs spread in the T-pose lower still, so no tighter bound serves).
+		// centimetres long leaves the lowest point just under 0.45 H: where the top of a strip (or of the narrow
+		// perineal arch above a crotch with the legs apart, 0.005..0.012 H higher) lies above it, up to the
+		// anthropometric range's top (0.47 H + 1 sd), that is the crotch (synthetic girth 1.45: 85 mm low, the
+		// hips 128 mm off; MakeHuman's crotches lie at 0.428..0.47 H, a short body's legs spread in the T-pose
+		// lower still, so no tighter bound serves).
 		double h_crotch = spine.points.h[TorsoPoints::CROTCH];
 		bool crotch_ok = h_crotch > 0.40 * frame.height && spine.points.found[TorsoPoints::CROTCH];
 		if (crotch_ok && h_crotch < 0.45 * frame.height) {
 			double h_strip = 0;
-			if (hidden_crotch(arena, mesh, index, frame, lateral, h_strip) && h_strip > h_crotch) {
+			if (hidden_crotch(arena, mesh, index, frame, lateral, h_strip) && h_strip > h_crotch &&
+			    h_strip <= 0.485 * frame.height) {
 				h_crotch = h_strip;
 				if (report) {
 					Vec3 median = spine.point3[TorsoPoints::CROTCH];
