@@ -2920,25 +2920,25 @@ static void frame_from_head(Arena& arena, const HeadResult& hr, const Frame& pre
 	// Slices cut open by a hole (closed by their chords) have lost part of their outline, perhaps the nose:
 	// where the head has intact slices, the axes and the face come from those alone (a hole over the face
 	// turned the axis 30 degrees and the face's sign around: a mirrored skeleton, 778 mm off).
-	bool any_closed = false;
-	for (size_t k = 0; k < hr.slices.size(); ++k) any_closed = any_closed || !hr.slices[k].open;
-	auto counts = [&](const HeadSlice& hs) { return !any_closed || !hs.open; };
-	Moments2 mo;
-	{
+	bool any_closed = false, any_open = false;
+	for (size_t k = 0; k < hr.slices.size(); ++k) {
+		any_closed = any_closed || !hr.slices[k].open;
+		any_open = any_open || hr.slices[k].open;
+	}
+	Moments2 mo = wire_moments(hr.points.data, hr.loop_start.data, hr.loop_start.size() - 1);
+	if (any_open && any_closed) { // the intact slices' outlines alone
 		Buf<Vec2> pts(arena);
 		Buf<uint32_t> starts(arena);
 		for (size_t k = 0; k < hr.slices.size(); ++k) {
 			const HeadSlice& hs = hr.slices[k];
-			if (!counts(hs)) continue;
+			if (hs.open) continue;
 			for (uint32_t l = hs.first_loop; l < hs.first_loop + hs.loop_count; ++l) {
 				starts.push_back(uint32_t(pts.size()));
 				for (uint32_t q = hr.loop_start[l]; q < hr.loop_start[l + 1]; ++q) pts.push_back(hr.points[q]);
 			}
 		}
 		starts.push_back(uint32_t(pts.size()));
-		if (arena.failed || pts.size() == 0)
-			mo = wire_moments(hr.points.data, hr.loop_start.data, hr.loop_start.size() - 1);
-		else mo = wire_moments(pts.data, starts.data, starts.size() - 1);
+		if (!arena.failed && pts.size() > 0) mo = wire_moments(pts.data, starts.data, starts.size() - 1);
 	}
 	Eigen2 e = eigen_symmetric2(mo.xx, mo.xy, mo.yy);
 	Vec2 a = e.vectors[0], b = e.vectors[1];
@@ -4661,16 +4661,20 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 		// lower still, so no tighter bound serves).
 		double h_crotch = spine.points.h[TorsoPoints::CROTCH];
 		bool crotch_ok = h_crotch > 0.40 * frame.height && spine.points.found[TorsoPoints::CROTCH];
+		// The report shows the crotch the hips were built on, or none.
+		auto report_crotch = [&](bool valid) {
+			if (!report) return;
+			skelfit_point& cp = report->points[SKELFIT_POINT_CROTCH];
+			store(cp.position,
+			      reject(spine.point3[TorsoPoints::CROTCH], frame.up) + frame.up * (frame.h_min + h_crotch));
+			cp.valid = valid ? 1 : 0;
+		};
 		if (crotch_ok && h_crotch < 0.45 * frame.height) {
 			double h_strip = 0;
 			if (hidden_crotch(arena, mesh, index, frame, lateral, h_strip) && h_strip > h_crotch &&
 			    h_strip <= 0.485 * frame.height) {
 				h_crotch = h_strip;
-				if (report) {
-					Vec3 median = spine.point3[TorsoPoints::CROTCH];
-					store(report->points[SKELFIT_POINT_CROTCH].position,
-					      reject(median, frame.up) + frame.up * (frame.h_min + h_crotch));
-				}
+				report_crotch(true);
 			}
 		}
 		// A crotch inside a hole (the median section open there): the hole's lower rim bounds it from above;
@@ -4680,13 +4684,7 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 		if (in_hole) h_crotch = std::min(h_crotch, 0.485 * frame.height);
 		if (!crotch_ok && !in_hole) {
 			crotch_ok = hidden_crotch(arena, mesh, index, frame, lateral, h_crotch);
-			// The report shows the crotch the hips were built on, or none.
-			if (report) {
-				skelfit_point& cp = report->points[SKELFIT_POINT_CROTCH];
-				Vec3 median = spine.point3[TorsoPoints::CROTCH];
-				store(cp.position, reject(median, frame.up) + frame.up * (frame.h_min + h_crotch));
-				cp.valid = crotch_ok ? 1 : 0;
-			}
+			report_crotch(crotch_ok);
 		}
 		if (!crotch_ok && !in_hole) h_crotch = 0.47 * frame.height;
 		double gap = 0;
