@@ -2017,7 +2017,8 @@ static bool detect_up(Arena& arena, const Mesh& m, Vec3& up, uint32_t& warnings)
 }
 
 // The principal axes tilt the up axis by about a degree within the sagittal plane (the body is not symmetric
-// front to back). A standing human's soles are flat on the ground: the normal of a plane fitted to the
+// front to back). The resting plane (resting_plane_up) corrects that; where it finds no resting face, this
+// fallback assumes flat soles: the normal of a plane fitted to the
 // triangles within 0.4% of H of the lowest point (area-weighted) is the vertical. Used when the soles cover
 // at least a few cm^2 and their normal is within 8 degrees of the principal-axis estimate (feet on tiptoe
 // or in heeled shoes keep that estimate). Two refinements: the second one with the band of the first.
@@ -2046,6 +2047,76 @@ static void refine_up_by_soles(Arena& arena, const Mesh& m, Vec3& up) {
 		if (dot(n, up) < cos(8 * kPi / 180)) return;
 		up = n;
 	}
+}
+
+// The plane a standing body rests on: the face of the convex hull of its lowest points (heels, balls of the
+// feet) above which the centre of mass lies. Its normal is the vertical whatever the soles' shape: flat, arched,
+// in heeled shoes, or made of a few large triangles. A mesh clustered on a 24 mm grid has 14 triangles within the
+// soles' 0.4%-of-H band, and their plane (refine_up_by_soles) stood 0.9 degrees off; the hull's face is 0.2
+// degrees from the full mesh's, and that mesh's Table 1 row without hints went from 6.1 to 4.2 mm. (On the
+// MakeHuman corpus both cues stand 0.0..1.4 degrees from the bodies' +Y, 0.4 on average.)
+// As planes h = a x + b y + c in the (e1, e2) coordinates around the centre of mass's projection: the face
+// maximises the plane's height there, f(a, b) = min over the points of (h - a x - b y), a concave function of the
+// tilt, maximised on a grid refined around its best point. Only points within 1.2% of H of the lowest one take part (a
+// tilt of 3 degrees raises a foot's far end by under that); a face more than 3 degrees from `up` or at the search's
+// edge (the centre of mass outside the feet: one foot lifted, a lean) is no resting face. False then.
+static bool resting_plane_up(Arena& arena, const Mesh& m, Vec3& up) {
+	double lo, hi;
+	extent_along(m, up, lo, hi);
+	const double H = hi - lo;
+	if (!(H > 0)) return false;
+	Vec3 e1 = normalize(any_orthogonal(up)), e2 = cross(up, e1);
+	Vec3 com(0, 0, 0);
+	double area = 0;
+	for (size_t t = 0; t < m.triangle_count(); ++t) {
+		Vec3 a = m.corner(t, 0), b = m.corner(t, 1), d = m.corner(t, 2);
+		double ar = 0.5 * length(cross(b - a, d - a));
+		com += (a + b + d) * (ar / 3);
+		area += ar;
+	}
+	if (!(area > 0)) return false;
+	com = com * (1 / area);
+	Buf<Vec3> q(arena); // (x, y, h) of the low points, each vertex once
+	Buf<uint8_t> seen(arena);
+	if (!seen.resize(m.vertices.size())) return false;
+	memset(seen.data, 0, seen.size());
+	for (size_t i = 0; i < m.triangles.size(); ++i) {
+		uint32_t k = m.triangles[i];
+		if (seen[k]) continue;
+		seen[k] = 1;
+		Vec3 v = m.vertices[k];
+		double h = dot(v, up);
+		if (h < lo + 0.012 * H && !q.push_back(Vec3(dot(v - com, e1), dot(v - com, e2), h))) return false;
+	}
+	if (q.size() < 3) return false;
+	auto f = [&](double a, double b) {
+		double r = DBL_MAX;
+		for (size_t i = 0; i < q.size(); ++i) r = std::min(r, q[i].z - a * q[i].x - b * q[i].y);
+		return r;
+	};
+	const double limit = tan(3 * kPi / 180);
+	// A grid of 11 x 11 tilts 0.01 apart, then 5 x 5 around the best one at half the step each time (f is
+	// concave: the maximum lies next to the best grid point), down to 2.5e-6 (0.0001 degrees).
+	double ba = 0, bb = 0, step = 0.01;
+	for (int level = 0; level < 13; ++level) {
+		double ca = ba, cb = bb, best = -DBL_MAX;
+		const int r = level == 0 ? 5 : 2;
+		for (int i = -r; i <= r; ++i)
+			for (int j = -r; j <= r; ++j) {
+				double a = ca + i * step, b = cb + j * step;
+				if (a * a + b * b > 1.5 * limit * limit) continue;
+				double v = f(a, b);
+				if (v > best) {
+					best = v;
+					ba = a;
+					bb = b;
+				}
+			}
+		step /= 2;
+	}
+	if (ba * ba + bb * bb > limit * limit) return false;
+	up = normalize(up - e1 * ba - e2 * bb);
+	return true;
 }
 
 // One level of the transverse sweep: its blobs (at most kMaxBlobs, the largest by perimeter).
@@ -2442,7 +2513,7 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 			return SKELFIT_ERROR_NOT_HUMAN;
 		}
 		f.up_cue = SKELFIT_CUE_LOOP_STRUCTURE;
-		refine_up_by_soles(arena, m, f.up);
+		if (!resting_plane_up(arena, m, f.up)) refine_up_by_soles(arena, m, f.up);
 	}
 	extent_along(m, f.up, f.h_min, f.h_max);
 	f.height = f.h_max - f.h_min;
@@ -4428,6 +4499,20 @@ static bool upper_arm_line(Arena& arena, const Limb& limb, Vec3 seed, Vec3 elbow
 		if (t > 0.2 * L && t < 0.5 * L) {
 			half_width += 0.5 * limb.s[i].diameter[0];
 			n_width += 1;
+		}
+	}
+	// A coarse mesh's slices lie 3..4 cm apart, and the window may fall between two of them (a 6k decimation
+	// tilted by 0.4 degrees moved its one slice from 0.201 to 0.200 of the way: no shoulder, 18 mm off): then
+	// the slice nearest to the window's middle, if within 0.1..0.6 of the way.
+	if (n_width == 0) {
+		double bd = 0.25 * L;
+		for (int i = 0; i < limb.count; ++i) {
+			double d = fabs(dot(limb.s[i].centroid - seed, axis) - 0.35 * L);
+			if (d < bd) {
+				bd = d;
+				half_width = 0.5 * limb.s[i].diameter[0];
+				n_width = 1;
+			}
 		}
 	}
 	if (arena.failed || pts.size() < 2 || n_width == 0) return false;

@@ -97,6 +97,43 @@ TEST_CASE("prealign: detect_up follows a rotation of the synthetic human (upside
 	}
 }
 
+TEST_CASE("prealign: resting_plane_up finds the plane the soles stand on, from a start up to 2.5 degrees off") {
+	struct Case {
+		double axis[3], deg;
+		int triangles;
+	};
+	// Tilts about a horizontal axis (sideways, forwards, oblique), on a fine and on a coarse mesh.
+	const Case cases[] = {{{1, 0, 0}, 2.0, 20000}, {{0, 0, 1}, -2.5, 20000}, {{0.6, 0, 0.8}, 1.2, 3000}};
+	for (const Case& c : cases) {
+		CAPTURE(c.deg);
+		CAPTURE(c.triangles);
+		skelfit_synth::Params p = human_params();
+		p.target_triangles = c.triangles;
+		rotation_matrix(c.axis[0], c.axis[1], c.axis[2], c.deg, p.rotation);
+		PreparedHuman h(p);
+		REQUIRE(h.status == SKELFIT_OK);
+		Vec3 truth(p.rotation[1], p.rotation[4], p.rotation[7]); // R (0, 1, 0): the generator's soles lie on y = 0
+		Vec3 up(0, 1, 0);
+		REQUIRE(resting_plane_up(h.arena, h.mesh, up));
+		CHECK(length(up) == doctest::Approx(1).epsilon(1e-12));
+		// Within 0.05 degrees of the tilted vertical (the start was 1.2..2.5 degrees off).
+		CHECK(acos(std::min(1.0, dot(up, truth))) * 180 / kPi < 0.05);
+	}
+}
+
+TEST_CASE("prealign: resting_plane_up refuses a body whose centre of mass is not above its feet") {
+	// Leaning 10 degrees sideways from the start's vertical: the face under the centre of mass is past the 3-degree
+	// bound, so there is no resting face near the start; up stays as it was.
+	skelfit_synth::Params p = human_params();
+	p.leg_spread_deg = 10;
+	rotation_matrix(0, 0, 1, 10, p.rotation);
+	PreparedHuman h(p);
+	REQUIRE(h.status == SKELFIT_OK);
+	Vec3 up(0, 1, 0);
+	CHECK_FALSE(resting_plane_up(h.arena, h.mesh, up));
+	CHECK(up.y == 1.0);
+}
+
 TEST_CASE("prealign: the transverse sweep shows two legs low, one head high, and track_legs finds the crotch") {
 	PreparedHuman h(human_params());
 	REQUIRE(h.status == SKELFIT_OK);
