@@ -4302,7 +4302,8 @@ static double nearest_u(const Limb& limb, Vec3 p) {
 // (de Leva's joint-centre lengths, kThighRatio / kUpperArmRatio) of the root -> end distance, on the curve.
 // Departure: the paper then moves to the nearby slice of minimal perimeter. On the corpus that slice lies 2..4 cm
 // below the knee (the popliteal hollow, PAPER-NOTES), and for straight elbows it moved the elbow from 2.8 to
-// 15 mm (arms at 65 degrees) and from 25 to 31 mm (T-pose) off; so the ratio point stays.
+// 15 mm (arms at 65 degrees) and from 25 to 31 mm (T-pose) off; so the ratio point stays. The two are blended
+// over 140..160 degrees (below); `by_angle` (the joint's flag: feature or fallback) says which side of 150 it is.
 // Returns the smallest angle in degrees.
 static double fit_middle_joint(const Limb& limb, Vec3 root, Vec3 end, double ratio, Vec3& joint, bool& by_angle) {
 	double u0 = nearest_u(limb, root), u1 = nearest_u(limb, end);
@@ -4317,8 +4318,26 @@ static double fit_middle_joint(const Limb& limb, Vec3 root, Vec3 end, double rat
 		}
 	}
 	by_angle = best_u >= 0 && best_angle < 150;
-	if (by_angle) {
-		joint = limb.centroid.evaluate(best_u);
+	// The curve point whose distance from the root is `ratio` of the root -> end distance.
+	double target = ratio * distance(root, end), bu = u0, bd = DBL_MAX;
+	for (double u = u0; u <= u1; u += 0.02) {
+		double d = fabs(distance(limb.centroid.evaluate(u), root) - target);
+		if (d < bd) {
+			bd = d;
+			bu = u;
+		}
+	}
+	Vec3 at_ratio = limb.centroid.evaluate(bu);
+	// Between 140 and 160 degrees the joint moves smoothly from the bend's point to the ratio point. A hard switch
+	// at 150 made it jump by up to 20 mm between two tessellations of one arm (MakeHuman's elbows hang at 141..147
+	// degrees, their 3k proxies' at 141..146); corpus elbows 9.7 -> 9.1 mm mean.
+	const double lo = 140, hi = 160;
+	if (best_u < 0 || best_angle >= hi) {
+		joint = at_ratio;
+		return best_angle;
+	}
+	joint = limb.centroid.evaluate(best_u);
+	{
 		// Refinement: the centroid curve cuts the corner of the bend, and on sparse slices the smallest angle
 		// falls on a slice beside it. The bone axes — lines fitted to the curve's proximal and distal parts,
 		// away from the bend — meet at the joint: the midpoint of their closest approach (corpus elbows 13.5 ->
@@ -4339,18 +4358,12 @@ static double fit_middle_joint(const Limb& limb, Vec3 root, Vec3 end, double rat
 				if (distance(q, joint) < 0.1 * distance(root, end)) joint = q;
 			}
 		}
-		return best_angle;
 	}
-	// The curve point whose distance from the root is `ratio` of the root -> end distance.
-	double target = ratio * distance(root, end), bu = u0, bd = DBL_MAX;
-	for (double u = u0; u <= u1; u += 0.02) {
-		double d = fabs(distance(limb.centroid.evaluate(u), root) - target);
-		if (d < bd) {
-			bd = d;
-			bu = u;
-		}
+	if (best_angle > lo) {
+		double t = (best_angle - lo) / (hi - lo);
+		t = t * t * (3 - 2 * t);
+		joint = lerp(joint, at_ratio, t);
 	}
-	joint = limb.centroid.evaluate(bu);
 	return best_angle;
 }
 

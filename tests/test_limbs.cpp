@@ -53,6 +53,10 @@ Posed bent_arms(double arms, double elbows, double legs = 4.0) {
 	return r;
 }
 
+struct Vec3d {
+	double x = 0, y = 0, z = 0;
+};
+
 double seg(const skelfit_test::Fit& f, int a, int b) {
 	return skelfit_test::distance(f.joints[a].position, f.joints[b].position);
 }
@@ -417,6 +421,33 @@ TEST_CASE("limbs: arms lying against a narrow torso: no armpit, the shoulders at
 		}
 		CHECK(skelfit_test::distance(f.joints[SKELFIT_JOINT_L_ELBOW].position, h.find("l_elbow")->position) < 0.025);
 		CHECK((f.report.warnings & SKELFIT_WARNING_FALLBACK_USED) != 0);
+	}
+}
+
+TEST_CASE("limbs: the elbow moves smoothly as the arm bends through the straight-limb threshold") {
+	// Elbows bent 20..40 degrees: the smallest angle along the arm's centre curve crosses 150 degrees, where the
+	// joint changes from the anthropometric ratio point to the bend's point. A hard switch moved the fitted elbow
+	// by 55 mm (against the generator's) between 28 and 30 degrees of flexion; blended over 140..160 degrees,
+	// successive fits' errors differ by under 7 mm.
+	Vec3d prev_err;
+	bool have_prev = false;
+	for (double elbows = 20; elbows <= 40; elbows += 2) {
+		CAPTURE(elbows);
+		Posed b = bent_arms(45, elbows);
+		REQUIRE(b.fit.status == SKELFIT_OK);
+		const float* got = b.fit.joints[SKELFIT_JOINT_L_ELBOW].position;
+		const double* truth = b.human.find("l_elbow")->position;
+		Vec3d err{got[0] - truth[0], got[1] - truth[1], got[2] - truth[2]};
+		CHECK(std::sqrt(err.x * err.x + err.y * err.y + err.z * err.z) < 0.040);
+		if (have_prev) {
+			double dx = err.x - prev_err.x, dy = err.y - prev_err.y, dz = err.z - prev_err.z;
+			CHECK(std::sqrt(dx * dx + dy * dy + dz * dz) < 0.012);
+		}
+		prev_err = err;
+		have_prev = true;
+		// The flag still says which side of 150 degrees the bend is: a fallback while nearly straight.
+		bool fallback = (b.fit.joints[SKELFIT_JOINT_L_ELBOW].flags & SKELFIT_JOINT_FLAG_FALLBACK) != 0;
+		CHECK(fallback == (b.fit.report.limbs[2].knee_or_elbow_angle_degrees >= 150));
 	}
 }
 
