@@ -186,7 +186,8 @@ enum skelfit_cue {
 	SKELFIT_CUE_NONE = 0,
 	SKELFIT_CUE_HINT = 1,           /* the caller's up/front hint */
 	SKELFIT_CUE_ROUGH_SKELETON = 2, /* ankle->hip vectors of the rough skeleton (paper §3.1) */
-	SKELFIT_CUE_LOOP_STRUCTURE = 3, /* principal axes + section loop counts: two legs low, one head high */
+	SKELFIT_CUE_LOOP_STRUCTURE = 3, /* loop counts (two legs low, one head high) on the principal axes; the tilt
+	                                   from the plane the feet rest on */
 	SKELFIT_CUE_FACE = 4,           /* the face's forward protrusion (nose) on the head slices */
 	SKELFIT_CUE_FEET = 5,           /* the feet point forward from the ankles */
 	SKELFIT_CUE_ARMS = 6,           /* bent elbows/hands in front of the body */

@@ -2057,7 +2057,7 @@ static void refine_up_by_soles(Arena& arena, const Mesh& m, Vec3& up) {
 // MakeHuman corpus both cues stand 0.0..1.4 degrees from the bodies' +Y, 0.4 on average.)
 // As planes h = a x + b y + c in the (e1, e2) coordinates around the centre of mass's projection: the face
 // maximises the plane's height there, f(a, b) = min over the points of (h - a x - b y), a concave function of the
-// tilt, maximised on a grid refined around its best point. Only points within 1.2% of H of the lowest one take part (a
+// tilt. Only points within 1.2% of H of the lowest one take part (a
 // tilt of 3 degrees raises a foot's far end by under that); a face more than 3 degrees from `up` or at the search's
 // edge (the centre of mass outside the feet: one foot lifted, a lean) is no resting face. False then.
 static bool resting_plane_up(Arena& arena, const Mesh& m, Vec3& up) {
@@ -2095,25 +2095,29 @@ static bool resting_plane_up(Arena& arena, const Mesh& m, Vec3& up) {
 		return r;
 	};
 	const double limit = tan(3 * kPi / 180);
-	// A grid of 11 x 11 tilts 0.01 apart, then 5 x 5 around the best one at half the step each time (f is
-	// concave: the maximum lies next to the best grid point), down to 2.5e-6 (0.0001 degrees).
-	double ba = 0, bb = 0, step = 0.01;
-	for (int level = 0; level < 13; ++level) {
-		double ca = ba, cb = bb, best = -DBL_MAX;
-		const int r = level == 0 ? 5 : 2;
-		for (int i = -r; i <= r; ++i)
-			for (int j = -r; j <= r; ++j) {
-				double a = ca + i * step, b = cb + j * step;
-				if (a * a + b * b > 1.5 * limit * limit) continue;
-				double v = f(a, b);
-				if (v > best) {
-					best = v;
-					ba = a;
-					bb = b;
-				}
+	// f is concave, and so is its maximum over b as a function of a: nested golden-section searches over a box a
+	// little wider than the bound find its maximum whatever the shape of its ridge (a grid refined around its best
+	// point stopped 1.2 degrees short on a body with the feet 0.7 m apart).
+	const double box = 1.2 * limit, g = 0.5 * (sqrt(5.0) - 1);
+	auto golden = [&](auto value, double& arg) {
+		double x0 = -box, x1 = box, xa = x1 - g * (x1 - x0), xb = x0 + g * (x1 - x0), fa = value(xa), fb = value(xb);
+		for (int it = 0; it < 36; ++it) {
+			if (fa < fb) {
+				x0 = xa, xa = xb, fa = fb, xb = x0 + g * (x1 - x0), fb = value(xb);
+			} else {
+				x1 = xb, xb = xa, fb = fa, xa = x1 - g * (x1 - x0), fa = value(xa);
 			}
-		step /= 2;
-	}
+		}
+		arg = 0.5 * (x0 + x1);
+		return value(arg);
+	};
+	double ba = 0, bb = 0;
+	auto best_over_b = [&](double a) {
+		double b;
+		return golden([&](double v) { return f(a, v); }, b);
+	};
+	golden(best_over_b, ba);
+	golden([&](double v) { return f(ba, v); }, bb);
 	if (ba * ba + bb * bb > limit * limit) return false;
 	up = normalize(up - e1 * ba - e2 * bb);
 	return true;

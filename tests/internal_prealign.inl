@@ -101,14 +101,22 @@ TEST_CASE("prealign: resting_plane_up finds the plane the soles stand on, from a
 	struct Case {
 		double axis[3], deg;
 		int triangles;
+		double legs;
 	};
-	// Tilts about a horizontal axis (sideways, forwards, oblique), on a fine and on a coarse mesh.
-	const Case cases[] = {{{1, 0, 0}, 2.0, 20000}, {{0, 0, 1}, -2.5, 20000}, {{0.6, 0, 0.8}, 1.2, 3000}};
+	// Tilts about a horizontal axis (sideways, forwards, oblique), on a fine and on a coarse mesh, and a wide
+	// stance (a search on a grid refined around its best point stopped 1.2 degrees short there: the face's ridge
+	// runs across the grid).
+	const Case cases[] = {{{1, 0, 0}, 2.0, 20000, 4},
+	                      {{0, 0, 1}, -2.5, 20000, 4},
+	                      {{0.6, 0, 0.8}, 1.2, 3000, 4},
+	                      {{0.8, 0, -0.6}, 1.2, 20000, 19}};
 	for (const Case& c : cases) {
 		CAPTURE(c.deg);
 		CAPTURE(c.triangles);
+		CAPTURE(c.legs);
 		skelfit_synth::Params p = human_params();
 		p.target_triangles = c.triangles;
+		p.leg_spread_deg = c.legs;
 		rotation_matrix(c.axis[0], c.axis[1], c.axis[2], c.deg, p.rotation);
 		PreparedHuman h(p);
 		REQUIRE(h.status == SKELFIT_OK);
