@@ -124,9 +124,12 @@ enum skelfit_joint_id {
 };
 
 /* Flags of an output joint. */
-#define SKELFIT_JOINT_FLAG_VALID 1u       /* the position is meaningful */
-#define SKELFIT_JOINT_FLAG_FEATURE 2u     /* placed by the anatomical feature its stage looks for */
-#define SKELFIT_JOINT_FLAG_FALLBACK 4u    /* the feature was not found; a documented fallback placed it */
+#define SKELFIT_JOINT_FLAG_VALID 1u   /* the position is meaningful */
+#define SKELFIT_JOINT_FLAG_FEATURE 2u /* placed by the anatomical feature its stage looks for */
+/* SKELFIT_JOINT_FLAG_FALLBACK: the feature was not found; a documented fallback placed the joint. Knees and
+   elbows: their bend is over 150 degrees (nearly straight), and from 140 to 160 degrees their position and
+   confidence blend the bend's point and the fallback's. */
+#define SKELFIT_JOINT_FLAG_FALLBACK 4u
 #define SKELFIT_JOINT_FLAG_PREALIGNED 8u  /* position from the rough pre-alignment only (no refining stage yet) */
 #define SKELFIT_JOINT_FLAG_FROM_ROUGH 16u /* position taken from the caller's rough skeleton */
 #define SKELFIT_JOINT_FLAG_DERIVED 32u    /* interpolated from other joints (e.g. spine curve, root) */
@@ -187,7 +190,7 @@ enum skelfit_cue {
 	SKELFIT_CUE_HINT = 1,           /* the caller's up/front hint */
 	SKELFIT_CUE_ROUGH_SKELETON = 2, /* ankle->hip vectors of the rough skeleton (paper §3.1) */
 	SKELFIT_CUE_LOOP_STRUCTURE = 3, /* loop counts (two legs low, one head high) on the principal axes; the tilt
-	                                   from the plane the feet rest on */
+	                                   from the plane the feet rest on (or the soles' plane, or none) */
 	SKELFIT_CUE_FACE = 4,           /* the face's forward protrusion (nose) on the head slices */
 	SKELFIT_CUE_FEET = 5,           /* the feet point forward from the ankles */
 	SKELFIT_CUE_ARMS = 6,           /* bent elbows/hands in front of the body */

@@ -2055,11 +2055,13 @@ static void refine_up_by_soles(Arena& arena, const Mesh& m, Vec3& up) {
 // soles' 0.4%-of-H band, and their plane (refine_up_by_soles) stood 0.9 degrees off; the hull's face is 0.2
 // degrees from the full mesh's, and that mesh's Table 1 row without hints went from 6.1 to 4.2 mm. (On the
 // MakeHuman corpus both cues stand 0.0..1.4 degrees from the bodies' +Y, 0.4 on average.)
-// As planes h = a x + b y + c in the (e1, e2) coordinates around the centre of mass's projection: the face
+// The centre of mass is taken as the surface's area centroid (that of a uniform shell), projected along the
+// starting `up`. As planes h = a x + b y + c in the (e1, e2) coordinates around that projection: the face
 // maximises the plane's height there, f(a, b) = min over the points of (h - a x - b y), a concave function of the
-// tilt. Only points within 1.2% of H of the lowest one take part (a
-// tilt of 3 degrees raises a foot's far end by under that); a face more than 3 degrees from `up` or at the search's
-// edge (the centre of mass outside the feet: one foot lifted, a lean) is no resting face. False then.
+// tilt. The points that take part are the vertices a plane within 3 degrees of `up` through the lowest one can
+// reach: within tan(3.6 degrees) x the low region's span of it (both feet of a wide stance: 0.7 m apart, 44 mm;
+// no fewer than 1.2% of H). A face more than 3 degrees from `up`, or at the search box's edge (the centre of mass
+// not above the feet: one foot lifted, a lean, or a start too far off), is no resting face: false then.
 static bool resting_plane_up(Arena& arena, const Mesh& m, Vec3& up) {
 	double lo, hi;
 	extent_along(m, up, lo, hi);
@@ -2078,17 +2080,28 @@ static bool resting_plane_up(Arena& arena, const Mesh& m, Vec3& up) {
 	com = com * (1 / area);
 	Buf<Vec3> q(arena); // (x, y, h) of the low points, each vertex once
 	Buf<uint8_t> seen(arena);
-	if (!seen.resize(m.vertices.size())) return false;
-	memset(seen.data, 0, seen.size());
+	if (!seen.resize(m.vertices.size())) return false; // zeroed
+	// The low region: the vertices within 5% of H of the lowest (feet and ankles); its horizontal span bounds
+	// the distance between two points of the resting face.
 	for (size_t i = 0; i < m.triangles.size(); ++i) {
 		uint32_t k = m.triangles[i];
 		if (seen[k]) continue;
 		seen[k] = 1;
 		Vec3 v = m.vertices[k];
 		double h = dot(v, up);
-		if (h < lo + 0.012 * H && !q.push_back(Vec3(dot(v - com, e1), dot(v - com, e2), h))) return false;
+		if (h < lo + 0.05 * H && !q.push_back(Vec3(dot(v - com, e1), dot(v - com, e2), h))) return false;
 	}
 	if (q.size() < 3) return false;
+	double x0 = DBL_MAX, x1 = -DBL_MAX, y0 = DBL_MAX, y1 = -DBL_MAX;
+	for (size_t i = 0; i < q.size(); ++i) {
+		x0 = std::min(x0, q[i].x), x1 = std::max(x1, q[i].x);
+		y0 = std::min(y0, q[i].y), y1 = std::max(y1, q[i].y);
+	}
+	const double band = std::max(0.012 * H, tan(3.6 * kPi / 180) * sqrt((x1 - x0) * (x1 - x0) + (y1 - y0) * (y1 - y0)));
+	size_t kept = 0;
+	for (size_t i = 0; i < q.size(); ++i)
+		if (q[i].z < lo + band) q[kept++] = q[i];
+	if (kept < 3 || !q.resize(kept)) return false;
 	auto f = [&](double a, double b) {
 		double r = DBL_MAX;
 		for (size_t i = 0; i < q.size(); ++i) r = std::min(r, q[i].z - a * q[i].x - b * q[i].y);
@@ -4309,6 +4322,15 @@ static double nearest_u(const Limb& limb, Vec3 p) {
 // 15 mm (arms at 65 degrees) and from 25 to 31 mm (T-pose) off; so the ratio point stays. The two are blended
 // over 140..160 degrees (below); `by_angle` (the joint's flag: feature or fallback) says which side of 150 it is.
 // Returns the smallest angle in degrees.
+// Between 140 and 160 degrees the joint moves smoothly from the bend's point to the ratio point, by this weight
+// of the ratio point (smoothstep). A hard switch at 150 made a synthetic elbow jump by 55 mm between 28 and 30
+// degrees of flexion (MakeHuman's elbows hang at 141..147 degrees, their 3k proxies' at 141..146); corpus elbows
+// 9.7 -> 9.1 mm mean. The corpus knees (162..174 degrees) are unchanged.
+static double ratio_weight(double angle) {
+	double t = std::min(1.0, std::max(0.0, (angle - 140) / 20));
+	return t * t * (3 - 2 * t);
+}
+
 static double fit_middle_joint(const Limb& limb, Vec3 root, Vec3 end, double ratio, Vec3& joint, bool& by_angle) {
 	double u0 = nearest_u(limb, root), u1 = nearest_u(limb, end);
 	double best_angle = 180, best_u = -1;
@@ -4332,11 +4354,7 @@ static double fit_middle_joint(const Limb& limb, Vec3 root, Vec3 end, double rat
 		}
 	}
 	Vec3 at_ratio = limb.centroid.evaluate(bu);
-	// Between 140 and 160 degrees the joint moves smoothly from the bend's point to the ratio point. A hard switch
-	// at 150 made it jump by up to 20 mm between two tessellations of one arm (MakeHuman's elbows hang at 141..147
-	// degrees, their 3k proxies' at 141..146); corpus elbows 9.7 -> 9.1 mm mean.
-	const double lo = 140, hi = 160;
-	if (best_u < 0 || best_angle >= hi) {
+	if (best_u < 0 || best_angle >= 160) {
 		joint = at_ratio;
 		return best_angle;
 	}
@@ -4363,12 +4381,13 @@ static double fit_middle_joint(const Limb& limb, Vec3 root, Vec3 end, double rat
 			}
 		}
 	}
-	if (best_angle > lo) {
-		double t = (best_angle - lo) / (hi - lo);
-		t = t * t * (3 - 2 * t);
-		joint = lerp(joint, at_ratio, t);
-	}
+	joint = lerp(joint, at_ratio, ratio_weight(best_angle));
 	return best_angle;
+}
+
+// The middle joint's confidence follows the same blend: 0.8 for the bend's point, 0.6 for the ratio point.
+static float middle_joint_confidence(double angle) {
+	return float(0.8 - 0.2 * ratio_weight(angle));
 }
 
 // Wrist (§3.3): among the local minima of the arm's thickness (the smaller principal diameter) the one nearest to
@@ -4520,12 +4539,13 @@ static bool upper_arm_line(Arena& arena, const Limb& limb, Vec3 seed, Vec3 elbow
 	}
 	// A coarse mesh's slices lie 3..4 cm apart, and the window may fall between two of them (a 6k decimation
 	// tilted by 0.4 degrees moved its one slice from 0.201 to 0.200 of the way: no shoulder, 18 mm off): then
-	// the slice nearest to the window's middle, if within 0.1..0.6 of the way.
+	// the slice nearest to the window's middle, if within 0.15..0.6 of the way (nearer the armpit the slices take
+	// in its skin folds, and a wider half-width puts the shoulder lower).
 	if (n_width == 0) {
-		double bd = 0.25 * L;
+		double bd = DBL_MAX;
 		for (int i = 0; i < limb.count; ++i) {
-			double d = fabs(dot(limb.s[i].centroid - seed, axis) - 0.35 * L);
-			if (d < bd) {
+			double t = dot(limb.s[i].centroid - seed, axis), d = fabs(t - 0.35 * L);
+			if (t >= 0.15 * L && t <= 0.6 * L && d < bd) {
 				bd = d;
 				half_width = 0.5 * limb.s[i].diameter[0];
 				n_width = 1;
@@ -4870,7 +4890,7 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 			Vec3 joint;
 			bool by_angle;
 			double angle = fit_middle_joint(limb, sk.p[root], sk.p[end], kThighRatio, joint, by_angle);
-			sk.set(mid, joint, by_angle ? feat : fb, by_angle ? 0.8f : 0.6f);
+			sk.set(mid, joint, by_angle ? feat : fb, middle_joint_confidence(angle));
 			if (report) report->limbs[li].knee_or_elbow_angle_degrees = float(angle);
 		} else {
 			Vec3 armpit, shoulder, on_line;
@@ -4925,7 +4945,7 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 			bool by_angle;
 			const double ratio = kUpperArmRatio;
 			double angle = fit_middle_joint(limb, arm_root[li], sk.p[end], ratio, joint, by_angle);
-			sk.set(mid, joint, by_angle ? feat : fb, by_angle ? 0.8f : 0.6f);
+			sk.set(mid, joint, by_angle ? feat : fb, middle_joint_confidence(angle));
 			if (report) report->limbs[li].knee_or_elbow_angle_degrees = float(angle);
 			Vec3 wrist;
 			// The march must have reached the hand; a wrist far from its seed is a failed search, not a feature.
@@ -4978,7 +4998,7 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 			else fallback(end);
 			// The elbow again, now between the final shoulder and wrist.
 			angle = fit_middle_joint(limb, arm_root[li], sk.p[end], ratio, joint, by_angle);
-			sk.set(mid, joint, by_angle ? feat : fb, by_angle ? 0.8f : 0.6f);
+			sk.set(mid, joint, by_angle ? feat : fb, middle_joint_confidence(angle));
 			// The shoulder took its upper arm's slices up to the elbow seed. Where the arm ends in a hole, a seed
 			// far from the fitted elbow (a hand lost in a hole moved the pre-alignment's elbow down to the wrist:
 			// the "upper arm" line ran along the forearm, the shoulder 75 mm off) is replaced by the fitted elbow,
@@ -4991,7 +5011,7 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 				sk.set(root, shoulder, feat, 0.8f);
 				arm_root[li] = on_line;
 				angle = fit_middle_joint(limb, arm_root[li], sk.p[end], ratio, joint, by_angle);
-				sk.set(mid, joint, by_angle ? feat : fb, by_angle ? 0.8f : 0.6f);
+				sk.set(mid, joint, by_angle ? feat : fb, middle_joint_confidence(angle));
 			}
 			if (report) report->limbs[li].knee_or_elbow_angle_degrees = float(angle);
 		}

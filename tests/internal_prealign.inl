@@ -103,13 +103,14 @@ TEST_CASE("prealign: resting_plane_up finds the plane the soles stand on, from a
 		int triangles;
 		double legs;
 	};
-	// Tilts about a horizontal axis (sideways, forwards, oblique), on a fine and on a coarse mesh, and a wide
-	// stance (a search on a grid refined around its best point stopped 1.2 degrees short there: the face's ridge
-	// runs across the grid).
-	const Case cases[] = {{{1, 0, 0}, 2.0, 20000, 4},
-	                      {{0, 0, 1}, -2.5, 20000, 4},
-	                      {{0.6, 0, 0.8}, 1.2, 3000, 4},
-	                      {{0.8, 0, -0.6}, 1.2, 20000, 19}};
+	// Tilts about a horizontal axis (sideways, forwards, oblique), on a fine and on a coarse mesh, and wide
+	// stances: a search on a grid refined around its best point stopped 0.09 degrees short or refused there (the
+	// face's ridge runs across the grid), and a band of 1.2% of H above the lowest point left the far foot out
+	// when tilted sideways.
+	const Case cases[] = {{{1, 0, 0}, 2.0, 20000, 4},          {{0, 0, 1}, -2.5, 20000, 4},
+	                      {{0.6, 0, 0.8}, 1.2, 3000, 4},         {{0.8, 0, -0.6}, 1.2, 20000, 19},
+	                      {{0.7071, 0, 0.7071}, 2.5, 20000, 15}, {{0.7071, 0, 0.7071}, 2.0, 20000, 19},
+	                      {{0, 0, 1}, 2.5, 20000, 10},           {{0, 0, 1}, -2.9, 20000, 20}};
 	for (const Case& c : cases) {
 		CAPTURE(c.deg);
 		CAPTURE(c.triangles);
@@ -129,9 +130,9 @@ TEST_CASE("prealign: resting_plane_up finds the plane the soles stand on, from a
 	}
 }
 
-TEST_CASE("prealign: resting_plane_up refuses a body whose centre of mass is not above its feet") {
-	// Leaning 10 degrees sideways from the start's vertical: the face under the centre of mass is past the 3-degree
-	// bound, so there is no resting face near the start; up stays as it was.
+TEST_CASE("prealign: resting_plane_up finds no resting face 10 degrees from its start") {
+	// The body stands on its soles, tilted 10 degrees from the start's vertical: the face under the centre of mass
+	// lies past the 3-degree bound, so there is no resting face near the start; up stays as it was.
 	skelfit_synth::Params p = human_params();
 	p.leg_spread_deg = 10;
 	rotation_matrix(0, 0, 1, 10, p.rotation);
@@ -276,6 +277,28 @@ TEST_CASE("prealign: spine_fraction runs from 0 at the sacrum to 1 at the skull 
 	CHECK(distance(along(poly, 4, 5), Vec3(3, 2, 0)) < 1e-15);
 	CHECK(distance(along(poly, 4, 100), poly[3]) == 0);
 	CHECK(distance(along(poly, 0, 1), Vec3()) == 0);
+}
+
+TEST_CASE("limbs: upper_arm_line takes the half-width from the nearest clean slice when its window holds none") {
+	// A coarse mesh's slices, 3..4 cm apart, along an upper arm from the shoulder seed (origin) to the elbow seed
+	// (0.3 m along z): none in the half-width's window (20..50% of the way). The one at 14% lies in the armpit's
+	// skin folds (wide); the one at 57% is the arm's. The half-width is the clean one's, and the line runs along
+	// the arm.
+	Limb limb;
+	const double t[] = {0.14, 0.57, 0.70, 0.86}, width[] = {0.20, 0.09, 0.085, 0.08};
+	limb.count = 4;
+	for (int i = 0; i < 4; ++i) {
+		limb.s[i].centroid = Vec3(0.002 * i, 0, 0.3 * t[i]);
+		limb.s[i].perimeter = 3 * width[i];
+		limb.s[i].diameter[0] = width[i];
+		limb.s[i].diameter[1] = 0.9 * width[i];
+	}
+	Arena arena(nullptr);
+	Line3 line;
+	double half_width = 0;
+	REQUIRE(upper_arm_line(arena, limb, Vec3(0, 0, 0), Vec3(0, 0, 0.3), line, half_width));
+	CHECK(half_width == doctest::Approx(0.045));
+	CHECK(line.direction.z > 0.99);
 }
 
 TEST_CASE("limbs: a raised arm's armpit is held near the torso's side, a hanging arm's is left where it was found") {

@@ -430,7 +430,8 @@ TEST_CASE("limbs: the elbow moves smoothly as the arm bends through the straight
 	// by 55 mm (against the generator's) between 28 and 30 degrees of flexion; blended over 140..160 degrees,
 	// successive fits' errors differ by under 7 mm.
 	Vec3d prev_err;
-	bool have_prev = false;
+	bool have_prev = false, have_conf = false;
+	float prev_conf = 0;
 	for (double elbows = 20; elbows <= 40; elbows += 2) {
 		CAPTURE(elbows);
 		Posed b = bent_arms(45, elbows);
@@ -445,9 +446,17 @@ TEST_CASE("limbs: the elbow moves smoothly as the arm bends through the straight
 		}
 		prev_err = err;
 		have_prev = true;
-		// The flag still says which side of 150 degrees the bend is: a fallback while nearly straight.
-		bool fallback = (b.fit.joints[SKELFIT_JOINT_L_ELBOW].flags & SKELFIT_JOINT_FLAG_FALLBACK) != 0;
-		CHECK(fallback == (b.fit.report.limbs[2].knee_or_elbow_angle_degrees >= 150));
+		// The flag still says which side of 150 degrees the bend is (a fallback while nearly straight); the
+		// confidence follows the blend, without the flag's step of 0.2.
+		const skelfit_joint& elbow = b.fit.joints[SKELFIT_JOINT_L_ELBOW];
+		double angle = b.fit.report.limbs[2].knee_or_elbow_angle_degrees;
+		bool fallback = (elbow.flags & SKELFIT_JOINT_FLAG_FALLBACK) != 0;
+		if (std::fabs(angle - 150) > 0.01) CHECK(fallback == (angle > 150));
+		CHECK(elbow.confidence >= 0.6f);
+		CHECK(elbow.confidence <= 0.8f);
+		if (have_conf) CHECK(std::fabs(elbow.confidence - prev_conf) < 0.08);
+		prev_conf = elbow.confidence;
+		have_conf = true;
 	}
 }
 
