@@ -3158,7 +3158,7 @@ static bool fit_skull(Arena& arena, const HeadResult& hr, const Frame& f, SkullR
 	if (!(wsum > 0)) return false;
 	out.centroid = c * (1 / wsum);
 	Vec2 front2(dot(f.front, hr.u), dot(f.front, hr.w));
-	double best = -DBL_MAX;
+	double best = -DBL_MAX, nose_h = -1;
 	for (size_t k = 0; k < hr.slices.size(); ++k) {
 		const HeadSlice& hs = hr.slices[k];
 		for (uint32_t q = hs.first_point; q < hs.first_point + hs.point_count; ++q) {
@@ -3170,7 +3170,11 @@ static bool fit_skull(Arena& arena, const HeadResult& hr, const Frame& f, SkullR
 		}
 	}
 	// The nose is blunt on coarse meshes: several slices come within 0.4% of H of the largest forward extent.
-	// Take the middle one of that run (stable under tessellation) rather than the single extreme.
+	// Take the middle one of that run (stable under tessellation) rather than the single extreme, for the
+	// occiput's circle; the joint's height is the run's heights weighted by how far each slice's extent exceeds
+	// the run's threshold, which moves continuously as slices enter or leave the run (a tilt of the up axis by
+	// 0.13 degrees moved the middle slice, and the skull base, by 6.4 mm on two MakeHuman bodies; corpus skull
+	// base 7.6 -> 7.4 mm mean with hints, 8.7 -> 6.7 without).
 	{
 		double ext_best = best;
 		size_t lo = out.nose_slice, hi = out.nose_slice;
@@ -3184,6 +3188,14 @@ static bool fit_skull(Arena& arena, const HeadResult& hr, const Frame& f, SkullR
 		while (lo > 0 && ext(lo - 1) >= ext_best - 0.004 * f.height) --lo;
 		while (hi + 1 < hr.slices.size() && ext(hi + 1) >= ext_best - 0.004 * f.height) ++hi;
 		out.nose_slice = uint32_t((lo + hi) / 2);
+		{
+			double sw = 0, sh = 0;
+			for (size_t k = lo; k <= hi; ++k) {
+				double w = ext(k) - (ext_best - 0.004 * f.height);
+				sw += w, sh += w * hr.slices[k].h;
+			}
+			if (sw > 0) nose_h = sh / sw;
+		}
 	}
 	// A hole over the face (open slices below the crown's top 30%) may have taken the nose: its forward extent
 	// is then unknown, and the largest one left may be the forehead's (71 mm high). The skull base then lies
@@ -3203,7 +3215,8 @@ static bool fit_skull(Arena& arena, const HeadResult& hr, const Frame& f, SkullR
 			}
 	}
 	const HeadSlice& ns = hr.slices[out.nose_slice];
-	out.projected = reject(out.centroid, f.up) + f.up * (f.h_min + ns.h);
+	const double h_joint = face_open || nose_h < 0 ? ns.h : nose_h;
+	out.projected = reject(out.centroid, f.up) + f.up * (f.h_min + h_joint);
 	Vec2 pc = plane_coords(out.projected, hr.u, hr.w);
 	Buf<Vec2> back(arena);
 	// The back of the slice: points within 60 degrees of straight backwards as seen from the projected centroid
@@ -3217,8 +3230,8 @@ static bool fit_skull(Arena& arena, const HeadResult& hr, const Frame& f, SkullR
 	out.circle_ok = fit_circle(back.data, back.size(), circle);
 	Vec2 joint2 = out.circle_ok ? (pc + circle.center) * 0.5 : pc;
 	Vec3 in_plane = hr.u * joint2.x + hr.w * joint2.y;
-	out.occipital_center = hr.u * circle.center.x + hr.w * circle.center.y + f.up * (f.h_min + ns.h);
-	out.joint = in_plane + f.up * (f.h_min + ns.h);
+	out.occipital_center = hr.u * circle.center.x + hr.w * circle.center.y + f.up * (f.h_min + h_joint);
+	out.joint = in_plane + f.up * (f.h_min + h_joint);
 	out.tip = in_plane + f.up * f.h_max;
 	return true;
 }

@@ -65,6 +65,30 @@ TEST_CASE("spine: skull base at nose height in the head, skull tip on the crania
 	      f.report.points[SKELFIT_POINT_HEAD_CENTROID].position[2]);
 }
 
+TEST_CASE("spine: the skull base moves continuously with a tilt of the up axis") {
+	// Up hints tilted forwards and back by 0.06..0.23 degrees: the head slices' forward extents change by
+	// hundredths of a millimetre, which moved the middle of the nose's run of slices, and the skull base with it,
+	// by 7 mm on this body (and 6.4 mm on two MakeHuman bodies). Its height now follows the tilt smoothly.
+	skelfit_synth::Params p;
+	p.target_triangles = 30000;
+	skelfit_synth::Human h = skelfit_synth::generate(p);
+	double lo = 1e9, hi = -1e9;
+	for (double tz : {0.0, 0.001, 0.002, 0.004, -0.002, -0.004}) {
+		CAPTURE(tz);
+		skelfit_options o = {};
+		o.struct_size = sizeof o;
+		o.up[1] = 1;
+		o.up[2] = float(tz);
+		o.front[2] = 1;
+		skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices, &o);
+		REQUIRE(f.status == SKELFIT_OK);
+		double y = f.joints[SKELFIT_JOINT_SKULLBASE].position[1];
+		lo = std::min(lo, y);
+		hi = std::max(hi, y);
+	}
+	CHECK(hi - lo < 0.002);
+}
+
 TEST_CASE("spine: the back and lumbar points sit at the generator's kyphosis and lordosis (T6/T7, L3/L4)") {
 	skelfit_synth::Human h = body();
 	skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
