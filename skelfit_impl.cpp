@@ -1980,9 +1980,11 @@ static uint32_t count_blobs(Arena& arena, const Mesh& m, Vec3 axis, double h, do
 
 // Up axis without a hint: of the six signed principal axes, the one along which the body shows a human's
 // loop structure — two legs of similar girth low down, one head at the top (works for A- and T-pose, where
-// the arm span may equal the height and the PCA alone cannot tell). Returns false if no axis shows it.
-static bool detect_up(Arena& arena, const Mesh& m, Vec3& up, uint32_t& warnings) {
+// the arm span may equal the height and the PCA alone cannot tell). Returns false if no axis shows it. `centre`, if
+// given, receives the surface's area centroid (the principal axes' origin).
+static bool detect_up(Arena& arena, const Mesh& m, Vec3& up, uint32_t& warnings, Vec3* centre = nullptr) {
 	Pca3 p = surface_pca(arena, m);
+	if (centre) *centre = p.mean;
 	static const double low[4] = {0.08, 0.15, 0.22, 0.30};
 	static const double high[2] = {0.93, 0.965};
 	int best_score = -1;
@@ -2055,29 +2057,19 @@ static void refine_up_by_soles(Arena& arena, const Mesh& m, Vec3& up) {
 // soles' 0.4%-of-H band, and their plane (refine_up_by_soles) stood 0.9 degrees off; the hull's face is 0.2
 // degrees from the full mesh's, and that mesh's Table 1 row without hints went from 6.1 to 4.2 mm. (On the
 // MakeHuman corpus both cues stand 0.0..1.4 degrees from the bodies' +Y, 0.4 on average.)
-// The centre of mass is taken as the surface's area centroid (that of a uniform shell), projected along the
+// The centre of mass `com` is the surface's area centroid (that of a uniform shell), projected along the
 // starting `up`. As planes h = a x + b y + c in the (e1, e2) coordinates around that projection: the face
 // maximises the plane's height there, f(a, b) = min over the points of (h - a x - b y), a concave function of the
 // tilt. The points that take part are the vertices a plane within 3 degrees of `up` through the lowest one can
 // reach: within tan(3.6 degrees) x the low region's span of it (both feet of a wide stance: 0.7 m apart, 44 mm;
 // no fewer than 1.2% of H). A face more than 3 degrees from `up`, or at the search box's edge (the centre of mass
 // not above the feet: one foot lifted, a lean, or a start too far off), is no resting face: false then.
-static bool resting_plane_up(Arena& arena, const Mesh& m, Vec3& up) {
+static bool resting_plane_up(Arena& arena, const Mesh& m, Vec3 com, Vec3& up) {
 	double lo, hi;
 	extent_along(m, up, lo, hi);
 	const double H = hi - lo;
 	if (!(H > 0)) return false;
 	Vec3 e1 = normalize(any_orthogonal(up)), e2 = cross(up, e1);
-	Vec3 com(0, 0, 0);
-	double area = 0;
-	for (size_t t = 0; t < m.triangle_count(); ++t) {
-		Vec3 a = m.corner(t, 0), b = m.corner(t, 1), d = m.corner(t, 2);
-		double ar = 0.5 * length(cross(b - a, d - a));
-		com += (a + b + d) * (ar / 3);
-		area += ar;
-	}
-	if (!(area > 0)) return false;
-	com = com * (1 / area);
 	Buf<Vec3> q(arena); // (x, y, h) of the low points, each vertex once
 	Buf<uint8_t> seen(arena);
 	if (!seen.resize(m.vertices.size())) return false; // zeroed
@@ -2524,13 +2516,14 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 		f.up = *up_hint;
 		f.up_cue = SKELFIT_CUE_HINT;
 	} else {
-		if (!detect_up(arena, m, f.up, out.warnings)) {
+		Vec3 centre;
+		if (!detect_up(arena, m, f.up, out.warnings, &centre)) {
 			if (arena.failed) return SKELFIT_ERROR_OUT_OF_MEMORY;
 			snprintf(message, message_size, "no axis shows two legs below and one head above; give --up");
 			return SKELFIT_ERROR_NOT_HUMAN;
 		}
 		f.up_cue = SKELFIT_CUE_LOOP_STRUCTURE;
-		if (!resting_plane_up(arena, m, f.up)) refine_up_by_soles(arena, m, f.up);
+		if (!resting_plane_up(arena, m, centre, f.up)) refine_up_by_soles(arena, m, f.up);
 	}
 	extent_along(m, f.up, f.h_min, f.h_max);
 	f.height = f.h_max - f.h_min;
@@ -3158,15 +3151,18 @@ static bool fit_skull(Arena& arena, const HeadResult& hr, const Frame& f, SkullR
 	if (!(wsum > 0)) return false;
 	out.centroid = c * (1 / wsum);
 	Vec2 front2(dot(f.front, hr.u), dot(f.front, hr.w));
+	// Each slice's largest forward extent; the nose is the slice of the largest.
+	Buf<double> ext(arena);
+	if (!ext.resize(hr.slices.size())) return false;
 	double best = -DBL_MAX, nose_h = -1;
 	for (size_t k = 0; k < hr.slices.size(); ++k) {
 		const HeadSlice& hs = hr.slices[k];
-		for (uint32_t q = hs.first_point; q < hs.first_point + hs.point_count; ++q) {
-			double e = dot(hr.points[q], front2);
-			if (e > best) {
-				best = e;
-				out.nose_slice = uint32_t(k);
-			}
+		ext[k] = -DBL_MAX;
+		for (uint32_t q = hs.first_point; q < hs.first_point + hs.point_count; ++q)
+			ext[k] = std::max(ext[k], dot(hr.points[q], front2));
+		if (ext[k] > best) {
+			best = ext[k];
+			out.nose_slice = uint32_t(k);
 		}
 	}
 	// The nose is blunt on coarse meshes: several slices come within 0.4% of H of the largest forward extent.
@@ -3176,26 +3172,17 @@ static bool fit_skull(Arena& arena, const HeadResult& hr, const Frame& f, SkullR
 	// 0.13 degrees moved the middle slice, and the skull base, by 6.4 mm on two MakeHuman bodies; corpus skull
 	// base 7.6 -> 7.4 mm mean with hints, 8.7 -> 6.7 without).
 	{
-		double ext_best = best;
+		const double threshold = best - 0.004 * f.height;
 		size_t lo = out.nose_slice, hi = out.nose_slice;
-		auto ext = [&](size_t k) {
-			double e = -DBL_MAX;
-			const HeadSlice& hs = hr.slices[k];
-			for (uint32_t q = hs.first_point; q < hs.first_point + hs.point_count; ++q)
-				e = std::max(e, dot(hr.points[q], front2));
-			return e;
-		};
-		while (lo > 0 && ext(lo - 1) >= ext_best - 0.004 * f.height) --lo;
-		while (hi + 1 < hr.slices.size() && ext(hi + 1) >= ext_best - 0.004 * f.height) ++hi;
+		while (lo > 0 && ext[lo - 1] >= threshold) --lo;
+		while (hi + 1 < hr.slices.size() && ext[hi + 1] >= threshold) ++hi;
 		out.nose_slice = uint32_t((lo + hi) / 2);
-		{
-			double sw = 0, sh = 0;
-			for (size_t k = lo; k <= hi; ++k) {
-				double w = ext(k) - (ext_best - 0.004 * f.height);
-				sw += w, sh += w * hr.slices[k].h;
-			}
-			if (sw > 0) nose_h = sh / sw;
+		double sw = 0, sh = 0;
+		for (size_t k = lo; k <= hi; ++k) {
+			sw += ext[k] - threshold;
+			sh += (ext[k] - threshold) * hr.slices[k].h;
 		}
+		if (sw > 0) nose_h = sh / sw;
 	}
 	// A hole over the face (open slices below the crown's top 30%) may have taken the nose: its forward extent
 	// is then unknown, and the largest one left may be the forehead's (71 mm high). The skull base then lies
@@ -4325,16 +4312,6 @@ static double nearest_u(const Limb& limb, Vec3 p) {
 	return best;
 }
 
-// Knee or elbow (§3.3): the point of the middle part (25%..75% of the way from the root to the end joint along the
-// curve's parameter) with the smallest angle root-point-end. Where that angle is very obtuse (> 150 degrees: bends
-// of the centre curve up to ~30 degrees come from muscle contours alone — 146..172 degrees measured on the
-// straight legs of the MakeHuman corpus, PAPER-NOTES), the point at the anthropometric ratio of the two segments
-// (de Leva's joint-centre lengths, kThighRatio / kUpperArmRatio) of the root -> end distance, on the curve.
-// Departure: the paper then moves to the nearby slice of minimal perimeter. On the corpus that slice lies 2..4 cm
-// below the knee (the popliteal hollow, PAPER-NOTES), and for straight elbows it moved the elbow from 2.8 to
-// 15 mm (arms at 65 degrees) and from 25 to 31 mm (T-pose) off; so the ratio point stays. The two are blended
-// over 140..160 degrees (below); `by_angle` (the joint's flag: feature or fallback) says which side of 150 it is.
-// Returns the smallest angle in degrees.
 // Between 140 and 160 degrees the joint moves smoothly from the bend's point to the ratio point, by this weight
 // of the ratio point (smoothstep). A hard switch at 150 made a synthetic elbow jump by 55 mm between 28 and 30
 // degrees of flexion (MakeHuman's elbows hang at 141..147 degrees, their 3k proxies' at 141..146); corpus elbows
@@ -4344,6 +4321,16 @@ static double ratio_weight(double angle) {
 	return t * t * (3 - 2 * t);
 }
 
+// Knee or elbow (§3.3): the point of the middle part (25%..75% of the way from the root to the end joint along the
+// curve's parameter) with the smallest angle root-point-end. Where that angle is very obtuse (> 150 degrees: bends
+// of the centre curve up to ~30 degrees come from muscle contours alone — 146..172 degrees measured on the
+// straight legs of the MakeHuman corpus, PAPER-NOTES), the point at the anthropometric ratio of the two segments
+// (de Leva's joint-centre lengths, kThighRatio / kUpperArmRatio) of the root -> end distance, on the curve.
+// Departure: the paper then moves to the nearby slice of minimal perimeter. On the corpus that slice lies 2..4 cm
+// below the knee (the popliteal hollow, PAPER-NOTES), and for straight elbows it moved the elbow from 2.8 to
+// 15 mm (arms at 65 degrees) and from 25 to 31 mm (T-pose) off; so the ratio point stays. The two are blended
+// over 140..160 degrees (ratio_weight, above); `by_angle` (the joint's flag: feature or fallback) says which side of
+// 150 it is. Returns the smallest angle in degrees.
 static double fit_middle_joint(const Limb& limb, Vec3 root, Vec3 end, double ratio, Vec3& joint, bool& by_angle) {
 	double u0 = nearest_u(limb, root), u1 = nearest_u(limb, end);
 	double best_angle = 180, best_u = -1;
@@ -4358,17 +4345,20 @@ static double fit_middle_joint(const Limb& limb, Vec3 root, Vec3 end, double rat
 	}
 	by_angle = best_u >= 0 && best_angle < 150;
 	// The curve point whose distance from the root is `ratio` of the root -> end distance.
-	double target = ratio * distance(root, end), bu = u0, bd = DBL_MAX;
-	for (double u = u0; u <= u1; u += 0.02) {
-		double d = fabs(distance(limb.centroid.evaluate(u), root) - target);
-		if (d < bd) {
-			bd = d;
-			bu = u;
+	auto at_ratio = [&]() {
+		double target = ratio * distance(root, end), bu = u0, bd = DBL_MAX;
+		for (double u = u0; u <= u1; u += 0.02) {
+			double d = fabs(distance(limb.centroid.evaluate(u), root) - target);
+			if (d < bd) {
+				bd = d;
+				bu = u;
+			}
 		}
-	}
-	Vec3 at_ratio = limb.centroid.evaluate(bu);
-	if (best_u < 0 || best_angle >= 160) {
-		joint = at_ratio;
+		return limb.centroid.evaluate(bu);
+	};
+	const double w = best_u < 0 ? 1.0 : ratio_weight(best_angle);
+	if (w >= 1) {
+		joint = at_ratio();
 		return best_angle;
 	}
 	joint = limb.centroid.evaluate(best_u);
@@ -4394,7 +4384,7 @@ static double fit_middle_joint(const Limb& limb, Vec3 root, Vec3 end, double rat
 			}
 		}
 	}
-	joint = lerp(joint, at_ratio, ratio_weight(best_angle));
+	if (w > 0) joint = lerp(joint, at_ratio(), w);
 	return best_angle;
 }
 
@@ -4514,24 +4504,9 @@ static bool outline_top(const Section& s, const Frame& f, double h_lo, double h_
 	return found;
 }
 
-// Shoulder (§3.3). The paper: the armpit on the frontal outline; the upper-arm direction from a line fitted to the
-// arm's centroid curve; a sagittal plane through the armpit, turned "half-way" into the arm's direction, cuts that
-// line at the joint. Measured departures:
-// - Any plane through the armpit moves the joint along the arm by the armpit's lateral offset from the joint
-//   divided by sin(abduction), and that offset itself changes with the pose (MakeHuman: +4 mm at 42 degrees,
-//   -19 mm in the T-pose): the turned plane gave 32 mm mean error on the corpus, the unturned one 20 mm, and
-//   the upper-arm length changed by 24 mm between the rest and T-pose of one body.
-// - The armpit's height changes with the abduction too (the arm's underside meets the chest wall lower the more
-//   the arm hangs), so "armpit + one arm radius up" (22 mm mean) let the upper arm of one synthetic body vary by
-//   30..43 mm over arms at 30..90 degrees.
-// What stays put on the torso is the top of the shoulder: the skin over the humeral head. Its height above the
-// glenohumeral centre measured 1.1..1.27 x the upper arm's half-width on the MakeHuman corpus in rest, 65-degree
-// and T-pose alike (the deltoid cap is a little thicker than the arm below it). So the shoulder is the point of
-// the upper-arm line nearest to (lateral: the armpit's, height: the outline's top there - 1.2 x the half-width).
-// The line is fitted to the middle of the upper arm (35..90% of the way to the elbow seed, weighted by girth),
-// where the slices are clean tubes: nearer the armpit they take in skin folds of the axilla and tilt it.
 // The upper arm's axis: a line fitted to the middle of the upper arm (35..90% of the way from the shoulder seed to
-// the elbow seed, weighted by girth), pointing towards the elbow, and the arm's half-width (20..50%).
+// the elbow seed, weighted by girth), where the slices are clean tubes (nearer the armpit they take in skin folds of
+// the axilla and tilt it), pointing towards the elbow; and the arm's half-width (20..50%).
 static bool upper_arm_line(Arena& arena, const Limb& limb, Vec3 seed, Vec3 elbow, Line3& line, double& half_width) {
 	Buf<Vec3> pts(arena);
 	Buf<double> wts(arena);
@@ -4589,6 +4564,20 @@ static bool shoulder_at_stature(Arena& arena, const Limb& limb, const Frame& f, 
 	return distance(shoulder, seed) < 0.12 * f.height;
 }
 
+// Shoulder (§3.3). The paper: the armpit on the frontal outline; the upper-arm direction from a line fitted to the
+// arm's centroid curve; a sagittal plane through the armpit, turned "half-way" into the arm's direction, cuts that
+// line at the joint. Measured departures:
+// - Any plane through the armpit moves the joint along the arm by the armpit's lateral offset from the joint
+//   divided by sin(abduction), and that offset itself changes with the pose (MakeHuman: +4 mm at 42 degrees,
+//   -19 mm in the T-pose): the turned plane gave 32 mm mean error on the corpus, the unturned one 20 mm, and
+//   the upper-arm length changed by 24 mm between the rest and T-pose of one body.
+// - The armpit's height changes with the abduction too (the arm's underside meets the chest wall lower the more
+//   the arm hangs), so "armpit + one arm radius up" (22 mm mean) let the upper arm of one synthetic body vary by
+//   30..43 mm over arms at 30..90 degrees.
+// What stays put on the torso is the top of the shoulder: the skin over the humeral head. Its height above the
+// glenohumeral centre measured 1.1..1.27 x the upper arm's half-width on the MakeHuman corpus in rest, 65-degree
+// and T-pose alike (the deltoid cap is a little thicker than the arm below it). So the shoulder is the point of
+// the upper-arm line nearest to (lateral: the armpit's, height: the outline's top there - 1.2 x the half-width).
 static bool fit_shoulder(Arena& arena, const Mesh& m, const Limb& limb, const Frame& f, Vec3 armpit, Vec3 seed,
                          Vec3 elbow, Vec3& shoulder, Vec3& on_line) {
 	const double H = f.height;

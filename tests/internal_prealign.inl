@@ -123,7 +123,7 @@ TEST_CASE("prealign: resting_plane_up finds the plane the soles stand on, from a
 		REQUIRE(h.status == SKELFIT_OK);
 		Vec3 truth(p.rotation[1], p.rotation[4], p.rotation[7]); // R (0, 1, 0): the generator's soles lie on y = 0
 		Vec3 up(0, 1, 0);
-		REQUIRE(resting_plane_up(h.arena, h.mesh, up));
+		REQUIRE(resting_plane_up(h.arena, h.mesh, surface_pca(h.arena, h.mesh).mean, up));
 		CHECK(length(up) == doctest::Approx(1).epsilon(1e-12));
 		// Within 0.05 degrees of the tilted vertical (the start was 1.2..2.5 degrees off).
 		CHECK(acos(std::min(1.0, dot(up, truth))) * 180 / kPi < 0.05);
@@ -139,7 +139,7 @@ TEST_CASE("prealign: resting_plane_up finds no resting face 10 degrees from its 
 	PreparedHuman h(p);
 	REQUIRE(h.status == SKELFIT_OK);
 	Vec3 up(0, 1, 0);
-	CHECK_FALSE(resting_plane_up(h.arena, h.mesh, up));
+	CHECK_FALSE(resting_plane_up(h.arena, h.mesh, surface_pca(h.arena, h.mesh).mean, up));
 	CHECK(up.y == 1.0);
 }
 
