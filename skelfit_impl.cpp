@@ -2703,6 +2703,16 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 		Vec3 adir = normalize(tr.c[tr.count - 1] - tr.c[std::max(0, tr.count - 5)]);
 		double r_arm = tr.perimeter[tr.count - 1] / (2 * kPi);
 		Vec3 shoulder = end + adir * (r_arm * std::max(0.0, dot(adir, f.up)));
+		// A heavy torso meets the arm far out: the planes across the arm cut its chest wall long before the
+		// shoulder (girth 1.4, arms at 52 degrees: the trace ended 0.225 H from the median plane, the joint lies
+		// at 0.14 H; the armpit was then sought below the armpit and the shoulder fell back to the seed, 110 mm
+		// off). Shoulder joints lie 0.089..0.120 H from the median plane (MakeHuman corpus and 16 unseen
+		// bodies; synthetic 0.108..0.119): a seed beyond 0.13 H goes on along the arm's direction to 0.13 H, if
+		// that direction lies in the frontal plane within 20 degrees (an upper arm; a trace that ended on a forearm
+		// bent forward would carry the seed through the elbow and out of the back).
+		double out_lat = sgn * dot(shoulder - pc, f.left), in_lat = sgn * dot(adir, f.left);
+		if (out_lat > 0.13 * H && in_lat < -0.2 && fabs(dot(adir, f.front)) < sin(20 * kPi / 180))
+			shoulder = shoulder + adir * ((out_lat - 0.13 * H) / -in_lat);
 		// Wrist: the narrowest section between 0.05 H and 0.15 H from the tip (hand length 0.108 H).
 		double s = 0, best_p = DBL_MAX, s_wrist = kHandLength * H * 0.8;
 		Vec3 wrist = along(tr.c, tr.count, s_wrist);

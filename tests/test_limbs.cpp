@@ -424,6 +424,32 @@ TEST_CASE("limbs: arms lying against a narrow torso: no armpit, the shoulders at
 	}
 }
 
+TEST_CASE("limbs: a heavy torso that meets the arm far out: the shoulders by their feature, not refused") {
+	// Girth 1.4: the planes across the raised arm cut the chest wall 0.2 H out from the median plane, where the
+	// arm's trace ended. The armpit was then sought below the armpit, and the shoulder fell back to that seed
+	// ("a shoulder joint far out from the torso" at 65 and 80 degrees, 30..34 mm off at 40 and 52). The seed now
+	// goes on along the upper arm to 0.13 H (13..29 mm off with the shoulders 1.0 and 1.2 wide). The hips of
+	// these bodies (68 mm off: the half-sections' centroids lie out in the flesh) are not checked here.
+	for (double shoulders : {1.0, 1.2})
+		for (double arms : {40.0, 65.0, 80.0}) {
+			CAPTURE(shoulders);
+			CAPTURE(arms);
+			skelfit_synth::Human h = synth(arms, 10, 30000, 1.4, false, shoulders);
+			skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
+			REQUIRE(f.status == SKELFIT_OK);
+			for (const char* j : {"l_shoulder", "r_shoulder"}) {
+				CAPTURE(j);
+				const skelfit_joint& got = f.joints[skelfit_joint_from_name(j)];
+				CHECK((got.flags & SKELFIT_JOINT_FLAG_FEATURE) != 0);
+				CHECK(skelfit_test::distance(got.position, h.find(j)->position) < 0.02 * h.height);
+			}
+			for (const char* j : {"l_elbow", "r_elbow", "l_radiocarpal", "r_radiocarpal"}) {
+				CAPTURE(j);
+				CHECK(skelfit_test::distance(f.joints[skelfit_joint_from_name(j)].position, h.find(j)->position) <
+				      0.04 * h.height);
+			}
+		}
+}
 TEST_CASE("limbs: the elbow moves smoothly as the arm bends through the straight-limb threshold") {
 	// Elbows bent 20..40 degrees: the smallest angle along the arm's centre curve crosses 150 degrees, where the
 	// joint changes from the anthropometric ratio point to the bend's point. A hard switch moved the fitted elbow
