@@ -4135,13 +4135,15 @@ static bool fit_hips(Arena& arena, const Mesh& m, const AxisIndex& index, const 
 // The crotch is the lowest height from which the median crossing spans at least half the depth of the section
 // near the median plane (the two lobes' front-to-back extent), interpolated between samples 0.2% of H apart.
 // On synthetic heavy bodies it lands within a few millimetres of the crotch of the same body with the legs apart.
+// The search runs up from `from` (heights above the sole); `strip_length`: from the strip's lowest height to the
+// crotch.
 static bool hidden_crotch(Arena& arena, const Mesh& m, const AxisIndex& index, const Frame& f, double lateral,
-                          double& h_crotch) {
+                          double from, double& h_crotch, double& strip_length) {
 	const double H = f.height, dh = 0.002 * H;
 	Section s(arena);
-	double prev_ratio = -1, prev_h = 0;
+	double prev_ratio = -1, prev_h = 0, strip_lo = 0, half = -1;
 	bool strip = false; // seen the contact strip (a median crossing much shorter than the depth)
-	for (double h = 0.36 * H; h <= 0.56 * H; h += dh) {
+	for (double h = from; h <= 0.56 * H; h += dh) {
 		s.clear();
 		if (!index.section(arena, m, f.h_min + h, s)) return false;
 		double lo = DBL_MAX, hi = -DBL_MAX, mlo = DBL_MAX, mhi = -DBL_MAX;
@@ -4164,15 +4166,32 @@ static bool hidden_crotch(Arena& arena, const Mesh& m, const AxisIndex& index, c
 			}
 		}
 		double ratio = (hi > lo && mhi > mlo) ? (mhi - mlo) / (hi - lo) : 0;
-		if (ratio > 0 && ratio < 0.3) strip = true;
-		if (strip && ratio >= 0.5 && prev_ratio >= 0 && prev_ratio < 0.5) {
-			h_crotch = prev_h + dh * (0.5 - prev_ratio) / (ratio - prev_ratio);
-			return true;
+		if (ratio > 0 && ratio < 0.3 && !strip) {
+			strip = true;
+			strip_lo = h;
+		}
+		if (half < 0 && strip && ratio >= 0.5 && prev_ratio >= 0 && prev_ratio < 0.5) {
+			half = prev_h + dh * (0.5 - prev_ratio) / (ratio - prev_ratio);
+			h_crotch = half;
+			strip_length = h_crotch - strip_lo;
+		}
+		// Past half the depth: done, unless the thighs' contact itself spans half the depth (girth 1.45, legs
+		// together: the ratio rises slowly from 0.26 at 0.36 H, stays at 0.50..0.52 from 0.448 to 0.48 H, then
+		// climbs onto the pelvis, 0.57 -> 0.80 at 0.488..0.504 H; the crotch of the generator lies at 0.49 H).
+		// A plateau under 0.6 for more than 1% of H above that crossing is the contact strip; the crotch is then
+		// where the ratio leaves it, at 0.6, within 6% of H.
+		if (half >= 0) {
+			if (ratio >= 0.6 && prev_ratio < 0.6) {
+				if (h - half > 0.01 * H) h_crotch = prev_h + dh * (0.6 - prev_ratio) / (ratio - prev_ratio);
+				break;
+			}
+			if (h - half > 0.06 * H) break;
 		}
 		prev_ratio = ratio;
 		prev_h = h;
 	}
-	return false;
+	if (half >= 0) strip_length = h_crotch - strip_lo;
+	return half >= 0;
 }
 
 // Resampled outline of a plane section in 2D (lateral, height) at uniform arc length ds. A closed outline is
@@ -4789,10 +4808,13 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 		// crotch height 0.47 H, sd ~0.015 H): the top of the thighs' contact strip is (hidden_crotch); failing
 		// that, the anthropometric height stands in, flagged as a fallback. A contact strip only a few
 		// centimetres long leaves the lowest point just under 0.45 H: where the top of a strip (or of the narrow
-		// perineal arch above a crotch with the legs apart, 0.005..0.012 H higher) lies above it, up to the
-		// anthropometric range's top (0.47 H + 1 sd), that is the crotch (synthetic girth 1.45: 85 mm low, the
-		// hips 128 mm off; MakeHuman's crotches lie at 0.428..0.47 H, a short body's legs spread in the T-pose
-		// lower still, so no tighter bound serves).
+		// perineal arch above a crotch with the legs apart, 0.005..0.012 H higher) lies above it, up to 0.50 H
+		// (0.47 H + 2 sd), that is the crotch (synthetic girth 1.45: 85 mm low, the hips 128 mm off; MakeHuman's
+		// crotches lie at 0.428..0.47 H, a short body's legs spread in the T-pose lower still, so no tighter
+		// bound serves). Long legs put the crotch higher and the contact's lower end above 0.45 H (synthetic
+		// girth 1.3..1.45, legs 5..10% longer: crotch at 0.49..0.52 H, the lowest point at 0.42..0.45 H, the
+		// hips 117..181 mm off): a strip longer than 2% of H, more than any perineal arch, gives its top up to
+		// 0.53 H (3.5 sd) whatever the lowest point's height.
 		double h_crotch = spine.points.h[TorsoPoints::CROTCH];
 		bool crotch_ok = h_crotch > 0.40 * frame.height && spine.points.found[TorsoPoints::CROTCH];
 		// The report shows the crotch the hips were built on, or none.
@@ -4803,10 +4825,13 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 			      reject(spine.point3[TorsoPoints::CROTCH], frame.up) + frame.up * (frame.h_min + h_crotch));
 			cp.valid = valid ? 1 : 0;
 		};
-		if (crotch_ok && h_crotch < 0.45 * frame.height) {
-			double h_strip = 0;
-			if (hidden_crotch(arena, mesh, index, frame, lateral, h_strip) && h_strip > h_crotch &&
-			    h_strip <= 0.485 * frame.height) {
+		if (crotch_ok && h_crotch < 0.53 * frame.height) {
+			double h_strip = 0, strip = 0;
+			if (hidden_crotch(arena, mesh, index, frame, lateral,
+			                  std::max(0.36, h_crotch / frame.height - 0.01) * frame.height, h_strip, strip) &&
+			    h_strip > h_crotch &&
+			    ((h_crotch < 0.45 * frame.height && h_strip <= 0.50 * frame.height) ||
+			     (strip > 0.02 * frame.height && h_strip <= 0.53 * frame.height))) {
 				h_crotch = h_strip;
 				report_crotch(true);
 			}
@@ -4817,7 +4842,8 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 		bool in_hole = !spine.points.found[TorsoPoints::CROTCH] && h_crotch > 0.40 * frame.height;
 		if (in_hole) h_crotch = std::min(h_crotch, 0.485 * frame.height);
 		if (!crotch_ok && !in_hole) {
-			crotch_ok = hidden_crotch(arena, mesh, index, frame, lateral, h_crotch);
+			double strip = 0;
+			crotch_ok = hidden_crotch(arena, mesh, index, frame, lateral, 0.30 * frame.height, h_crotch, strip);
 			report_crotch(crotch_ok);
 		}
 		if (!crotch_ok && !in_hole) h_crotch = 0.47 * frame.height;

@@ -341,6 +341,43 @@ TEST_CASE("limbs: touching thighs still give the crotch, and the hips of the sam
 	}
 }
 
+TEST_CASE("limbs: heavy thighs touching up to a high crotch give the hips of the same body with the legs apart") {
+	// Girth 1.3..1.45 and long legs (crotch at 0.49..0.52 H), legs together. Before, the lowest point of the
+	// median section, where the thighs' contact began (0.42..0.45 H), was taken for the crotch: the hips
+	// 58..128 mm lower than with the legs apart (truth: 8..9 mm), or, at girth 1.45 with the legs spread 8
+	// degrees, refused. Now a contact strip longer than 2% of H gives its top up to 0.53 H, and a contact that
+	// itself spans half the section's depth ends where the median crossing climbs onto the pelvis.
+	struct Body {
+		double girth, legs;
+	};
+	for (Body b : {Body{1.3, 1.05}, Body{1.3, 1.1}, Body{1.45, 1.0}, Body{1.45, 1.05}, Body{1.45, 1.1}}) {
+		CAPTURE(b.girth);
+		CAPTURE(b.legs);
+		skelfit_synth::Human body[2];
+		skelfit_test::Fit fit[2];
+		for (int k = 0; k < 2; ++k) {
+			skelfit_synth::Params p;
+			p.height_is_stature = true;
+			p.girth = b.girth;
+			p.leg_length = b.legs;
+			p.leg_spread_deg = k == 0 ? 0 : 8;
+			body[k] = skelfit_synth::generate(p);
+			fit[k] = skelfit_test::fit(body[k].positions, body[k].indices);
+			REQUIRE(fit[k].status == SKELFIT_OK);
+			CHECK(fit[k].report.points[SKELFIT_POINT_CROTCH].valid == 1);
+		}
+		for (int id : {SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_R_HIP}) {
+			const char* name = skelfit_joint_name(id);
+			CAPTURE(name);
+			CHECK((fit[0].joints[id].flags & SKELFIT_JOINT_FLAG_FEATURE) != 0);
+			double fitted = fit[0].joints[id].position[1] - fit[1].joints[id].position[1];
+			double truth = body[0].find(name)->position[1] - body[1].find(name)->position[1];
+			// 8..17 mm measured: the wider the thighs, the higher their contact reaches into the spread pelvis.
+			CHECK(std::fabs(fitted - truth) < 0.025);
+		}
+	}
+}
+
 TEST_CASE("limbs: arms above horizontal: fitted up to where the hands stay below the head, refused beyond") {
 	// 110 degrees: the hands are still below the top of the head; frame, head and arms as in the T-pose.
 	skelfit_synth::Human raised = synth(110, 5);
