@@ -2708,8 +2708,11 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 		// at 0.14 H; the armpit was then sought below the armpit and the shoulder fell back to the seed, 110 mm
 		// off). Shoulder joints lie 0.089..0.120 H from the median plane (MakeHuman corpus and 16 unseen
 		// bodies; synthetic 0.108..0.119): a seed beyond 0.13 H goes on along the arm's direction to 0.13 H, if
-		// that direction lies in the frontal plane within 20 degrees (an upper arm; a trace that ended on a forearm
-		// bent forward would carry the seed through the elbow and out of the back).
+		// that direction lies in the frontal plane within 20 degrees (an upper arm; a trace that ended on a
+		// forearm bent forward would carry the seed through the elbow and out of the back). In 70 MakeHuman fits
+		// (rest, 65 degrees, T-pose) the seeds lie 0.090..0.153 H out, 9 of them beyond 0.13 H: their joints
+		// move by 0.4..8 mm, the unseen bodies' mean error 11.9 -> 12.0 mm at rest, 13.4 -> 13.3 posed. With
+		// 0.15 H instead, a 5% hole over a synthetic upper arm put the elbow 50 mm from the intact fit's.
 		double out_lat = sgn * dot(shoulder - pc, f.left), in_lat = sgn * dot(adir, f.left);
 		if (out_lat > 0.13 * H && in_lat < -0.2 && fabs(dot(adir, f.front)) < sin(20 * kPi / 180))
 			shoulder = shoulder + adir * ((out_lat - 0.13 * H) / -in_lat);

@@ -465,7 +465,7 @@ TEST_CASE("limbs: a heavy torso that meets the arm far out: the shoulders by the
 	// Girth 1.4: the planes across the raised arm cut the chest wall 0.2 H out from the median plane, where the
 	// arm's trace ended. The armpit was then sought below the armpit, and the shoulder fell back to that seed
 	// ("a shoulder joint far out from the torso" at 65 and 80 degrees, 30..34 mm off at 40 and 52). The seed now
-	// goes on along the upper arm to 0.13 H (13..29 mm off with the shoulders 1.0 and 1.2 wide). The hips of
+	// goes on along the upper arm to 0.13 H (7..29 mm off with the shoulders 1.0 and 1.2 wide). The hips of
 	// these bodies (68 mm off: the half-sections' centroids lie out in the flesh) are not checked here.
 	for (double shoulders : {1.0, 1.2})
 		for (double arms : {40.0, 65.0, 80.0}) {
