@@ -2709,12 +2709,14 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 		// off). Shoulder joints lie 0.089..0.120 H from the median plane (MakeHuman corpus and 16 unseen
 		// bodies; synthetic 0.108..0.119): a seed beyond 0.13 H goes on along the arm's direction to 0.13 H, if
 		// that direction lies in the frontal plane within 20 degrees (an upper arm; a trace that ended on a
-		// forearm bent forward would carry the seed through the elbow and out of the back). In 70 MakeHuman fits
-		// (rest, 65 degrees, T-pose) the seeds lie 0.090..0.153 H out, 9 of them beyond 0.13 H: their joints
-		// move by 0.4..8 mm, the unseen bodies' mean error 11.9 -> 12.0 mm at rest, 13.4 -> 13.3 posed. With
-		// 0.15 H instead, a 5% hole over a synthetic upper arm put the elbow 50 mm from the intact fit's.
+		// forearm bent forward would carry the seed through the elbow and out of the back) and is abducted by 30
+		// degrees or more (the lateral excess divided by sin(abduction): an arm hanging at 20 degrees beside broad
+		// shoulders, its joint 0.13..0.14 H out, had its seed carried 0.1 H up and the fit refused). In 70 MakeHuman
+		// fits (rest, 65 degrees, T-pose) the seeds lie 0.090..0.153 H out, 9 of them beyond 0.13 H: their joints move
+		// by 0.4..8 mm, the unseen bodies' mean error 11.9 -> 12.0 mm at rest, 13.4 -> 13.3 posed. With 0.15 H instead,
+		// a 5% hole over a synthetic upper arm put the elbow 50 mm from the intact fit's.
 		double out_lat = sgn * dot(shoulder - pc, f.left), in_lat = sgn * dot(adir, f.left);
-		if (out_lat > 0.13 * H && in_lat < -0.2 && fabs(dot(adir, f.front)) < sin(20 * kPi / 180))
+		if (out_lat > 0.13 * H && in_lat < -0.5 && fabs(dot(adir, f.front)) < sin(20 * kPi / 180))
 			shoulder = shoulder + adir * ((out_lat - 0.13 * H) / -in_lat);
 		// Wrist: the narrowest section between 0.05 H and 0.15 H from the tip (hand length 0.108 H).
 		double s = 0, best_p = DBL_MAX, s_wrist = kHandLength * H * 0.8;
@@ -4178,23 +4180,22 @@ static bool hidden_crotch(Arena& arena, const Mesh& m, const AxisIndex& index, c
 			h_crotch = half;
 			strip_length = h_crotch - strip_lo;
 		}
-		// Past half the depth: done, unless the thighs' contact itself spans half the depth (girth 1.45, legs
+		// Past half the depth: done, unless the thighs' contact itself spans half the depth (girth 1.45, legs 5% long,
 		// together: the ratio rises slowly from 0.26 at 0.36 H, stays at 0.50..0.52 from 0.448 to 0.48 H, then
 		// climbs onto the pelvis, 0.57 -> 0.80 at 0.488..0.504 H; the crotch of the generator lies at 0.49 H).
-		// A plateau under 0.6 for more than 1% of H above that crossing is the contact strip; the crotch is then
-		// where the ratio leaves it, at 0.6, within 6% of H.
-		if (half >= 0) {
-			if (ratio >= 0.6 && prev_ratio < 0.6) {
-				if (h - half > 0.01 * H) h_crotch = prev_h + dh * (0.6 - prev_ratio) / (ratio - prev_ratio);
-				break;
-			}
-			if (h - half > 0.06 * H) break;
+		// Where the ratio stays under 0.6 for more than 1% of H above that crossing, that stretch is still the
+		// contact strip, and the crotch is where the ratio leaves it, at 0.6 (girth 1.5, legs together: the knees
+		// touch too, and the ratio stays at 0.5..0.6 for 0.06 H and more above its first crossing). A strip that
+		// never leaves it below 0.56 H is no crotch found.
+		if (half >= 0 && ratio >= 0.6 && prev_ratio < 0.6) {
+			if (h - half > 0.01 * H) h_crotch = prev_h + dh * (0.6 - prev_ratio) / (ratio - prev_ratio);
+			strip_length = h_crotch - strip_lo;
+			return true;
 		}
 		prev_ratio = ratio;
 		prev_h = h;
 	}
-	if (half >= 0) strip_length = h_crotch - strip_lo;
-	return half >= 0;
+	return half >= 0 && prev_h - half <= 0.01 * H;
 }
 
 // Resampled outline of a plane section in 2D (lateral, height) at uniform arc length ds. A closed outline is
@@ -4830,9 +4831,9 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 		};
 		if (crotch_ok && h_crotch < 0.53 * frame.height) {
 			double h_strip = 0, strip = 0;
-			if (hidden_crotch(arena, mesh, index, frame, lateral,
-			                  std::max(0.36, h_crotch / frame.height - 0.01) * frame.height, h_strip, strip) &&
-			    h_strip > h_crotch &&
+			// Under 0.45 H from 0.36 H up, as the strip may lie below a gap; above, only the strip of long legs.
+			double from = h_crotch < 0.45 * frame.height ? 0.36 * frame.height : h_crotch - 0.01 * frame.height;
+			if (hidden_crotch(arena, mesh, index, frame, lateral, from, h_strip, strip) && h_strip > h_crotch &&
 			    ((h_crotch < 0.45 * frame.height && h_strip <= 0.50 * frame.height) ||
 			     (strip > 0.02 * frame.height && h_strip <= 0.53 * frame.height))) {
 				h_crotch = h_strip;

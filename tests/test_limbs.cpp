@@ -350,7 +350,11 @@ TEST_CASE("limbs: heavy thighs touching up to a high crotch give the hips of the
 	struct Body {
 		double girth, legs;
 	};
-	for (Body b : {Body{1.3, 1.05}, Body{1.3, 1.1}, Body{1.45, 1.0}, Body{1.45, 1.05}, Body{1.45, 1.1}}) {
+	// Girth 1.5 with normal legs: the knees touch too, and the median crossing stays at half the depth for
+	// 0.06 H and more above its first crossing (a search cut off there put the hips 153 mm off, found in
+	// review); girth 1.2, short legs: a strip below a gap.
+	for (Body b : {Body{1.3, 1.05}, Body{1.3, 1.1}, Body{1.45, 1.0}, Body{1.45, 1.05}, Body{1.45, 1.1}, Body{1.5, 1.0},
+	               Body{1.2, 0.9}}) {
 		CAPTURE(b.girth);
 		CAPTURE(b.legs);
 		skelfit_synth::Human body[2];
@@ -486,6 +490,20 @@ TEST_CASE("limbs: a heavy torso that meets the arm far out: the shoulders by the
 				      0.04 * h.height);
 			}
 		}
+	// Arms hanging at 20 degrees beside broad shoulders (joints 0.13 H out): the seed stays where the trace
+	// left the torso. Carried along the arm by the excess over sin(20 degrees), 0.1 H up, it got the fit
+	// refused (found in review); 8 and 9 mm off as before.
+	for (double girth : {1.2, 1.5}) {
+		CAPTURE(girth);
+		skelfit_synth::Human h = synth(20, 4, 30000, girth, false, girth == 1.2 ? 1.3 : 1.2);
+		skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
+		REQUIRE(f.status == SKELFIT_OK);
+		for (const char* j : {"l_shoulder", "r_shoulder"}) {
+			CAPTURE(j);
+			CHECK(skelfit_test::distance(f.joints[skelfit_joint_from_name(j)].position, h.find(j)->position) <
+			      0.012 * h.height);
+		}
+	}
 }
 TEST_CASE("limbs: the elbow moves smoothly as the arm bends through the straight-limb threshold") {
 	// Elbows bent 20..40 degrees: the smallest angle along the arm's centre curve crosses 150 degrees, where the
