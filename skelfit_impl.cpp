@@ -5465,6 +5465,12 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 			// went on along it (a forearm folded up against the upper arm: the shoulder 25 mm from the median
 			// plane, 170 mm off).
 			else if (fabs(lat(sh)) < 0.05 * frame.height) bad = "a shoulder joint inside the neck";
+			// Shoulder joints lie 0.77..0.82 H above the soles (MakeHuman corpus and 16 unseen bodies, at rest
+			// and posed; the generator's 0.81 H), and are fitted at 0.754 H and higher there (140 fits): one under
+			// 0.73 H is where an arm's trace stopped short of the shoulder, on the upper arm (heavy bodies, arms
+			// at 16..22 degrees, elbows bent 25..45: a thick upper arm past the elbow taken for the torso, the
+			// shoulders 155..242 mm off).
+			else if (h(sh) - frame.h_min < 0.73 * frame.height) bad = "a shoulder joint far below the shoulders";
 			// The arm's trace follows elbows bent up to about 90 degrees. Folded further, the slices round the
 			// bend take in upper arm and forearm together and the elbow's corner is cut (bent 130 degrees: the
 			// elbow 64 mm off, the shoulder and wrist by fallbacks): refused, as the limits in the README say.

@@ -341,6 +341,42 @@ TEST_CASE("limbs: touching thighs still give the crotch, and the hips of the sam
 	}
 }
 
+TEST_CASE("limbs: heavy arms hanging close and bent: shoulders near the truth or a refusal, never far down the arm") {
+	// Girth 1.3..1.4, arms at 16..22 degrees, elbows bent 25..45 degrees: the arm's trace took the thick upper arm
+	// past the elbow for the torso and stopped there. Before, 9 of these 16 bodies were fitted with the shoulders
+	// 155..242 mm off (0.07..0.13 H down the arm); now a shoulder under 0.73 H is refused.
+	int fitted = 0;
+	for (double girth : {1.3, 1.4})
+		for (double shoulders : {0.85, 1.0})
+			for (double arms : {16.0, 22.0})
+				for (double elbows : {25.0, 45.0}) {
+					CAPTURE(girth);
+					CAPTURE(shoulders);
+					CAPTURE(arms);
+					CAPTURE(elbows);
+					skelfit_synth::Params p;
+					p.girth = girth;
+					p.shoulder_width = shoulders;
+					p.arm_abduction_deg = arms;
+					p.elbow_flexion_deg = elbows;
+					p.leg_spread_deg = 10;
+					skelfit_synth::Human h = skelfit_synth::generate(p);
+					skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
+					if (f.status != SKELFIT_OK) {
+						CHECK(f.status == SKELFIT_ERROR_NOT_HUMAN);
+						CHECK(f.count == 0);
+						continue;
+					}
+					++fitted;
+					for (const char* j : {"l_shoulder", "r_shoulder"}) {
+						CAPTURE(j);
+						CHECK(skelfit_test::distance(f.joints[skelfit_joint_from_name(j)].position,
+						                             h.find(j)->position) < 0.035 * h.height);
+					}
+				}
+	CHECK(fitted >= 2); // girth 1.3 with average shoulders at 22 degrees: 25 mm off
+}
+
 TEST_CASE("limbs: heavy thighs touching up to a high crotch give the hips of the same body with the legs apart") {
 	// Girth 1.3..1.45 and long legs (crotch at 0.49..0.52 H), legs together. Before, the lowest point of the
 	// median section, where the thighs' contact began (0.42..0.45 H), was taken for the crotch: the hips
