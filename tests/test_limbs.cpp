@@ -343,8 +343,8 @@ TEST_CASE("limbs: touching thighs still give the crotch, and the hips of the sam
 
 TEST_CASE("limbs: heavy arms hanging close and bent: shoulders near the truth or a refusal, never far down the arm") {
 	// Girth 1.3..1.4, arms at 16..22 degrees, elbows bent 25..45 degrees: the arm's trace took the thick upper arm
-	// past the elbow for the torso and stopped there. Before, 9 of these 16 bodies were fitted with the shoulders
-	// 155..242 mm off (0.07..0.13 H down the arm); now a shoulder under 0.73 H is refused.
+	// past the elbow for the torso and stopped there. Before, 8 of these 16 bodies were fitted with the shoulders
+	// 155..242 mm off, down the arm; now a shoulder under 0.73 H is refused.
 	int fitted = 0;
 	for (double girth : {1.3, 1.4})
 		for (double shoulders : {0.85, 1.0})
@@ -412,7 +412,7 @@ TEST_CASE("limbs: heavy thighs touching up to a high crotch give the hips of the
 			CHECK((fit[0].joints[id].flags & SKELFIT_JOINT_FLAG_FEATURE) != 0);
 			double fitted = fit[0].joints[id].position[1] - fit[1].joints[id].position[1];
 			double truth = body[0].find(name)->position[1] - body[1].find(name)->position[1];
-			// 8..17 mm measured: the wider the thighs, the higher their contact reaches into the spread pelvis.
+			// 2..17 mm measured: the wider the thighs, the higher their contact reaches into the spread pelvis.
 			CHECK(std::fabs(fitted - truth) < 0.025);
 		}
 	}
