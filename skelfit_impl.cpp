@@ -4138,7 +4138,8 @@ static bool fit_hips(Arena& arena, const Mesh& m, const AxisIndex& index, const 
 // thighs and its lowest point is no crotch. Below the crotch the transverse section is the two thighs' figure 8,
 // and the median plane crosses only their contact strip; above it, the pelvis, crossed over most of its depth.
 // The crotch is the lowest height from which the median crossing spans at least half the depth of the section
-// near the median plane (the two lobes' front-to-back extent), interpolated between samples 0.2% of H apart.
+// near the median plane (the two lobes' front-to-back extent), interpolated between samples 0.2% of H apart; past
+// a plateau of the contact itself, where the crossing passes 0.6 of the depth (below).
 // On synthetic heavy bodies it lands within a few millimetres of the crotch of the same body with the legs apart.
 // The search runs up from `from` (heights above the sole); `strip_length`: from the strip's lowest height to the
 // crotch.
@@ -5466,11 +5467,14 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 			// plane, 170 mm off).
 			else if (fabs(lat(sh)) < 0.05 * frame.height) bad = "a shoulder joint inside the neck";
 			// Shoulder joints lie 0.77..0.82 H above the soles (MakeHuman corpus and 16 unseen bodies, at rest
-			// and posed; the generator's 0.81 H), and are fitted at 0.754 H and higher there (140 fits): one under
+			// and posed; the generator's 0.81 H), and are fitted at 0.754 H and higher there (134 fits): one under
 			// 0.73 H is where an arm's trace stopped short of the shoulder, on the upper arm (heavy bodies, arms
 			// at 16..22 degrees, elbows bent 25..45: a thick upper arm past the elbow taken for the torso, the
-			// shoulders 155..242 mm off).
-			else if (h(sh) - frame.h_min < 0.73 * frame.height) bad = "a shoulder joint far below the shoulders";
+			// shoulders 155..270 mm off). Long legs raise the shoulders, so also one under 0.21 H above its hip:
+			// MakeHuman fits 0.253..0.296 H (134 fits), synthetic legs 10% long 0.27 H, and such a trace
+			// 0.18..0.20 H (138..173 mm off).
+			else if (h(sh) - frame.h_min < 0.73 * frame.height || h(sh) - h(hip) < 0.21 * frame.height)
+				bad = "a shoulder joint far below the shoulders";
 			// The arm's trace follows elbows bent up to about 90 degrees. Folded further, the slices round the
 			// bend take in upper arm and forearm together and the elbow's corner is cut (bent 130 degrees: the
 			// elbow 64 mm off, the shoulder and wrist by fallbacks): refused, as the limits in the README say.

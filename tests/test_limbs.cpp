@@ -344,7 +344,7 @@ TEST_CASE("limbs: touching thighs still give the crotch, and the hips of the sam
 TEST_CASE("limbs: heavy arms hanging close and bent: shoulders near the truth or a refusal, never far down the arm") {
 	// Girth 1.3..1.4, arms at 16..22 degrees, elbows bent 25..45 degrees: the arm's trace took the thick upper arm
 	// past the elbow for the torso and stopped there. Before, 8 of these 16 bodies were fitted with the shoulders
-	// 155..242 mm off, down the arm; now a shoulder under 0.73 H is refused.
+	// 155..270 mm off, down the arm; now a shoulder under 0.73 H is refused.
 	int fitted = 0;
 	for (double girth : {1.3, 1.4})
 		for (double shoulders : {0.85, 1.0})
@@ -375,6 +375,30 @@ TEST_CASE("limbs: heavy arms hanging close and bent: shoulders near the truth or
 					}
 				}
 	CHECK(fitted >= 2); // girth 1.3 with average shoulders at 22 degrees: 25 mm off
+	// Legs 10% long raise the shoulders above 0.73 H: such a trace left them at 0.74 H, 138..173 mm off, and only
+	// their height above the hips (0.18..0.20 H, against 0.25..0.30 H on MakeHuman) gives them away.
+	for (double girth : {1.3, 1.4})
+		for (double legs : {10.0, 20.0}) {
+			CAPTURE(girth);
+			CAPTURE(legs);
+			skelfit_synth::Params p;
+			p.girth = girth;
+			p.leg_length = 1.1;
+			p.arm_abduction_deg = 20;
+			p.elbow_flexion_deg = 30;
+			p.leg_spread_deg = legs;
+			skelfit_synth::Human h = skelfit_synth::generate(p);
+			skelfit_test::Fit f = skelfit_test::fit(h.positions, h.indices);
+			if (f.status != SKELFIT_OK) {
+				CHECK(f.status == SKELFIT_ERROR_NOT_HUMAN);
+				continue;
+			}
+			for (const char* j : {"l_shoulder", "r_shoulder"}) {
+				CAPTURE(j);
+				CHECK(skelfit_test::distance(f.joints[skelfit_joint_from_name(j)].position, h.find(j)->position) <
+				      0.035 * h.height);
+			}
+		}
 }
 
 TEST_CASE("limbs: heavy thighs touching up to a high crotch give the hips of the same body with the legs apart") {
