@@ -4179,7 +4179,6 @@ static bool hidden_crotch(Arena& arena, const Mesh& m, const AxisIndex& index, c
 		if (half < 0 && strip && ratio >= 0.5 && prev_ratio >= 0 && prev_ratio < 0.5) {
 			half = prev_h + dh * (0.5 - prev_ratio) / (ratio - prev_ratio);
 			h_crotch = half;
-			strip_length = h_crotch - strip_lo;
 		}
 		// Past half the depth: done, unless the thighs' contact itself spans half the depth (girth 1.45, legs 5% long,
 		// together: the ratio rises slowly from 0.26 at 0.36 H, stays at 0.50..0.52 from 0.448 to 0.48 H, then
@@ -4196,7 +4195,9 @@ static bool hidden_crotch(Arena& arena, const Mesh& m, const AxisIndex& index, c
 		prev_ratio = ratio;
 		prev_h = h;
 	}
-	return half >= 0 && prev_h - half <= 0.01 * H;
+	if (half < 0 || prev_h - half > 0.01 * H) return false;
+	strip_length = h_crotch - strip_lo;
+	return true;
 }
 
 // Resampled outline of a plane section in 2D (lateral, height) at uniform arc length ds. A closed outline is
