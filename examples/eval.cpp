@@ -1,6 +1,7 @@
 // skelfit_eval (`make eval`): the evaluation protocols, each fit done with and without up/front hints, every
 // distance in millimetres.
-//   corpus        every mesh of ../shared/data that has ground-truth joints: errors per mesh and per joint.
+//   corpus        every mesh of ../shared/data that has ground-truth joints: errors per mesh and per joint, and
+//                 the segment lengths of each re-posed body against the same body at rest.
 //   pose          pose independence (the paper's §4 "9 mm" test): segment lengths fitted on synthetic humans
 //                 in 20 arm/leg poses, their spread over the poses, for two body shapes.
 //   tessellation  the paper's Table 1: each tessellation's result against the ~27k-triangle result of the same
@@ -547,6 +548,42 @@ bool truth_length(const Case& c, const Segment& s, double* mm) {
 	return true;
 }
 
+// [corpus] The same body at rest and re-posed (the posed folder's "<body>__<pose>" against the corpus's
+// "<body>"): the change of each fitted segment length between the two poses, the real-mesh counterpart of the
+// pose section. The truth's lengths are the same rig's in both poses; their change is printed as a check.
+void print_posed_pairs(const std::vector<Case>& cases) {
+	bool header = false;
+	for (const Case& posed : cases) {
+		size_t cut = posed.name.find("__");
+		if (posed.group != "posed" || cut == std::string::npos) continue;
+		const Case* rest = nullptr;
+		for (const Case& c : cases)
+			if (c.group == "corpus" && c.name == posed.name.substr(0, cut)) rest = &c;
+		if (!rest || !rest->loaded || !posed.loaded) continue;
+		if (!header) {
+			printf(
+			    "\n== corpus: the same body at rest and re-posed; segment lengths in mm (mean of left and right),\n");
+			printf("fitted at rest -> fitted posed (change); the truth's change between the two poses in brackets\n\n");
+			printf("%-26s %-6s |", "posed mesh", "mode");
+			for (const Segment& sg : segments) printf(" %-31s |", sg.name);
+			printf("\n");
+			header = true;
+		}
+		for (int m = 0; m < modes; m++) {
+			printf("%-26s %-6s |", posed.name.c_str(), m == 0 ? "hint" : "auto");
+			for (const Segment& sg : segments) {
+				double a = 0, b = 0, ta = 0, tb = 0;
+				bool ok = fitted_length(rest->run[m], sg, &a) && fitted_length(posed.run[m], sg, &b) &&
+				          truth_length(*rest, sg, &ta) && truth_length(posed, sg, &tb);
+				double truth_change = fabs(tb - ta) < 0.05 ? 0.0 : tb - ta; // no "-0.0"
+				if (ok) printf(" %6.1f -> %6.1f (%+5.1f) [%+4.1f] |", a, b, b - a, truth_change);
+				else printf(" %31s |", "-");
+			}
+			printf("\n");
+		}
+	}
+}
+
 struct Pose {
 	double arms, legs;
 	Case c;
@@ -841,7 +878,8 @@ int main(int argc, char** argv) {
 			printf(
 			    "Evaluates the fit, with and without up/front hints, in mm:\n"
 			    "  corpus        errors against the ground truth of the meshes of DIR (default ../shared/data or\n"
-			    "                $SKELFIT_DATA), per mesh and per joint\n"
+			    "                $SKELFIT_DATA), per mesh and per joint; re-posed bodies' segment lengths\n"
+			    "                against the same body at rest\n"
 			    "  pose          segment lengths of synthetic humans over 20 arm/leg poses (paper §4)\n"
 			    "  tessellation  each tessellation's result against the 27k-triangle result (paper Table 1), for\n"
 			    "                the corpus groups and for synthetic humans\n"
@@ -931,7 +969,10 @@ int main(int argc, char** argv) {
 		fit_both(c, mesh, quiet);
 		if (do_tessellation && c.group == "corpus" && c.name == own_base) make_own_tessellations(c, mesh, own, quiet);
 	}
-	if (do_corpus && !cases.empty()) print_corpus(cases, evaluated, quiet);
+	if (do_corpus && !cases.empty()) {
+		print_corpus(cases, evaluated, quiet);
+		print_posed_pairs(cases);
+	}
 
 	// Pose independence: the default shape in full, a heavy broad-shouldered shape in the summary.
 	if (do_pose) {
