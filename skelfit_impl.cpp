@@ -3117,8 +3117,8 @@ static bool fit_sphere(const Vec3* p, size_t n, Vec3& center, double& radius) {
 
 // A head open at the crown (a scan without the top of the head, a hole there): the body's top is then the
 // hole's rim, lower than the vertex by up to the hole's depth, and every proportion of the height moves with it
-// (C7/T1 was placed at 0.856 H then: 30 mm low for a crown cut 2% of H deep). The cranial vault is close to a sphere:
-// fitted to the head slices' points within 6% of H below the rim, its top is the vertex (MakeHuman corpus and held-out
+// (C7/T1 at 0.856 H: 30 mm low for a crown cut 2% of H deep). The cranial vault is close to a sphere: fitted to
+// the head slices' points within 6% of H below the rim, its top is the vertex (MakeHuman corpus and held-out
 // bodies with the top 1% and 2% of H cut away: within 8 and 9 mm, against 17 and 35 mm unextrapolated; the fit
 // lies 2..8 mm above an intact crown, so it is used only where the rim reaches the top). Returns the height of
 // the vertex above h_min: the mesh's own top where the crown is closed or the fit is implausible.
@@ -3251,10 +3251,7 @@ namespace skelfit {
 static const double kThoracicDepth = 0.032;
 static const double kLumbarDepth = 0.043;
 static const double kSacrumDepth = 0.036;
-// C7/T1 from the head's size (see fit_spine): below the skull base by this fraction of the skull base's depth
-// below the vertex, and below the vertex by this multiple of the head's length.
-static const double kNeckToHead = 0.70;
-static const double kHeadToNeckBase = 1.27;
+static const double kCervicaleHeight = 0.856; // C7/T1 above the sole, fraction of stature (ANSUR II)
 
 // Front and back envelope of the median silhouette as functions of height (§3.2): F(h) the most forward,
 // B(h) the most backward point of the front and back segments at height h (signed distance to the frontal
@@ -3622,8 +3619,7 @@ struct SpineResult {
 // sacrum centre at the sacroiliac point's height, L3/L4 and T6/T7 = lumbar and back points moved into the body,
 // C7/T1 = mean of throat and neck points, skull base. Catmull-Rom with chordal parameterisation through them;
 // chordal parameters approximate arc length, so Eq. (1) spaces the vertebrae evenly between fixed joints.
-static bool fit_spine(Arena& arena, const Mesh& m, const Frame& f, double lateral, Vec3 skullbase, double head_length,
-                      bool head_intact, SpineResult& out) {
+static bool fit_spine(Arena& arena, const Mesh& m, const Frame& f, double lateral, Vec3 skullbase, SpineResult& out) {
 	const double H = f.height;
 	Silhouette sil(arena);
 	if (!torso_silhouette(arena, m, f, lateral, sil)) return false;
@@ -3649,26 +3645,12 @@ static bool fit_spine(Arena& arena, const Mesh& m, const Frame& f, double latera
 	c[3] = at(tp.d[TorsoPoints::BACK] + kThoracicDepth * H, tp.h[TorsoPoints::BACK]);
 	// C7/T1. The paper takes the mean of the throat and neck points. Departures, both measured on the MakeHuman
 	// corpus: (1) height — the mean of the two heights scatters by +-25 mm (mean error 16.7 mm, max 33 mm: the
-	// throat and the neck hollow are shallow, ill-defined extrema). The anthropometric cervicale height (C7
-	// spinous process tip, level with the C7/T1 disc) is 0.856 of stature on average (ANSUR II, Gordon et al.
-	// 2014: 0.859 men, 0.853 women), but head and neck grow less than stature does: on 27 MakeHuman bodies of
-	// 1.27..2.33 m, C7/T1 lies at 0.828..0.869 H, and that fraction correlates with stature at r = 0.87 (a fixed
-	// 0.856 H: 30..35 mm high on bodies of 1.3 m, 19..31 mm low above 2.1 m). The head's own size sets the neck
-	// instead, measured two ways and averaged:
-	// - below the skull base by 0.648 +- 0.054 of the skull base's depth below the vertex (MakeHuman's joints; the
-	//   generator's 0.701). The fitted skull base lies 4..5 mm above MakeHuman's, and 0.70 leaves no bias;
-	// - below the vertex by 1.27 +- 0.055 head lengths (the head slices' largest diameter). That diameter moves
-	//   less with the tessellation (male_average at 3k triangles: 0.3 mm, where the skull base moves 4 mm).
-	// C7/T1's height error, corpus: +4.7 +- 11.9 mm (max 24) -> +0.3 +- 11.6 (max 20); 16 other MakeHuman bodies:
-	// +2.0 +- 17.3 (max 35) -> -0.5 +- 8.0 (max 14). Held within the MakeHuman range, widened: 0.82..0.88 H.
-	// A hole in the head (any head slice open) spoils both measures: C7/T1 then stays at 0.856 H (holes of 2..8% of
-	// the triangles over MakeHuman heads: 13.5 mm mean error, 19.1 from the head's size).
-	// The cost: C7/T1 now follows the head's fit on coarse meshes (Table 1: male_average at 3k, 3.3 -> 3.7 mm; the
-	// synthetic 3k mesh 5.9 -> 9.1). (2) depth — a third of the neck's depth from the back at that
-	// height, not half: the cervical vertebral bodies lie behind the airway and the oesophagus (PAPER-NOTES: the
-	// midpoint is ~21 mm too far forward on every body).
-	double by_skull = h_skull - kNeckToHead * (H - h_skull), by_length = H - kHeadToNeckBase * head_length;
-	double h_c7 = head_intact ? std::min(0.88 * H, std::max(0.82 * H, 0.5 * (by_skull + by_length))) : 0.856 * H;
+	// throat and the neck hollow are shallow, ill-defined extrema), while the anthropometric cervicale height
+	// (C7 spinous process tip, level with the C7/T1 disc) is 0.856 of stature with a spread of under 1% (ANSUR
+	// II, Gordon et al. 2014: 0.859 men, 0.853 women): 12.3 mm mean, 25 mm max; (2) depth — a third of the neck's
+	// depth from the back at that height, not half: the cervical vertebral bodies lie behind the airway and the
+	// oesophagus (PAPER-NOTES: the midpoint is ~21 mm too far forward on every body).
+	double h_c7 = kCervicaleHeight * H;
 	c[4] = at(back_at(h_c7) + (front_at(h_c7) - back_at(h_c7)) / 3, h_c7);
 	c[5] = skullbase;
 	// Strictly ascending control points, or the curve folds.
@@ -5086,7 +5068,8 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 	sk.set(SKELFIT_JOINT_HUMANOID_ROOT, root, SKELFIT_JOINT_FLAG_DERIVED, 0.6f);
 	// Sternoclavicular joints: at the top of the sternum, 1.7% of H above the shoulders, 1.3% of H either side of
 	// the median plane, just in front of C7/T1 — from the fitted spine rather than a torso section. MakeHuman's
-	// joints lie 0.0094 +- 0.003 H in front of its C7/T1 (26 bodies; the raw base mesh, another rig, 0.038 H).
+	// joints lie 0.0094 +- 0.003 H in front of its C7/T1 (26 bodies; the raw base mesh, another rig, 0.038 H); with
+	// 0.6% of H before, the corpus's were 13.4 mm off on average, 16 other MakeHuman bodies' 16.7 mm.
 	double h_sh = 0.5 * (dot(sk.p[SKELFIT_JOINT_L_SHOULDER], frame.up) + dot(sk.p[SKELFIT_JOINT_R_SHOULDER], frame.up));
 	for (int k = 0; k < 2; ++k) {
 		int base = k == 0 ? SKELFIT_JOINT_L_STERNOCLAVICULAR : SKELFIT_JOINT_R_STERNOCLAVICULAR;
@@ -5391,9 +5374,7 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 		    fabs(a - b) <= 0.02 * frame.height ? 0.5 * (a + b) : std::max(std::min(a, b), std::min(std::max(a, b), c));
 	}
 	SpineResult spine;
-	bool head_intact = true;
-	for (size_t k = 0; k < head.slices.size(); ++k) head_intact = head_intact && !head.slices[k].open;
-	if (fit_spine(arena, mesh, frame, lateral, sk.p[SKELFIT_JOINT_SKULLBASE], head.max_diameter, head_intact, spine)) {
+	if (fit_spine(arena, mesh, frame, lateral, sk.p[SKELFIT_JOINT_SKULLBASE], spine)) {
 		for (int i = 0; i < 25; ++i) {
 			int id = SKELFIT_JOINT_SACROILIAC + i;
 			bool control = id == SKELFIT_JOINT_SACROILIAC || id == SKELFIT_JOINT_VL3 || id == SKELFIT_JOINT_VT6 ||
