@@ -89,6 +89,32 @@ TEST_CASE("corpus: skull base and C7/T1 within 15 mm mean and 40 mm max (hints +
 	}
 }
 
+TEST_CASE("corpus: the sternoclavicular joints at MakeHuman's depth in front of C7/T1 (hints +y/+z)") {
+	// MakeHuman's sternoclavicular joints lie 0.0094 H in front of its C7/T1 (26 bodies). With 0.006 H before, the
+	// fitted ones lay 4.3 mm behind MakeHuman's on average over these meshes; now 1.4 mm in front. (base_raw is
+	// another rig: 0.038 H.)
+	if (!have_data("MakeHuman corpus")) return;
+	double sum = 0;
+	int n = 0;
+	for (const char* sub : {"makehuman/corpus", "makehuman/posed"})
+		for (const Body& b : bodies(sub)) {
+			if (b.name == "base_raw") continue;
+			skelfit_test::Fit f = fit_body(b, true);
+			REQUIRE(f.status == SKELFIT_OK);
+			for (const char* joint : {"l_sternoclavicular", "r_sternoclavicular"}) {
+				CAPTURE(b.name);
+				CAPTURE(joint);
+				double e = err(f.joints[skelfit_joint_from_name(joint)].position, b.truth.at(joint));
+				CHECK(e < 0.030);
+				sum += f.joints[skelfit_joint_from_name(joint)].position[2] - b.truth.at(joint)[2];
+				++n;
+			}
+		}
+	REQUIRE(n >= 30);
+	MESSAGE("sternoclavicular depth error: mean ", sum / n * 1000, " mm over ", n, " joints");
+	CHECK(std::fabs(sum / n) < 0.003);
+}
+
 TEST_CASE("corpus: without hints the body frame is right on every MakeHuman mesh") {
 	if (!have_data("MakeHuman corpus")) return;
 	for (const char* sub : {"makehuman/corpus", "makehuman/posed"})
