@@ -852,8 +852,287 @@ void print_synth_tessellations(const std::vector<Case>& synth, size_t reference_
 	print_bar(bar);
 }
 
+// [characters] Artist-made game characters (../shared/data/characters): the fit against the artist's joints,
+// which are rig conventions rather than anatomy (see that folder's README), and structural checks that hold
+// under any convention.
+
+const int char_modes = 3;
+const char* const char_mode_short[char_modes] = {"hint", "auto", "rot"};
+const char* const char_mode_names[char_modes] = {"hinted (--up +y --front +z)", "unhinted",
+                                                 "turned Z-up facing +X, unhinted"};
+// The joints compared with the artist's: knees, ankles, shoulders, elbows, wrists (the hips apart: Mixamo-style
+// and Quaternius rigs put them 3..8 cm from the anatomical centre).
+const int32_t char_limb_joints[] = {SKELFIT_JOINT_L_KNEE,     SKELFIT_JOINT_R_KNEE,      SKELFIT_JOINT_L_TALOCRURAL,
+                                    SKELFIT_JOINT_R_TALOCRURAL, SKELFIT_JOINT_L_SHOULDER, SKELFIT_JOINT_R_SHOULDER,
+                                    SKELFIT_JOINT_L_ELBOW,    SKELFIT_JOINT_R_ELBOW,     SKELFIT_JOINT_L_RADIOCARPAL,
+                                    SKELFIT_JOINT_R_RADIOCARPAL};
+
+struct Character {
+	std::string name;
+	size_t triangles = 0;
+	bool has_truth[SKELFIT_JOINT_COUNT] = {};
+	double truth[SKELFIT_JOINT_COUNT][3] = {};
+	Run run[char_modes];
+	std::string failed_checks[char_modes]; // structural checks that failed, comma-separated
+};
+
+// The rotated mode: (x, y, z) -> (z, x, y) takes +Y up to +Z and the +Z front to +X (a proper rotation).
+void rotate_to_z_up(std::vector<float>& p) {
+	for (size_t i = 0; i + 2 < p.size(); i += 3) {
+		float x = p[i], y = p[i + 1], z = p[i + 2];
+		p[i] = z;
+		p[i + 1] = x;
+		p[i + 2] = y;
+	}
+}
+
+void rotate_back(float* q) {
+	float x = q[0], y = q[1], z = q[2];
+	q[0] = y;
+	q[1] = z;
+	q[2] = x;
+}
+
+// Whether a point is enclosed by the mesh: a ray in each of 26 directions (cube faces, edges, corners) hits a
+// triangle. Robust to open clothing, overlapping parts and gaps, unlike a parity test; `hits` gets the count.
+bool enclosed(const skelfit_io::ObjMesh& m, const float* point, int* hits) {
+	double o[3] = {point[0], point[1], point[2]};
+	int count = 0;
+	for (int dx = -1; dx <= 1; dx++)
+		for (int dy = -1; dy <= 1; dy++)
+			for (int dz = -1; dz <= 1; dz++) {
+				if (!dx && !dy && !dz) continue;
+				double n = std::sqrt(double(dx * dx + dy * dy + dz * dz));
+				double d[3] = {dx / n, dy / n, dz / n};
+				bool hit = false;
+				for (size_t t = 0; t + 2 < m.indices.size() && !hit; t += 3) {
+					const float* a = &m.positions[3 * size_t(m.indices[t])];
+					const float* b = &m.positions[3 * size_t(m.indices[t + 1])];
+					const float* c = &m.positions[3 * size_t(m.indices[t + 2])];
+					double e1[3], e2[3], s[3];
+					for (int k = 0; k < 3; k++) {
+						e1[k] = double(b[k]) - a[k];
+						e2[k] = double(c[k]) - a[k];
+						s[k] = o[k] - a[k];
+					}
+					double p[3] = {d[1] * e2[2] - d[2] * e2[1], d[2] * e2[0] - d[0] * e2[2], d[0] * e2[1] - d[1] * e2[0]};
+					double det = e1[0] * p[0] + e1[1] * p[1] + e1[2] * p[2];
+					if (std::fabs(det) < 1e-18) continue;
+					double u = (s[0] * p[0] + s[1] * p[1] + s[2] * p[2]) / det;
+					if (u < 0 || u > 1) continue;
+					double q[3] = {s[1] * e1[2] - s[2] * e1[1], s[2] * e1[0] - s[0] * e1[2], s[0] * e1[1] - s[1] * e1[0]};
+					double v = (d[0] * q[0] + d[1] * q[1] + d[2] * q[2]) / det;
+					if (v < 0 || u + v > 1) continue;
+					double t_hit = (e2[0] * q[0] + e2[1] * q[1] + e2[2] * q[2]) / det;
+					if (t_hit > 0) hit = true;
+				}
+				if (hit) count++;
+			}
+	*hits = count;
+	return count >= 25;
+}
+
+// The structural checks of one successful fit (positions in the character's own frame): every joint enclosed
+// by the mesh; left joints on the character's left (+X) of their right partners; the skull base below the top
+// of the skull and above C7/T1; each limb joint nearer to its own limb of the artist's skeleton than to any
+// other limb. Returns the failed checks as "name:joint" items.
+std::string structural_checks(const Character& ch, const Run& r, const skelfit_io::ObjMesh& m) {
+	std::string failed;
+	auto fail = [&](const std::string& what) { failed += (failed.empty() ? "" : ",") + what; };
+	for (int32_t j = 0; j < SKELFIT_JOINT_COUNT; j++) {
+		if (!r.valid(j)) continue;
+		if (j == SKELFIT_JOINT_SKULL_TIP || j == SKELFIT_JOINT_L_METATARSOPHALANGEAL ||
+		    j == SKELFIT_JOINT_R_METATARSOPHALANGEAL)
+			continue; // on the surface by definition (vertex of the head, ball of the foot near the sole)
+		int hits = 0;
+		if (!enclosed(m, r.joints[j].position, &hits))
+			fail(std::string("outside:") + skelfit_joint_name(j) + "(" + std::to_string(hits) + "/26)");
+	}
+	const int32_t pairs[][2] = {{SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_R_HIP},
+	                            {SKELFIT_JOINT_L_KNEE, SKELFIT_JOINT_R_KNEE},
+	                            {SKELFIT_JOINT_L_TALOCRURAL, SKELFIT_JOINT_R_TALOCRURAL},
+	                            {SKELFIT_JOINT_L_SHOULDER, SKELFIT_JOINT_R_SHOULDER},
+	                            {SKELFIT_JOINT_L_ELBOW, SKELFIT_JOINT_R_ELBOW},
+	                            {SKELFIT_JOINT_L_RADIOCARPAL, SKELFIT_JOINT_R_RADIOCARPAL}};
+	for (const auto& pair : pairs)
+		if (r.valid(pair[0]) && r.valid(pair[1]) && r.joints[pair[0]].position[0] <= r.joints[pair[1]].position[0])
+			fail(std::string("side:") + skelfit_joint_name(pair[0]));
+	const float* base = r.joints[SKELFIT_JOINT_SKULLBASE].position;
+	if (r.joints[SKELFIT_JOINT_SKULL_TIP].position[1] <= base[1] || r.joints[SKELFIT_JOINT_VC7].position[1] >= base[1])
+		fail("order:skullbase");
+	// Each limb joint against the artist's limb chains (segments between mapped joints).
+	struct Chain {
+		int32_t a, b;
+		int limb; // 0 left arm, 1 right arm, 2 left leg, 3 right leg
+	};
+	const Chain chains[] = {{SKELFIT_JOINT_L_SHOULDER, SKELFIT_JOINT_L_ELBOW, 0},
+	                        {SKELFIT_JOINT_L_ELBOW, SKELFIT_JOINT_L_RADIOCARPAL, 0},
+	                        {SKELFIT_JOINT_R_SHOULDER, SKELFIT_JOINT_R_ELBOW, 1},
+	                        {SKELFIT_JOINT_R_ELBOW, SKELFIT_JOINT_R_RADIOCARPAL, 1},
+	                        {SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_L_KNEE, 2},
+	                        {SKELFIT_JOINT_L_KNEE, SKELFIT_JOINT_L_TALOCRURAL, 2},
+	                        {SKELFIT_JOINT_R_HIP, SKELFIT_JOINT_R_KNEE, 3},
+	                        {SKELFIT_JOINT_R_KNEE, SKELFIT_JOINT_R_TALOCRURAL, 3}};
+	auto segment_distance = [](const float* p, const double* a, const double* b) {
+		double ab[3], ap[3], len2 = 0, dot = 0;
+		for (int k = 0; k < 3; k++) {
+			ab[k] = b[k] - a[k];
+			ap[k] = p[k] - a[k];
+			len2 += ab[k] * ab[k];
+			dot += ab[k] * ap[k];
+		}
+		double t = len2 > 0 ? std::min(1.0, std::max(0.0, dot / len2)) : 0, d2 = 0;
+		for (int k = 0; k < 3; k++) d2 += (ap[k] - t * ab[k]) * (ap[k] - t * ab[k]);
+		return std::sqrt(d2);
+	};
+	const int32_t limb_of[][2] = {{SKELFIT_JOINT_L_ELBOW, 0},       {SKELFIT_JOINT_L_RADIOCARPAL, 0},
+	                              {SKELFIT_JOINT_R_ELBOW, 1},       {SKELFIT_JOINT_R_RADIOCARPAL, 1},
+	                              {SKELFIT_JOINT_L_KNEE, 2},        {SKELFIT_JOINT_L_TALOCRURAL, 2},
+	                              {SKELFIT_JOINT_R_KNEE, 3},        {SKELFIT_JOINT_R_TALOCRURAL, 3}};
+	for (const auto& jl : limb_of) {
+		if (!r.valid(jl[0])) continue;
+		double best = 1e30;
+		int best_limb = -1;
+		for (const Chain& c : chains) {
+			if (!ch.has_truth[c.a] || !ch.has_truth[c.b]) continue;
+			double d = segment_distance(r.joints[jl[0]].position, ch.truth[c.a], ch.truth[c.b]);
+			if (d < best) {
+				best = d;
+				best_limb = c.limb;
+			}
+		}
+		if (best_limb >= 0 && best_limb != jl[1]) fail(std::string("limb:") + skelfit_joint_name(jl[0]));
+	}
+	return failed;
+}
+
+// The artist's joints of NAME.joints mapped to H-Anim ids by NAME.map.
+bool read_character_truth(const std::string& dir, Character& ch, std::string& error) {
+	std::vector<skelfit_io::NamedJoint> rig;
+	if (!skelfit_io::read_joints_file((dir + "/" + ch.name + ".joints").c_str(), rig, error)) return false;
+	std::string map_path = dir + "/" + ch.name + ".map";
+	FILE* f = fopen(map_path.c_str(), "rb");
+	if (!f) {
+		error = "cannot open " + map_path;
+		return false;
+	}
+	char line[512];
+	while (fgets(line, sizeof(line), f)) {
+		char hanim[128], bone[256];
+		if (line[0] == '#' || sscanf(line, "%127s %255s", hanim, bone) != 2) continue;
+		int32_t id = skelfit_joint_from_name(hanim);
+		if (id == SKELFIT_JOINT_UNKNOWN) continue;
+		for (const skelfit_io::NamedJoint& j : rig)
+			if (j.name == bone) {
+				ch.has_truth[id] = true;
+				memcpy(ch.truth[id], j.position, sizeof(ch.truth[id]));
+			}
+	}
+	fclose(f);
+	return true;
+}
+
+// Sorted NAMEs of the NAME.obj files in dir that have NAME.joints and NAME.map beside them.
+std::vector<std::string> characters_in(const std::string& dir) {
+	std::vector<std::string> names;
+	DIR* d = opendir(dir.c_str());
+	if (!d) return names;
+	while (dirent* entry = readdir(d)) {
+		std::string file = entry->d_name;
+		if (!ends_with(file, ".obj")) continue;
+		std::string name = file.substr(0, file.size() - 4);
+		if (is_file(dir + "/" + name + ".joints") && is_file(dir + "/" + name + ".map")) names.push_back(name);
+	}
+	closedir(d);
+	std::sort(names.begin(), names.end());
+	return names;
+}
+
+// Fits every character in the three modes and prints the table; returns the number of unreadable files.
+size_t evaluate_characters(const std::string& dir, bool quiet) {
+	std::vector<Character> characters;
+	size_t unreadable = 0;
+	for (const std::string& name : characters_in(dir)) {
+		Character ch;
+		ch.name = name;
+		std::string error;
+		skelfit_io::ObjMesh mesh;
+		if (!skelfit_io::read_obj_file((dir + "/" + name + ".obj").c_str(), mesh, error) ||
+		    !read_character_truth(dir, ch, error)) {
+			fprintf(stderr, "skelfit_eval: %s\n", error.c_str());
+			unreadable++;
+			continue;
+		}
+		ch.triangles = mesh.indices.size() / 3;
+		if (!quiet) {
+			fflush(stdout);
+			fprintf(stderr, "fitting %-40s %8zu triangles\n", name.c_str(), ch.triangles);
+		}
+		ch.run[0] = fit(mesh, true);
+		ch.run[1] = fit(mesh, false);
+		skelfit_io::ObjMesh turned = mesh;
+		rotate_to_z_up(turned.positions);
+		ch.run[2] = fit(turned, false);
+		for (int32_t j = 0; j < SKELFIT_JOINT_COUNT; j++) rotate_back(ch.run[2].joints[j].position);
+		for (int m = 0; m < char_modes; m++)
+			if (ch.run[m].ok()) ch.failed_checks[m] = structural_checks(ch, ch.run[m], mesh);
+		characters.push_back(ch);
+	}
+	if (characters.empty()) return unreadable;
+
+	printf("\n== characters: artist-made game characters (%s), error in mm against the artist's joints\n",
+	       dir.c_str());
+	printf("(limbs = knees, ankles, shoulders, elbows, wrists that the rig maps; hips apart; checks = structural:\n"
+	       " every joint enclosed by the mesh, left joints left, skull base under the skull top, limb joints on\n"
+	       " their own limb; modes: %s / %s / %s)\n\n",
+	       char_mode_names[0], char_mode_names[1], char_mode_names[2]);
+	printf("%-18s %6s | %-4s %7s %7s %7s %7s %7s | checks\n", "character", "tris", "mode", "limbs", "max", "hips",
+	       "skull", "vc7");
+	Stat all_limbs[char_modes];
+	int fitted[char_modes] = {}, checked[char_modes] = {};
+	for (const Character& ch : characters) {
+		for (int m = 0; m < char_modes; m++) {
+			const Run& r = ch.run[m];
+			printf("%-18s %6s | %-4s ", m == 0 ? ch.name.c_str() : "",
+			       m == 0 ? std::to_string(ch.triangles).c_str() : "", char_mode_short[m]);
+			if (!r.ok()) {
+				printf("refused: %s\n", r.message.c_str());
+				continue;
+			}
+			fitted[m]++;
+			Stat limbs, hips;
+			for (int32_t j : char_limb_joints)
+				if (ch.has_truth[j] && r.valid(j)) {
+					double e = distance_mm(r.joints[j].position, ch.truth[j]);
+					limbs.add(e);
+					all_limbs[m].add(e);
+				}
+			for (int32_t j : {SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_R_HIP})
+				if (ch.has_truth[j] && r.valid(j)) hips.add(distance_mm(r.joints[j].position, ch.truth[j]));
+			bool skull = ch.has_truth[SKELFIT_JOINT_SKULLBASE], vc7 = ch.has_truth[SKELFIT_JOINT_VC7];
+			printf("%7s %7s %7s %s %s | %s\n", number(limbs.mean(), limbs.n > 0).c_str(),
+			       number(limbs.max, limbs.n > 0).c_str(), number(hips.mean(), hips.n > 0).c_str(),
+			       number(skull ? distance_mm(r.joints[SKELFIT_JOINT_SKULLBASE].position,
+			                                  ch.truth[SKELFIT_JOINT_SKULLBASE])
+			                    : 0,
+			              skull)
+			           .c_str(),
+			       number(vc7 ? distance_mm(r.joints[SKELFIT_JOINT_VC7].position, ch.truth[SKELFIT_JOINT_VC7]) : 0,
+			              vc7)
+			           .c_str(),
+			       ch.failed_checks[m].empty() ? "ok" : ch.failed_checks[m].c_str());
+			if (ch.failed_checks[m].empty()) checked[m]++;
+		}
+	}
+	printf("\n");
+	for (int m = 0; m < char_modes; m++)
+		printf("%-8s fitted %2d of %zu, checks passed %2d; limb joints %s mm (mean, max)\n", char_mode_short[m],
+		       fitted[m], characters.size(), checked[m], mean_max(all_limbs[m]).c_str());
+	return unreadable;
+}
+
 const char* const usage_text =
-    "usage: skelfit_eval [--data DIR] [--joint NAME]... [--section corpus|pose|tessellation|all] "
+    "usage: skelfit_eval [--data DIR] [--joint NAME]... [--section corpus|characters|pose|tessellation|all] "
     "[--quiet] [--save-meshes DIR]\n";
 
 int usage_error(const std::string& message) {
@@ -880,6 +1159,8 @@ int main(int argc, char** argv) {
 			    "  corpus        errors against the ground truth of the meshes of DIR (default ../shared/data or\n"
 			    "                $SKELFIT_DATA), per mesh and per joint; re-posed bodies' segment lengths\n"
 			    "                against the same body at rest\n"
+			    "  characters    artist-made game characters (DIR/characters): errors against the artist's\n"
+			    "                joints and structural checks, hinted, unhinted and turned Z-up facing +X\n"
 			    "  pose          segment lengths of synthetic humans over 20 arm/leg poses (paper §4)\n"
 			    "  tessellation  each tessellation's result against the 27k-triangle result (paper Table 1), for\n"
 			    "                the corpus groups and for synthetic humans\n"
@@ -898,7 +1179,7 @@ int main(int argc, char** argv) {
 				if (!is_directory(value)) return usage_error("--save-meshes: no folder '" + value + "'");
 				save_dir = value;
 			} else if (arg == "--section") {
-				if (value != "corpus" && value != "pose" && value != "tessellation" && value != "all")
+				if (value != "corpus" && value != "characters" && value != "pose" && value != "tessellation" && value != "all")
 					return usage_error("unknown section '" + value + "'");
 				section = value;
 			} else {
@@ -914,6 +1195,7 @@ int main(int argc, char** argv) {
 		for (int32_t j = 0; j < SKELFIT_JOINT_COUNT; j++) evaluated.push_back(j);
 	std::sort(evaluated.begin(), evaluated.end());
 	bool do_corpus = section == "all" || section == "corpus";
+	bool do_characters = section == "all" || section == "characters";
 	bool do_pose = section == "all" || section == "pose";
 	bool do_tessellation = section == "all" || section == "tessellation";
 
@@ -921,7 +1203,7 @@ int main(int argc, char** argv) {
 	// assimp human.
 	std::vector<Case> cases, own;
 	bool have_data = is_directory(data);
-	if ((do_corpus || do_tessellation) && !have_data)
+	if ((do_corpus || do_characters || do_tessellation) && !have_data)
 		printf("skelfit_eval: the data folder %s is absent; the corpus parts are skipped.\n", data.c_str());
 	auto add_folder = [&](const std::string& dir, const std::string& group) {
 		for (const std::string& name : meshes_with_truth(dir)) {
@@ -973,6 +1255,8 @@ int main(int argc, char** argv) {
 		print_corpus(cases, evaluated, quiet);
 		print_posed_pairs(cases);
 	}
+
+	if (do_characters && have_data) unreadable += evaluate_characters(data + "/characters", quiet);
 
 	// Pose independence: the default shape in full, a heavy broad-shouldered shape in the summary.
 	if (do_pose) {
