@@ -3006,11 +3006,16 @@ struct FrameResult {
 
 // Sagittal and frontal normals (§3.1): principal axes of all head-slice outline points projected into one
 // transverse plane (length-weighted); the head is longer front-to-back than side-to-side, so the major axis is
-// the front axis. Its sign, in order of strength: the caller's hint; the face, i.e. the side of the sharpest
-// protrusion (the nose: at 1% of H behind the extreme point its chord is narrow, while the occiput's is wide);
-// agreement of the feet (prealign) and the neck (behind the head's centroid). left = up x front.
+// the front axis. A head that is not (a helmet, a stylised head, hair wider than long) has its major axis across
+// the body: where it lies more than 30 degrees from the normal of the line through the two hips (`body_axis`,
+// unsigned, zero when unknown), that normal is the front axis. Its sign, in order of strength: the caller's
+// hint; the feet, where they point clearly along the axis (within 25 degrees: toes forward is the standing
+// body's most constant cue; a ponytail or a bun is a sharp protrusion at the back of a head, and voted the face
+// backwards on game characters); the face, i.e. the side of the sharpest protrusion (the nose: at 1% of H behind
+// the extreme point its chord is narrow, while the occiput's is wide); the neck (behind the head's centroid).
+// left = up x front. Where face and feet disagree the caller warns (SKELFIT_WARNING_FRONT_GUESSED).
 static void frame_from_head(Arena& arena, const HeadResult& hr, const Frame& pre, const Vec3* front_hint,
-                            FrameResult& out) {
+                            Vec3 body_axis, FrameResult& out) {
 	Frame f = pre;
 	const double H = f.height;
 	// Slices cut open by a hole (closed by their chords) have lost part of their outline, perhaps the nose:
@@ -3039,6 +3044,12 @@ static void frame_from_head(Arena& arena, const HeadResult& hr, const Frame& pre
 	Eigen2 e = eigen_symmetric2(mo.xx, mo.xy, mo.yy);
 	Vec2 a = e.vectors[0], b = e.vectors[1];
 	Vec3 major = normalize(hr.u * a.x + hr.w * a.y);
+	if (length(body_axis) > 0.5 && fabs(dot(major, body_axis)) < cos(30 * kPi / 180)) {
+		major = normalize(reject(body_axis, f.up)) * (dot(major, body_axis) >= 0 ? 1.0 : -1.0);
+		a = Vec2(dot(major, hr.u), dot(major, hr.w));
+		a = a * (1 / length(a));
+		b = Vec2(-a.y, a.x);
+	}
 	out.major = major;
 	// Face: the narrowest chord 1% of H inside the extreme point, per side, over the main head slices.
 	double narrow[2] = {DBL_MAX, DBL_MAX};
@@ -3070,11 +3081,12 @@ static void frame_from_head(Arena& arena, const HeadResult& hr, const Frame& pre
 	if (front_hint) {
 		sign = dot(*front_hint, major) >= 0 ? 1 : -1;
 		f.front_cue = SKELFIT_CUE_HINT;
-	} else if (fabs(out.face_vote) > 0.15 &&
-	           !(out.face_vote * out.feet_vote < 0 && fabs(out.feet_vote) >= 0.9 && fabs(out.face_vote) < 0.5)) {
-		// The face decides, unless feet pointing clearly (within 25 degrees of the head's axis) the other way
-		// meet a weak face: intact heads give 0.52..0.69 (corpus, posed, assimp), a head cut short by holes in the
-		// mesh 0.37 with the wrong sign (probe: 2% of the triangles removed).
+	} else if (fabs(out.feet_vote) >= 0.9) {
+		sign = out.feet_vote > 0 ? 1 : -1;
+		f.front_cue = SKELFIT_CUE_FEET;
+	} else if (fabs(out.face_vote) > 0.15) {
+		// Intact heads give 0.52..0.69 (corpus, posed, assimp), a head cut short by holes in the mesh 0.37 with the
+		// wrong sign (probe: 2% of the triangles removed).
 		sign = out.face_vote > 0 ? 1 : -1;
 		f.front_cue = SKELFIT_CUE_FACE;
 	} else if (out.feet_vote != 0) {
@@ -5316,7 +5328,9 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 		                       : "the top of the body is too wide to be a head");
 	}
 	FrameResult fr;
-	frame_from_head(arena, head, pa.frame, has_front ? &front_hint : nullptr, fr);
+	Vec3 hips_axis = cross(pa.frame.up, reject(pa.seeds.p[SKELFIT_JOINT_L_HIP] - pa.seeds.p[SKELFIT_JOINT_R_HIP], pa.frame.up));
+	if (length(hips_axis) > 0) hips_axis = normalize(hips_axis);
+	frame_from_head(arena, head, pa.frame, has_front ? &front_hint : nullptr, hips_axis, fr);
 	{
 		double crown = crown_height(arena, mesh, head, fr.frame);
 		if (crown > fr.frame.height) {
