@@ -2290,9 +2290,13 @@ static bool trace_arm(Arena& arena, const Mesh& m, const Frame& f, Vec3 tip, Vec
 		double radius = 0.06 * H;
 		Vec3 u = any_orthogonal(d), w = cross(d, u);
 		Vec2 pp = plane_coords(p, u, w);
+		// The loop around p: the shortest closed one that contains it (an object held in the fist, its grip
+		// through the hand, gives a longer loop around p that would pull the trace along the object).
 		int around = -1;
-		for (size_t i = 0; i < s.loops.size() && around < 0; ++i)
-			if (s.loops[i].closed && point_in_loop(s, s.loops[i], pp, u, w)) around = int(i);
+		for (size_t i = 0; i < s.loops.size(); ++i)
+			if (s.loops[i].closed && (around < 0 || s.loops[i].perimeter < s.loops[size_t(around)].perimeter) &&
+			    point_in_loop(s, s.loops[i], pp, u, w))
+				around = int(i);
 		c = Vec3();
 		per = 0, largest = 0;
 		for (size_t i = 0; i < s.loops.size(); ++i) {
