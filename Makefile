@@ -67,9 +67,10 @@ $(BUILD)/skelfit_bench: examples/bench.cpp $(EXAMPLE_HDR) skelfit.hpp $(SYNTH_OB
 
 $(BUILD)/tests/%.o: tests/%.cpp tests/synth.hpp tests/test_util.hpp tests/test_data.hpp $(EXAMPLE_HDR) skelfit.hpp
 	@mkdir -p $(BUILD)/tests
-	$(CXX) $(CXXFLAGS) -I. -DSKELFIT_TOOL='"$(abspath $(BUILD)/skelfit)"' -c $< -o $@
+	$(CXX) $(CXXFLAGS) -I. -DSKELFIT_TOOL='"$(abspath $(BUILD)/skelfit)"' \
+	  -DSKELFIT_MINIMAL='"$(abspath $(BUILD)/minimal)"' -c $< -o $@
 
-$(BUILD)/skelfit_tests: $(TEST_OBJ) $(SYNTH_OBJ) $(BUILD)/libskelfit.a $(BUILD)/skelfit
+$(BUILD)/skelfit_tests: $(TEST_OBJ) $(SYNTH_OBJ) $(BUILD)/libskelfit.a $(BUILD)/skelfit $(BUILD)/minimal
 	$(CXX) $(TEST_OBJ) $(SYNTH_OBJ) $(BUILD)/libskelfit.a $(LDFLAGS) -o $@
 
 # Unit tests of the library's internals: one translation unit that includes skelfit_impl.cpp.
@@ -80,6 +81,14 @@ $(BUILD)/skelfit_internal_tests: tests/internal_tests.cpp skelfit_impl.cpp skelf
 $(BUILD)/c99_check.o: tests/c99_check.c skelfit.hpp
 	@mkdir -p $(BUILD)
 	$(CC) -std=c99 -pedantic -Wall -Wextra -Werror -I. -c $< -o $@
+
+# The README's example in C, linked by the C driver with libm only; uninitialised locals filled with a pattern
+# (gcc >= 12, clang) as MSVC debug builds do, so that a fit that read an output struct would fail its test.
+PATTERN_INIT := $(shell $(CC) -ftrivial-auto-var-init=pattern -x c -c /dev/null -o /dev/null 2>/dev/null && \
+                  echo -ftrivial-auto-var-init=pattern)
+$(BUILD)/minimal: examples/minimal.c skelfit.hpp $(BUILD)/libskelfit.a
+	$(CC) -std=c99 -pedantic -Wall -Wextra $(if $(filter 1,$(werror)),-Werror,) $(OPT) $(PATTERN_INIT) -I. $< \
+	  $(BUILD)/libskelfit.a -lm $(LDFLAGS) -o $@
 
 $(BUILD)/demo_human.obj: $(BUILD)/skelfit_synth
 	$(BUILD)/skelfit_synth -o $@
@@ -92,7 +101,8 @@ check-doctest:
 	@echo '#include <doctest/doctest.h>' | $(CXX) -E -x c++ - >/dev/null 2>&1 || \
 	  { echo "make test needs doctest: sudo apt-get install -y doctest-dev"; exit 1; }
 
-test: check-doctest $(BUILD)/skelfit_tests $(BUILD)/skelfit_internal_tests $(BUILD)/c99_check.o $(BUILD)/skelfit $(BUILD)/libskelfit.so
+test: check-doctest $(BUILD)/skelfit_tests $(BUILD)/skelfit_internal_tests $(BUILD)/c99_check.o $(BUILD)/skelfit \
+      $(BUILD)/libskelfit.so $(BUILD)/minimal
 	@sh tests/run_tests.sh $(BUILD)
 
 eval: $(BUILD)/skelfit_eval

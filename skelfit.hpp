@@ -55,8 +55,9 @@ enum skelfit_status_code {
 	SKELFIT_ERROR_MESH_TOO_LARGE = 8,      /* more than SKELFIT_MAX_VERTICES vertices or SKELFIT_MAX_TRIANGLES */
 	SKELFIT_ERROR_CAPACITY = 9,            /* joint_capacity < SKELFIT_JOINT_COUNT */
 	SKELFIT_ERROR_OUT_OF_MEMORY = 10,      /* the allocator returned NULL */
-	SKELFIT_ERROR_STRUCT_SIZE = 11,        /* struct_size is neither 0 nor a size this library knows */
-	SKELFIT_ERROR_INVALID_OPTIONS = 12,    /* a hint is too short to normalise, or up is parallel to front */
+	SKELFIT_ERROR_STRUCT_SIZE = 11,        /* options.struct_size is not one skelfit_options accepts */
+	SKELFIT_ERROR_INVALID_OPTIONS = 12,    /* a hint is too short to normalise, up is parallel to front, flags are
+	                                          not 0, or only one of the two allocator callbacks is set */
 	SKELFIT_ERROR_INVALID_SKELETON = 13,   /* rough skeleton: bad parent index, cycle, unknown or repeated id */
 	SKELFIT_ERROR_NOT_HUMAN = 14,          /* the mesh does not show the structure of a standing human */
 	SKELFIT_ERROR_FRAME = 15,              /* the body frame could not be determined (give up/front hints) */
@@ -151,7 +152,11 @@ typedef struct skelfit_input_joint {
 	float position[3]; /* in the mesh's units and frame */
 } skelfit_input_joint;
 
-/* [SECTION] Options. A zeroed struct (or NULL) means defaults. */
+/* [SECTION] Options. A zeroed struct (or NULL) means defaults.
+ * struct_size versions the struct: 0 or sizeof(skelfit_options) of this header; a smaller size that ends at a
+ * field boundary (an older caller: the fields past it take their defaults); or a larger size, at most 4096 and a
+ * multiple of the struct's alignment, whose bytes past this version's fields are all zero (a newer caller that
+ * uses nothing this library lacks). Anything else is SKELFIT_ERROR_STRUCT_SIZE. */
 typedef struct skelfit_allocator {
 	/* allocate must return memory aligned to 16 bytes or NULL; deallocate accepts what allocate returned. */
 	void* (*allocate)(void* user_data, size_t size);
@@ -160,11 +165,11 @@ typedef struct skelfit_allocator {
 } skelfit_allocator;
 
 typedef struct skelfit_options {
-	uint32_t struct_size;        /* sizeof(skelfit_options) or 0 */
-	uint32_t flags;              /* reserved, 0 */
+	uint32_t struct_size;        /* sizeof(skelfit_options) or 0, see above */
+	uint32_t flags;              /* reserved: must be 0 (else SKELFIT_ERROR_INVALID_OPTIONS) */
 	float up[3];                 /* body up axis hint (towards the head); (0,0,0) = detect */
 	float front[3];              /* direction the body faces; (0,0,0) = detect. Made orthogonal to up. */
-	skelfit_allocator allocator; /* both callbacks NULL = malloc/free */
+	skelfit_allocator allocator; /* both callbacks NULL = malloc/free; only one set = SKELFIT_ERROR_INVALID_OPTIONS */
 } skelfit_options;
 
 /* [SECTION] Report: what every stage found. */
@@ -257,8 +262,10 @@ typedef struct skelfit_slice {
 	float diameters[2]; /* its extents along its two principal axes: [0] the width >= [1] the thickness */
 } skelfit_slice;
 
+/* The report is an output only: skelfit_fit writes all of it and never reads what it held, so an uninitialised
+ * skelfit_report is fine. Its layout is fixed within a major version (new fields take words of reserved[]). */
 typedef struct skelfit_report {
-	uint32_t struct_size; /* sizeof(skelfit_report) or 0; filled by the library */
+	uint32_t struct_size; /* written by the library: sizeof(skelfit_report) */
 	int32_t status;       /* same as the return value */
 	int32_t failed_stage; /* skelfit_stage that failed, SKELFIT_STAGE_NONE on success */
 	uint32_t warnings;    /* SKELFIT_WARNING_* */
@@ -341,7 +348,7 @@ SKELFIT_API int32_t skelfit_joint_from_name(const char* name);
  * (>= 12, a multiple of 4).
  * rough_joints can be NULL (rough_joint_count 0): the library then pre-aligns automatically. Joints
  * with known roles (hips, knees, ankles, shoulders, elbows, wrists, head) guide the fit.
- * options can be NULL. report can be NULL; if given it is filled on success and on failure.
+ * options can be NULL. report can be NULL; if given it is written on success and on failure, whatever it held.
  * Thread safety: no global state; concurrent calls are safe.
  */
 SKELFIT_API int32_t skelfit_fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joint_count,

@@ -5187,24 +5187,73 @@ static bool limbs_leave_mesh_unexplained(Arena& arena, const Mesh& m, const Skel
 	return area_of[0] > 0 && far_of[0] > 0.01 * area_of[0];
 }
 
+// The caller's options as this version reads them, in a zeroed copy. struct_size 0 is this version's size; a
+// smaller one is an older caller's prefix (it must end at a field boundary; the fields past it are defaults); a
+// larger one is a newer caller's struct, accepted when every byte this version does not know is zero.
+static const size_t kMaxOptionsSize = 4096;
+static int32_t read_options(const skelfit_options* in, skelfit_options& out) {
+	memset(&out, 0, sizeof(out));
+	if (!in) return SKELFIT_OK;
+	const size_t known[] = {offsetof(skelfit_options, up), offsetof(skelfit_options, front),
+	                        offsetof(skelfit_options, allocator), sizeof(skelfit_options)};
+	size_t size = in->struct_size ? in->struct_size : sizeof(skelfit_options);
+	if (size > sizeof(skelfit_options)) {
+		if (size > kMaxOptionsSize || size % alignof(skelfit_options) != 0) return SKELFIT_ERROR_STRUCT_SIZE;
+		const unsigned char* extra = reinterpret_cast<const unsigned char*>(in) + sizeof(skelfit_options);
+		for (size_t i = 0; i < size - sizeof(skelfit_options); ++i)
+			if (extra[i]) return SKELFIT_ERROR_STRUCT_SIZE;
+		size = sizeof(skelfit_options);
+	} else if (std::find(known, known + 4, size) == known + 4) {
+		return SKELFIT_ERROR_STRUCT_SIZE;
+	}
+	memcpy(&out, in, size);
+	if (out.flags != 0) return SKELFIT_ERROR_INVALID_OPTIONS;
+	if ((out.allocator.allocate == nullptr) != (out.allocator.deallocate == nullptr))
+		return SKELFIT_ERROR_INVALID_OPTIONS;
+	return SKELFIT_OK;
+}
+
+// What a fit of one validated mesh needs besides the mesh.
+struct FitInput {
+	const skelfit_input_joint* rough;
+	size_t rough_count;
+	bool has_up, has_front;
+	Vec3 up_hint, front_hint;
+};
+
+// The report as the validation leaves it: zeroed, its size, the caller's mesh counts.
+static void reset_report(skelfit_report* report, size_t vertex_count, size_t index_count) {
+	if (!report) return;
+	memset(report, 0, sizeof(*report));
+	report->struct_size = sizeof(skelfit_report);
+	report->input_vertices = uint32_t(vertex_count);
+	report->input_triangles = uint32_t(index_count / 3);
+}
+
+static const int32_t kRetryWithoutHeld = -1; // fit_mesh: run again on retry_positions/retry_indices
+
+static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_count, const float* positions,
+                        size_t vertex_count, size_t stride, FitInput in, skelfit_joint* joints, uint32_t* joint_count,
+                        skelfit_report* report, Buf<float>* retry_positions, Buf<uint32_t>* retry_indices);
+
 static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joint_count, const uint32_t* indices,
                    size_t index_count, const float* positions, size_t vertex_count, size_t stride,
-                   const skelfit_input_joint* rough, size_t rough_count, const skelfit_options* options,
-                   skelfit_report* report, bool allow_retry = true) {
-	// Boundary validation: every input, each class of error its own status. Outputs are zeroed first.
+                   const skelfit_input_joint* rough, size_t rough_count, const skelfit_options* options_in,
+                   skelfit_report* report) {
+	// Boundary validation: every input, each class of error its own status. Outputs are written first, whatever
+	// they held: the report is an output only.
 	if (joints && joint_capacity) memset(joints, 0, size_t(joint_capacity) * sizeof(skelfit_joint));
 	if (joint_count) *joint_count = 0;
-	if (report && report->struct_size != 0 && report->struct_size != sizeof(skelfit_report))
-		return SKELFIT_ERROR_STRUCT_SIZE; // a report of another size must not be written
-	if (report) {
-		memset(report, 0, sizeof(*report));
-		report->struct_size = sizeof(skelfit_report);
-	}
+	reset_report(report, 0, 0);
 	const int32_t V = SKELFIT_STAGE_VALIDATE;
 	if (!joints || !joint_count || !indices || !positions) return fail(SKELFIT_ERROR_NULL_ARGUMENT, V, report, nullptr);
 	if (joint_capacity < SKELFIT_JOINT_COUNT) return fail(SKELFIT_ERROR_CAPACITY, V, report, nullptr);
-	if (options && options->struct_size != 0 && options->struct_size != sizeof(skelfit_options))
-		return fail(SKELFIT_ERROR_STRUCT_SIZE, V, report, nullptr);
+	skelfit_options options;
+	int32_t st = read_options(options_in, options);
+	if (st == SKELFIT_ERROR_STRUCT_SIZE) return fail(st, V, report, "options.struct_size is not a size this version knows");
+	if (st != SKELFIT_OK)
+		return fail(st, V, report,
+		            options.flags ? "options.flags must be 0" : "options.allocator: set both callbacks or neither");
 	if (stride < 12 || stride % 4 != 0) return fail(SKELFIT_ERROR_INVALID_STRIDE, V, report, nullptr);
 	if (index_count == 0 || index_count % 3 != 0) return fail(SKELFIT_ERROR_INVALID_INDEX_COUNT, V, report, nullptr);
 	if (vertex_count > SKELFIT_MAX_VERTICES || index_count / 3 > SKELFIT_MAX_TRIANGLES)
@@ -5217,25 +5266,45 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 		if (!finite3(p)) return fail(SKELFIT_ERROR_NON_FINITE, V, report, nullptr);
 		if (!in_range3(p)) return fail(SKELFIT_ERROR_COORDINATE_RANGE, V, report, nullptr);
 	}
-	Vec3 up_hint, front_hint;
-	bool has_up = false, has_front = false;
-	if (options) {
-		int32_t st = read_hint(options->up, up_hint, has_up);
-		if (st == SKELFIT_OK) st = read_hint(options->front, front_hint, has_front);
-		if (st != SKELFIT_OK) return fail(st, V, report, "invalid up/front hint");
-		if (has_up && has_front && length(cross(up_hint, front_hint)) < 1e-3)
-			return fail(SKELFIT_ERROR_INVALID_OPTIONS, V, report, "up and front hints are parallel");
-	}
-	int32_t st = validate_rough(rough, rough_count);
+	FitInput in = {rough, rough_count, false, false, Vec3(), Vec3()};
+	st = read_hint(options.up, in.up_hint, in.has_up);
+	if (st == SKELFIT_OK) st = read_hint(options.front, in.front_hint, in.has_front);
+	if (st != SKELFIT_OK) return fail(st, V, report, "invalid up/front hint");
+	if (in.has_up && in.has_front && length(cross(in.up_hint, in.front_hint)) < 1e-3)
+		return fail(SKELFIT_ERROR_INVALID_OPTIONS, V, report, "up and front hints are parallel");
+	st = validate_rough(rough, rough_count);
 	if (st != SKELFIT_OK) return fail(st, V, report, nullptr);
-	if (report) {
-		report->input_vertices = uint32_t(vertex_count);
-		report->input_triangles = uint32_t(index_count / 3);
-		report->stages_done |= 1u << SKELFIT_STAGE_VALIDATE;
-	}
+	reset_report(report, vertex_count, index_count);
+	if (report) report->stages_done |= 1u << SKELFIT_STAGE_VALIDATE;
 
+	// The fit; an object held in a hand makes it run once more on the mesh without that object (not recursively:
+	// the stack of a fit stays one fit's).
+	Arena arena(&options.allocator);
+	Buf<float> retry_positions(arena);
+	Buf<uint32_t> retry_indices(arena);
+	st = fit_mesh(arena, indices, index_count, positions, vertex_count, stride, in, joints, joint_count, report,
+	              &retry_positions, &retry_indices);
+	if (st != kRetryWithoutHeld) return st;
+	reset_report(report, vertex_count, index_count);
+	if (report) report->stages_done |= 1u << SKELFIT_STAGE_VALIDATE;
+	st = fit_mesh(arena, retry_indices.data, retry_indices.size(), retry_positions.data, retry_positions.size() / 3,
+	              3 * sizeof(float), in, joints, joint_count, report, nullptr, nullptr);
+	// The report describes the caller's mesh; the parts that were dropped show as a warning.
+	if (st == SKELFIT_OK && report) report->warnings |= SKELFIT_WARNING_PARTS_DROPPED;
+	return st;
+}
+
+// One fit of a validated mesh. With retry buffers, an object held in a hand is written there as the mesh without
+// it and kRetryWithoutHeld returned; without them (the second run) it stays.
+static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_count, const float* positions,
+                        size_t vertex_count, size_t stride, FitInput in, skelfit_joint* joints, uint32_t* joint_count,
+                        skelfit_report* report, Buf<float>* retry_positions, Buf<uint32_t>* retry_indices) {
+	const skelfit_input_joint* rough = in.rough;
+	const size_t rough_count = in.rough_count;
+	bool has_up = in.has_up, has_front = in.has_front;
+	Vec3 up_hint = in.up_hint, front_hint = in.front_hint;
+	int32_t st;
 	// Prepare: weld, clean, pick the body parts.
-	Arena arena(options ? &options->allocator : nullptr);
 	Mesh mesh;
 	PrepareStats ps;
 	st = prepare_mesh(arena, indices, index_count, positions, vertex_count, stride, mesh, ps);
@@ -5417,9 +5486,9 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 		size_t held_count = 0;
 		bool far = limbs_leave_mesh_unexplained(arena, mesh, sk, frame.height, held, held_count);
 		if (arena.failed) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_JOINTS, report, nullptr);
-		if (held_count && allow_retry) {
-			Buf<float> pos(arena);
-			Buf<uint32_t> tri(arena);
+		if (held_count && retry_positions && retry_indices) {
+			Buf<float>& pos = *retry_positions;
+			Buf<uint32_t>& tri = *retry_indices;
 			if (!pos.resize(mesh.vertices.size() * 3) || !tri.reserve(mesh.triangles.size()))
 				return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_JOINTS, report, nullptr);
 			for (size_t v = 0; v < mesh.vertices.size(); ++v)
@@ -5428,15 +5497,7 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 				if (!held[t])
 					for (size_t k = 0; k < 3; ++k) tri.push_back(mesh.triangles[3 * t + k]);
 			if (arena.failed) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_JOINTS, report, nullptr);
-			int32_t again = fit(joints, joint_capacity, joint_count, tri.data, tri.size(), pos.data,
-			                    mesh.vertices.size(), 3 * sizeof(float), rough, rough_count, options, report, false);
-			if (report) {
-				// The report describes the caller's mesh; the parts that were dropped show as a warning.
-				report->input_vertices = uint32_t(vertex_count);
-				report->input_triangles = uint32_t(index_count / 3);
-				if (again == SKELFIT_OK) report->warnings |= SKELFIT_WARNING_PARTS_DROPPED;
-			}
-			return again;
+			return kRetryWithoutHeld;
 		}
 		if (far)
 			return fail(SKELFIT_ERROR_NOT_HUMAN, SKELFIT_STAGE_JOINTS, report,

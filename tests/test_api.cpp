@@ -3,7 +3,12 @@
 // representation (welding, degenerate triangles, unused vertices, interleaved buffers, transforms).
 #include <doctest/doctest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cmath>
+#include <cstddef>
+#include <cstdio>
 #include <cstring>
 #include <set>
 #include <string>
@@ -195,14 +200,99 @@ TEST_CASE("api: a small joint array gives SKELFIT_ERROR_CAPACITY") {
 	CHECK(call(t.pos, t.idx, 12, 0) == SKELFIT_ERROR_CAPACITY);
 }
 
-TEST_CASE("api: struct_size mismatches give SKELFIT_ERROR_STRUCT_SIZE") {
+TEST_CASE("api: the report is an output: whatever it held is overwritten, never read") {
+	// An uninitialised report as the README declares it (MSVC debug and -ftrivial-auto-var-init=pattern fill it
+	// with such bytes): the fit must not take its struct_size for an input.
+	const auto& h = default_human();
+	for (int fill : {0x00, 0xFE, 0xCD, 0x01}) {
+		CAPTURE(fill);
+		skelfit_report r;
+		std::memset(&r, fill, sizeof(r));
+		skelfit_joint joints[SKELFIT_JOINT_COUNT];
+		uint32_t count = 0;
+		int32_t st = skelfit_fit(joints, SKELFIT_JOINT_COUNT, &count, h.indices.data(), h.indices.size(),
+		                         h.positions.data(), h.positions.size() / 3, 12, nullptr, 0, nullptr, &r);
+		REQUIRE(st == SKELFIT_OK);
+		CHECK(r.struct_size == sizeof(skelfit_report));
+		CHECK(r.status == SKELFIT_OK);
+		CHECK(r.failed_stage == SKELFIT_STAGE_NONE);
+		CHECK(r.input_triangles == uint32_t(h.indices.size() / 3));
+		CHECK(all_zero(r.reserved, sizeof(r.reserved)));
+		CHECK(std::memcmp(joints, default_fit().joints, sizeof(joints)) == 0);
+		CHECK(std::memcmp(&r, &default_fit().report, sizeof(r)) == 0);
+	}
+	// On a validation failure too: the report says what failed, not "struct_size".
 	Tetra t;
-	skelfit_options o = {};
-	o.struct_size = 7;
-	CHECK(call(t.pos, t.idx, 12, SKELFIT_JOINT_COUNT, &o) == SKELFIT_ERROR_STRUCT_SIZE);
-	skelfit_report r = {};
-	r.struct_size = 5;
-	CHECK(call(t.pos, t.idx, 12, SKELFIT_JOINT_COUNT, nullptr, nullptr, 0, &r) == SKELFIT_ERROR_STRUCT_SIZE);
+	skelfit_report r;
+	std::memset(&r, 0xFE, sizeof(r));
+	CHECK(call(t.pos, t.idx, 14, SKELFIT_JOINT_COUNT, nullptr, nullptr, 0, &r) == SKELFIT_ERROR_INVALID_STRIDE);
+	CHECK(r.status == SKELFIT_ERROR_INVALID_STRIDE);
+	CHECK(r.struct_size == sizeof(skelfit_report));
+	CHECK(std::string(r.message) == skelfit_status_string(SKELFIT_ERROR_INVALID_STRIDE));
+}
+
+TEST_CASE("api: options.struct_size: 0, this size, an older caller's prefix, a newer caller's zero-tailed struct") {
+	Tetra t;
+	const auto& h = default_human();
+	skelfit_options up = {};
+	up.up[1] = 1;
+	Fit ref = skelfit_test::fit(h.positions, h.indices, &up);
+	REQUIRE(ref.status == SKELFIT_OK);
+	// Sizes that are no version's: refused before anything is read past the struct's first field.
+	for (uint32_t size : {1u, 4u, 7u, 9u, 12u, 24u, 33u, 40u, uint32_t(sizeof(skelfit_options) + 1),
+	                      uint32_t(sizeof(skelfit_options) + alignof(skelfit_options) / 2), 8192u, 0xFFFFFFFFu}) {
+		CAPTURE(size);
+		skelfit_options o = up;
+		o.struct_size = size;
+		CHECK(call(t.pos, t.idx, 12, SKELFIT_JOINT_COUNT, &o) == SKELFIT_ERROR_STRUCT_SIZE);
+	}
+	// 0 and this version's size read every field.
+	for (uint32_t size : {0u, uint32_t(sizeof(skelfit_options))}) {
+		skelfit_options o = up;
+		o.struct_size = size;
+		Fit f = skelfit_test::fit(h.positions, h.indices, &o);
+		REQUIRE(f.status == SKELFIT_OK);
+		CHECK(std::memcmp(f.joints, ref.joints, sizeof(f.joints)) == 0);
+	}
+	// An older caller's prefix (struct_size, flags, up): the fields past it are not read (a NaN front and a
+	// half-set allocator there would be refused), they take their defaults.
+	{
+		skelfit_options o = up;
+		o.struct_size = uint32_t(offsetof(skelfit_options, front));
+		o.front[0] = std::nanf("");
+		o.allocator.allocate = [](void*, size_t) -> void* { return nullptr; };
+		Fit f = skelfit_test::fit(h.positions, h.indices, &o);
+		REQUIRE(f.status == SKELFIT_OK);
+		CHECK(std::memcmp(f.joints, ref.joints, sizeof(f.joints)) == 0);
+		o.struct_size = uint32_t(offsetof(skelfit_options, up)); // struct_size and flags: no hint at all
+		Fit g = skelfit_test::fit(h.positions, h.indices, &o);
+		CHECK(g.status == SKELFIT_OK);
+		CHECK(std::memcmp(g.joints, default_fit().joints, sizeof(g.joints)) == 0);
+	}
+	// A newer caller's larger struct: accepted when the fields this version does not know are zero.
+	struct Newer {
+		skelfit_options base;
+		uint64_t added[3];
+	} n;
+	std::memset(&n, 0, sizeof(n));
+	n.base = up;
+	n.base.struct_size = uint32_t(sizeof(Newer));
+	Fit f = skelfit_test::fit(h.positions, h.indices, &n.base);
+	REQUIRE(f.status == SKELFIT_OK);
+	CHECK(std::memcmp(f.joints, ref.joints, sizeof(f.joints)) == 0);
+	n.added[2] = 1; // a field this version would ignore: refused, not silently dropped
+	CHECK(call(t.pos, t.idx, 12, SKELFIT_JOINT_COUNT, &n.base) == SKELFIT_ERROR_STRUCT_SIZE);
+}
+
+TEST_CASE("api: nonzero reserved options.flags give SKELFIT_ERROR_INVALID_OPTIONS") {
+	Tetra t;
+	for (uint32_t flags : {1u, 0x80000000u}) {
+		skelfit_options o = {};
+		o.flags = flags;
+		skelfit_report r;
+		CHECK(call(t.pos, t.idx, 12, SKELFIT_JOINT_COUNT, &o, nullptr, 0, &r) == SKELFIT_ERROR_INVALID_OPTIONS);
+		CHECK(r.failed_stage == SKELFIT_STAGE_VALIDATE);
+	}
 }
 
 TEST_CASE("api: bad hints give SKELFIT_ERROR_NON_FINITE or SKELFIT_ERROR_INVALID_OPTIONS") {
@@ -687,3 +777,83 @@ TEST_CASE("api: a rough skeleton's roles guide the fit and its legs give the up 
 		CHECK((f.joints[id].flags & SKELFIT_JOINT_FLAG_FROM_ROUGH) == 0);
 	}
 }
+
+// [SECTION] The build and the examples: what a user copies, builds and runs.
+namespace {
+
+std::string read_text(const char* path) {
+	std::string text;
+	FILE* f = fopen(path, "rb");
+	if (!f) return text;
+	char buffer[4096];
+	for (size_t n; (n = fread(buffer, 1, sizeof(buffer), f)) > 0;) text.append(buffer, n);
+	fclose(f);
+	return text;
+}
+
+// Runs a shell command, its stdout and stderr captured together; the exit status, -1 if it did not exit.
+int run_command(const std::string& command, std::string& output) {
+	output.clear();
+	FILE* p = popen((command + " 2>&1").c_str(), "r");
+	if (!p) return -1;
+	char buffer[4096];
+	for (size_t n; (n = fread(buffer, 1, sizeof(buffer), p)) > 0;) output.append(buffer, n);
+	int raw = pclose(p);
+	return raw != -1 && WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+}
+
+} // namespace
+
+TEST_CASE("example: examples/minimal.c holds the README's usage snippet, character for character") {
+	std::string readme = read_text("README.md"), example = read_text("examples/minimal.c");
+	REQUIRE(!readme.empty());
+	REQUIRE(!example.empty());
+	const std::string begin = "/* README snippet begin */\n", end = "/* README snippet end */";
+	size_t a = example.find(begin), b = example.find(end);
+	REQUIRE(a != std::string::npos);
+	REQUIRE(b != std::string::npos);
+	std::string snippet = example.substr(a + begin.size(), b - a - begin.size());
+	CHECK(snippet.find("skelfit_report report;") != std::string::npos); // uninitialised, as users write it
+	CHECK(readme.find("```c\n" + snippet + "```\n") != std::string::npos);
+}
+
+#ifdef SKELFIT_MINIMAL
+TEST_CASE("example: minimal (built with -ftrivial-auto-var-init=pattern) prints the library's 46 joints") {
+	// The OBJ of the default human; minimal's output against an in-process fit of the same mesh (%g: 6 digits).
+	char dir[] = "/tmp/skelfit_minimal_XXXXXX";
+	REQUIRE(mkdtemp(dir) != nullptr);
+	std::string mesh = std::string(dir) + "/human.obj";
+	REQUIRE(skelfit_synth::write_obj(default_human(), mesh.c_str()));
+	std::string out;
+	int status = run_command(std::string("'") + SKELFIT_MINIMAL + "' '" + mesh + "'", out);
+	std::string bad_out;
+	int bad = run_command(std::string("'") + SKELFIT_MINIMAL + "' '" + dir + "/missing.obj'", bad_out);
+	remove(mesh.c_str());
+	rmdir(dir);
+	CHECK(status == 0);
+	CHECK(bad == 2);
+	// The reference: the positions as the OBJ holds them (written with 7 digits, read back as floats).
+	std::vector<float> rounded = default_human().positions;
+	for (float& v : rounded) {
+		char text[32];
+		snprintf(text, sizeof(text), "%.7g", double(v));
+		v = strtof(text, nullptr);
+	}
+	Fit ref = skelfit_test::fit(rounded, default_human().indices);
+	REQUIRE(ref.status == SKELFIT_OK);
+	size_t lines = 0, pos = 0;
+	for (size_t nl; (nl = out.find('\n', pos)) != std::string::npos; pos = nl + 1, ++lines) {
+		std::string line = out.substr(pos, nl - pos);
+		char name[64];
+		float p[3];
+		REQUIRE(sscanf(line.c_str(), "%63s %f %f %f", name, &p[0], &p[1], &p[2]) == 4);
+		REQUIRE(lines < SKELFIT_JOINT_COUNT);
+		CAPTURE(line);
+		CHECK(std::string(name) == skelfit_joint_name(int32_t(lines)));
+		for (int k = 0; k < 3; ++k)
+			CHECK(std::fabs(p[k] - ref.joints[lines].position[k]) <= 1e-5f * std::max(1.0f, std::fabs(p[k])));
+	}
+	CHECK(lines == SKELFIT_JOINT_COUNT);
+	CHECK(pos == out.size());
+}
+#endif

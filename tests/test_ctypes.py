@@ -261,7 +261,7 @@ SENTINEL = 0xAB
 
 
 def fit(positions=None, indices=None, index_count=None, vertex_count=None, stride=12, joints=True, capacity=None,
-        joint_count=True, rough=None, options=None, report=True, buffer_joints=JOINT_COUNT):
+        joint_count=True, rough=None, options=None, report=True, buffer_joints=JOINT_COUNT, report_size=None):
 	"""Calls skelfit_fit on prefilled outputs; returns (status, joints array or None, count or None, report)."""
 	positions = TETRA_POSITIONS if positions is None else positions
 	indices = TETRA_INDICES if indices is None else indices
@@ -274,7 +274,7 @@ def fit(positions=None, indices=None, index_count=None, vertex_count=None, strid
 	report_struct = Report() if report else None
 	if report_struct is not None:
 		ctypes.memset(ctypes.byref(report_struct), 0xCD, ctypes.sizeof(Report))
-		report_struct.struct_size = ctypes.sizeof(Report)
+		report_struct.struct_size = ctypes.sizeof(Report) if report_size is None else report_size
 	rough_array = (InputJoint * len(rough))(*rough) if rough else None
 	status = need_library().skelfit_fit(
 		joint_array, JOINT_COUNT if capacity is None else capacity, ctypes.byref(count) if count is not None else None,
@@ -484,6 +484,17 @@ def _():
 def _():
 	check_failed_outputs(fit(options=Options(struct_size=7)), 11)
 	check_failed_outputs(fit(options=Options(struct_size=ctypes.sizeof(Options) + 4)), 11)
+
+
+@case("fit: the report is an output: a garbage report.struct_size is overwritten, not refused")
+def _():
+	for garbage in (0, 5, 0xCDCDCDCD, 0xFEFEFEFE):
+		check_failed_outputs(fit(stride=14, report_size=garbage), 2)
+
+
+@case("fit: nonzero options.flags give SKELFIT_ERROR_INVALID_OPTIONS (12)")
+def _():
+	check_failed_outputs(fit(options=Options(struct_size=ctypes.sizeof(Options), flags=1)), 12)
 
 
 @case("fit: an up hint parallel to the front hint gives SKELFIT_ERROR_INVALID_OPTIONS (12)")
