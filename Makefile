@@ -1,6 +1,6 @@
-# skelfit - make [all|run|test|bench|eval|fuzz|shared|clean] [config=release|debug|sanitize]
+# skelfit - make [all|run|test|bench|eval|fuzz|shared|clean] [config=release|debug|sanitize] [werror=0|1]
 config ?= release
-werror ?= 1
+werror ?= 0
 
 ifeq ($(config),release)
 BUILD := build

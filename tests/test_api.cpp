@@ -857,3 +857,14 @@ TEST_CASE("example: minimal (built with -ftrivial-auto-var-init=pattern) prints 
 	CHECK(pos == out.size());
 }
 #endif
+
+TEST_CASE("build: make builds without -Werror unless werror=1 (a newer compiler's warning must not break it)") {
+	std::string plain, strict;
+	// make's own variables cleared: make test werror=1 (CI) must not leak into the default being checked.
+	const std::string make = "env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL -u werror -u config make -n -B --no-print-directory";
+	REQUIRE(run_command(make + " build/skelfit_impl.o", plain) == 0);
+	REQUIRE(run_command(make + " werror=1 build/skelfit_impl.o", strict) == 0);
+	CHECK(plain.find("skelfit_impl.cpp") != std::string::npos);
+	CHECK(plain.find("-Werror") == std::string::npos);
+	CHECK(strict.find("-Werror") != std::string::npos);
+}
