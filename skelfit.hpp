@@ -45,7 +45,8 @@ extern "C" {
 enum skelfit_status_code {
 	SKELFIT_OK = 0,
 	SKELFIT_ERROR_NULL_ARGUMENT = 1,       /* a required pointer is NULL */
-	SKELFIT_ERROR_INVALID_STRIDE = 2,      /* vertex stride < 12 bytes or not a multiple of 4 */
+	SKELFIT_ERROR_INVALID_STRIDE = 2,      /* vertex stride < 12 bytes or not a multiple of 4, or the vertex array
+	                                          it spans, (vertex_count - 1) x stride + 12 bytes, overflows */
 	SKELFIT_ERROR_INVALID_INDEX_COUNT = 3, /* index_count is 0 or not a multiple of 3 */
 	SKELFIT_ERROR_INDEX_OUT_OF_RANGE = 4,  /* an index >= vertex_count */
 	SKELFIT_ERROR_NON_FINITE = 5,          /* a NaN or infinite coordinate (mesh, rough skeleton, hints) */
@@ -62,7 +63,8 @@ enum skelfit_status_code {
 	SKELFIT_ERROR_NOT_HUMAN = 14,          /* the mesh does not show the structure of a standing human */
 	SKELFIT_ERROR_FRAME = 15,              /* the body frame could not be determined (give up/front hints) */
 	SKELFIT_ERROR_STAGE_FAILED = 16,       /* a fitting stage failed; report.failed_stage says which */
-	SKELFIT_ERROR_INVALID_ARGUMENT = 17    /* another argument out of its documented range */
+	SKELFIT_ERROR_INVALID_ARGUMENT = 17    /* another argument out of its documented range: vertex_positions,
+	                                          indices or rough_joints not 4-byte aligned */
 };
 
 /* Limits checked at the boundary. Coordinates are in the mesh's own unit. */
@@ -341,11 +343,11 @@ SKELFIT_API int32_t skelfit_joint_from_name(const char* name);
 /* Fits the anatomical skeleton to a mesh of a standing human.
  *
  * joints must hold joint_capacity >= SKELFIT_JOINT_COUNT entries; on success joints[i] is joint i
- * (skelfit_joint_id order) and *joint_count is SKELFIT_JOINT_COUNT. On failure joints and *joint_count
- * are zeroed.
- * indices must hold index_count entries (a multiple of 3), each < vertex_count.
+ * (skelfit_joint_id order) and *joint_count is SKELFIT_JOINT_COUNT. On failure *joint_count and the first
+ * min(joint_capacity, SKELFIT_JOINT_COUNT) joints are zeroed; nothing past SKELFIT_JOINT_COUNT entries is written.
+ * indices must hold index_count entries (a multiple of 3), each < vertex_count, 4-byte aligned (uint32_t).
  * vertex_positions holds vertex_count positions of 3 floats, vertex_positions_stride bytes apart
- * (>= 12, a multiple of 4).
+ * (>= 12, a multiple of 4); it must be 4-byte aligned (float), else SKELFIT_ERROR_INVALID_ARGUMENT.
  * rough_joints can be NULL (rough_joint_count 0): the library then pre-aligns automatically. Joints
  * with known roles (hips, knees, ankles, shoulders, elbows, wrists, head) guide the fit.
  * options can be NULL. report can be NULL; if given it is written on success and on failure, whatever it held.

@@ -4735,6 +4735,10 @@ static bool in_range3(const float* p) {
 }
 
 // A hint vector: zero = absent; otherwise finite and of usable length.
+static bool aligned(const void* p, size_t alignment) {
+	return reinterpret_cast<uintptr_t>(p) % alignment == 0;
+}
+
 static int32_t read_hint(const float* h, Vec3& out, bool& present) {
 	present = false;
 	if (!finite3(h)) return SKELFIT_ERROR_NON_FINITE;
@@ -5242,7 +5246,8 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
                    skelfit_report* report) {
 	// Boundary validation: every input, each class of error its own status. Outputs are written first, whatever
 	// they held: the report is an output only.
-	if (joints && joint_capacity) memset(joints, 0, size_t(joint_capacity) * sizeof(skelfit_joint));
+	if (joints && joint_capacity)
+		memset(joints, 0, std::min<size_t>(joint_capacity, SKELFIT_JOINT_COUNT) * sizeof(skelfit_joint));
 	if (joint_count) *joint_count = 0;
 	reset_report(report, 0, 0);
 	const int32_t V = SKELFIT_STAGE_VALIDATE;
@@ -5255,10 +5260,18 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 		return fail(st, V, report,
 		            options.flags ? "options.flags must be 0" : "options.allocator: set both callbacks or neither");
 	if (stride < 12 || stride % 4 != 0) return fail(SKELFIT_ERROR_INVALID_STRIDE, V, report, nullptr);
+	if (!aligned(positions, alignof(float)) || !aligned(indices, alignof(uint32_t)) ||
+	    (rough && !aligned(rough, alignof(skelfit_input_joint))))
+		return fail(SKELFIT_ERROR_INVALID_ARGUMENT, V, report,
+		            "vertex_positions, indices and rough_joints must be 4-byte aligned");
 	if (index_count == 0 || index_count % 3 != 0) return fail(SKELFIT_ERROR_INVALID_INDEX_COUNT, V, report, nullptr);
 	if (vertex_count > SKELFIT_MAX_VERTICES || index_count / 3 > SKELFIT_MAX_TRIANGLES)
 		return fail(SKELFIT_ERROR_MESH_TOO_LARGE, V, report, nullptr);
 	if (vertex_count == 0) return fail(SKELFIT_ERROR_INDEX_OUT_OF_RANGE, V, report, nullptr);
+	// The vertex array spans (vertex_count - 1) x stride + 12 bytes: that must not overflow the address space.
+	if (vertex_count - 1 > (SIZE_MAX - 12) / stride ||
+	    reinterpret_cast<uintptr_t>(positions) > UINTPTR_MAX - ((vertex_count - 1) * stride + 12))
+		return fail(SKELFIT_ERROR_INVALID_STRIDE, V, report, "vertex_count x stride overflows the address space");
 	for (size_t i = 0; i < index_count; ++i)
 		if (indices[i] >= vertex_count) return fail(SKELFIT_ERROR_INDEX_OUT_OF_RANGE, V, report, nullptr);
 	for (size_t i = 0; i < vertex_count; ++i) {

@@ -194,6 +194,94 @@ TEST_CASE("api: NaN, infinite and huge coordinates are rejected") {
 	CHECK(call(p, t.idx) != SKELFIT_ERROR_COORDINATE_RANGE);
 }
 
+TEST_CASE("api: vertex_count x stride that overflows the address space gives SKELFIT_ERROR_INVALID_STRIDE") {
+	Tetra t;
+	skelfit_joint joints[SKELFIT_JOINT_COUNT];
+	uint32_t count = 0;
+	// Multiples of 4 that pass the old check: 2^63 (1 x stride wraps to 2^63 away, 2 x to 0) and SIZE_MAX - 3
+	// (1 x stride reads 4 bytes before the array).
+	for (size_t stride : {size_t(1) << 63, SIZE_MAX - 3, SIZE_MAX / 3 + 1 - (SIZE_MAX / 3 + 1) % 4}) {
+		CAPTURE(stride);
+		skelfit_report r;
+		CHECK(skelfit_fit(joints, SKELFIT_JOINT_COUNT, &count, t.idx.data(), t.idx.size(), t.pos.data(), 4, stride,
+		                  nullptr, 0, nullptr, &r) == SKELFIT_ERROR_INVALID_STRIDE);
+		CHECK(r.failed_stage == SKELFIT_STAGE_VALIDATE);
+		// One vertex spans 12 bytes whatever the stride: not an overflow (the index check refuses the tetra).
+		CHECK(skelfit_fit(joints, SKELFIT_JOINT_COUNT, &count, t.idx.data(), t.idx.size(), t.pos.data(), 1, stride,
+		                  nullptr, 0, nullptr, nullptr) == SKELFIT_ERROR_INDEX_OUT_OF_RANGE);
+	}
+}
+
+TEST_CASE("api: misaligned vertex_positions, indices or rough_joints give SKELFIT_ERROR_INVALID_ARGUMENT") {
+	Tetra t;
+	alignas(16) unsigned char pos[sizeof(float) * 12 + 16], idx[sizeof(uint32_t) * 12 + 16];
+	alignas(16) unsigned char rough[sizeof(skelfit_input_joint) + 16];
+	skelfit_input_joint root = {SKELFIT_JOINT_HUMANOID_ROOT, -1, {0, 0, 0}};
+	skelfit_joint joints[SKELFIT_JOINT_COUNT];
+	uint32_t count = 0;
+	for (size_t offset = 0; offset < 4; ++offset) {
+		CAPTURE(offset);
+		std::memcpy(pos + offset, t.pos.data(), sizeof(float) * 12);
+		std::memcpy(idx + offset, t.idx.data(), sizeof(uint32_t) * 12);
+		std::memcpy(rough + offset, &root, sizeof(root));
+		const float* p = reinterpret_cast<const float*>(pos + offset);
+		const uint32_t* i = reinterpret_cast<const uint32_t*>(idx + offset);
+		const skelfit_input_joint* r = reinterpret_cast<const skelfit_input_joint*>(rough + offset);
+		// Misaligned: refused. Aligned (offset 0), the tetrahedron gets past validation (and is refused as no human).
+		auto misaligned = [&](int32_t st) { return st == SKELFIT_ERROR_INVALID_ARGUMENT; };
+		CHECK(misaligned(skelfit_fit(joints, SKELFIT_JOINT_COUNT, &count, i, 12, reinterpret_cast<const float*>(pos),
+		                             4, 12, nullptr, 0, nullptr, nullptr)) == (offset != 0));
+		CHECK(misaligned(skelfit_fit(joints, SKELFIT_JOINT_COUNT, &count, reinterpret_cast<const uint32_t*>(idx), 12,
+		                             p, 4, 12, nullptr, 0, nullptr, nullptr)) == (offset != 0));
+		std::memcpy(pos, t.pos.data(), sizeof(float) * 12);
+		std::memcpy(idx, t.idx.data(), sizeof(uint32_t) * 12);
+		CHECK(misaligned(skelfit_fit(joints, SKELFIT_JOINT_COUNT, &count, reinterpret_cast<const uint32_t*>(idx), 12,
+		                             reinterpret_cast<const float*>(pos), 4, 12, r, 1, nullptr, nullptr)) ==
+		      (offset != 0));
+	}
+}
+
+TEST_CASE("api: a joint_capacity beyond SKELFIT_JOINT_COUNT is not trusted: nothing past 46 entries is written") {
+	Tetra t;
+	std::vector<skelfit_joint> joints(100);
+	std::memset(joints.data(), 0xAB, joints.size() * sizeof(skelfit_joint));
+	uint32_t count = 5;
+	// A failing fit (no human) with capacity 100 zeroes 46 entries; a capacity of 2^32 - 1 gets no further.
+	CHECK(skelfit_fit(joints.data(), 100, &count, t.idx.data(), t.idx.size(), t.pos.data(), 4, 12, nullptr, 0,
+	                  nullptr, nullptr) != SKELFIT_OK);
+	CHECK(all_zero(joints.data(), SKELFIT_JOINT_COUNT * sizeof(skelfit_joint)));
+	for (size_t j = SKELFIT_JOINT_COUNT; j < joints.size(); ++j) CHECK(joints[j].id == int32_t(0xABABABAB));
+	CHECK(skelfit_fit(joints.data(), UINT32_MAX, &count, t.idx.data(), t.idx.size(), t.pos.data(), 4, 14, nullptr,
+	                  0, nullptr, nullptr) == SKELFIT_ERROR_INVALID_STRIDE);
+	CHECK(joints[SKELFIT_JOINT_COUNT].id == int32_t(0xABABABAB));
+	// A successful fit likewise.
+	const auto& h = default_human();
+	CHECK(skelfit_fit(joints.data(), 100, &count, h.indices.data(), h.indices.size(), h.positions.data(),
+	                  h.positions.size() / 3, 12, nullptr, 0, nullptr, nullptr) == SKELFIT_OK);
+	CHECK(count == SKELFIT_JOINT_COUNT);
+	CHECK(std::memcmp(joints.data(), default_fit().joints, SKELFIT_JOINT_COUNT * sizeof(skelfit_joint)) == 0);
+	for (size_t j = SKELFIT_JOINT_COUNT; j < joints.size(); ++j) CHECK(joints[j].id == int32_t(0xABABABAB));
+}
+
+TEST_CASE("api: an allocator with one callback set gives SKELFIT_ERROR_INVALID_OPTIONS, not a silent malloc") {
+	Tetra t;
+	for (int which = 0; which < 2; ++which) {
+		CAPTURE(which);
+		skelfit_options o = {};
+		if (which == 0) o.allocator.allocate = [](void*, size_t size) -> void* { return std::malloc(size); };
+		else o.allocator.deallocate = [](void*, void* p) { std::free(p); };
+		skelfit_report r;
+		CHECK(call(t.pos, t.idx, 12, SKELFIT_JOINT_COUNT, &o, nullptr, 0, &r) == SKELFIT_ERROR_INVALID_OPTIONS);
+		CHECK(r.failed_stage == SKELFIT_STAGE_VALIDATE);
+		CHECK(std::string(r.message).find("allocator") != std::string::npos);
+	}
+	// user_data alone (both callbacks NULL) is the default allocator.
+	skelfit_options o = {};
+	int dummy = 0;
+	o.allocator.user_data = &dummy;
+	CHECK(call(t.pos, t.idx, 12, SKELFIT_JOINT_COUNT, &o) != SKELFIT_ERROR_INVALID_OPTIONS);
+}
+
 TEST_CASE("api: a small joint array gives SKELFIT_ERROR_CAPACITY") {
 	Tetra t;
 	CHECK(call(t.pos, t.idx, 12, SKELFIT_JOINT_COUNT - 1) == SKELFIT_ERROR_CAPACITY);
@@ -403,8 +491,9 @@ TEST_CASE("api: on failure the outputs are zeroed and the report names the stage
 	                         nullptr, 0, nullptr, &r);
 	CHECK(st == SKELFIT_ERROR_INVALID_STRIDE);
 	CHECK(count == 0);
-	CHECK(all_zero(joints, sizeof(skelfit_joint) * (SKELFIT_JOINT_COUNT + 1)));
-	// The caller's capacity is respected: nothing written beyond it.
+	CHECK(all_zero(joints, sizeof(skelfit_joint) * SKELFIT_JOINT_COUNT));
+	// Nothing written past the SKELFIT_JOINT_COUNT entries a fit uses, whatever the capacity.
+	CHECK(joints[SKELFIT_JOINT_COUNT].id == int32_t(0xABABABAB));
 	CHECK(joints[SKELFIT_JOINT_COUNT + 1].id == int32_t(0xABABABAB));
 	CHECK(r.status == SKELFIT_ERROR_INVALID_STRIDE);
 	CHECK(r.failed_stage == SKELFIT_STAGE_VALIDATE);

@@ -492,9 +492,13 @@ def _():
 		check_failed_outputs(fit(stride=14, report_size=garbage), 2)
 
 
-@case("fit: nonzero options.flags give SKELFIT_ERROR_INVALID_OPTIONS (12)")
+@case("fit: nonzero options.flags or a half-set allocator give SKELFIT_ERROR_INVALID_OPTIONS (12)")
 def _():
 	check_failed_outputs(fit(options=Options(struct_size=ctypes.sizeof(Options), flags=1)), 12)
+	allocate = ALLOCATE(lambda user, size: None)
+	options = Options(struct_size=ctypes.sizeof(Options))
+	options.allocator.allocate = allocate
+	check_failed_outputs(fit(options=options), 12)
 
 
 @case("fit: an up hint parallel to the front hint gives SKELFIT_ERROR_INVALID_OPTIONS (12)")
