@@ -1,25 +1,43 @@
 // File formats for the skelfit tools: Wavefront OBJ meshes (positions and faces only), the `.joints`
 // skeleton text format (DESIGN.md §5) and axis arguments. Header-only; no exceptions are thrown for bad
-// input: every reader returns false and puts "file:line: message" into `error`.
+// input: every reader returns false and puts "file:line: message" into `error`. Numbers are read and written
+// the same whatever the C locale (std::from_chars / std::to_chars); a UTF-8 byte order mark is skipped.
 //
 // Copyright (c) 2026 the skelfit authors. MIT License, see README.md.
 #pragma once
 
+#include <sys/stat.h>
+
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#include <new>
 #include <string>
+#include <system_error>
 #include <vector>
+
+#ifdef _WIN32
+#include <io.h>
+#else
+#include <fcntl.h>
+#include <unistd.h>
+#endif
 
 #include "skelfit.hpp"
 
 namespace skelfit_io {
 
 // [SECTION] Types
+
+// The largest files the readers open: an OBJ of the library's largest mesh (SKELFIT_MAX_VERTICES vertices,
+// SKELFIT_MAX_TRIANGLES triangles) fits in 8 GiB; a rough skeleton has at most SKELFIT_MAX_ROUGH_JOINTS lines.
+const uint64_t max_obj_file_bytes = uint64_t(8) << 30;
+const uint64_t max_joints_file_bytes = uint64_t(16) << 20;
 
 // A triangle mesh as skelfit_fit wants it: xyz per vertex, three indices per triangle.
 struct ObjMesh {
@@ -70,7 +88,7 @@ inline std::string quoted(const char* begin, const char* end) {
 // Parses a decimal number `[+-]digits[.digits][(e|E)[+-]digits]` starting at p (before end); returns the
 // pointer past it, or nullptr if there is none. Up to 19 significant digits with a mantissa below 2^53 and
 // a decimal exponent within +-22 take one exact multiplication or division (correctly rounded double);
-// everything else goes through strtod on a copy of the token. "inf", "nan" and hex floats are not numbers
+// everything else goes through std::from_chars. "inf", "nan" and hex floats are not numbers
 // here. The result can be infinite when the exponent is huge; callers check.
 inline const char* parse_number(const char* p, const char* end, double& out) {
 	static const double pow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
@@ -125,18 +143,13 @@ inline const char* parse_number(const char* p, const char* end, double& out) {
 		out = negative ? -0.0 : 0.0;
 		return p;
 	}
-	size_t length = size_t(p - start);
-	char buffer[128];
-	std::string long_token;
-	const char* token = buffer;
-	if (length < sizeof(buffer)) {
-		memcpy(buffer, start, length);
-		buffer[length] = 0;
-	} else {
-		long_token.assign(start, length);
-		token = long_token.c_str();
-	}
-	out = strtod(token, nullptr);
+	// std::from_chars: correctly rounded and locale-independent (strtod reads "1.5" as 1 under a comma
+	// locale). It takes no '+' and reports overflow and underflow as out of range without a value.
+	const char* digits_start = start + (start < p && (*start == '+' || *start == '-'));
+	double value = 0;
+	std::from_chars_result r = std::from_chars(digits_start, p, value, std::chars_format::general);
+	if (r.ec == std::errc::result_out_of_range) value = shift + (significant < 19 ? significant : 19) > 0 ? HUGE_VAL : 0.0;
+	out = negative ? -value : value;
 	return p;
 }
 
@@ -162,32 +175,113 @@ inline bool for_each_line(const char* text, size_t size, F&& f) {
 	return true;
 }
 
-// Reads a whole file; "path: cannot open: reason" on failure.
-inline bool read_file(const char* path, std::vector<char>& out, std::string& error) {
-	out.clear();
+// A UTF-8 byte order mark at the start of a text, skipped: returns the text after it.
+inline const char* skip_bom(const char* text, size_t& size) {
+	if (size >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0) {
+		size -= 3;
+		return text + 3;
+	}
+	return text;
+}
+
+// Reads the file at `path` in blocks and calls f(line_number, begin, end) for each line as for_each_line
+// does, without holding more of the file than its longest line and one block. Refused with a message: a file
+// that is not a regular file (a directory, a device such as /dev/zero, a FIFO: they can be endless or block)
+// and one larger than `max_bytes`. A UTF-8 byte order mark is skipped.
+template <typename F>
+inline bool read_lines(const char* path, uint64_t max_bytes, F&& f, std::string& error) {
+	auto failed = [&](const std::string& what, int code) {
+		error = located(path, 0, what + (code ? std::string(": ") + strerror(code) : std::string()));
+		return false;
+	};
+#ifdef _WIN32
 	FILE* file = fopen(path, "rb");
-	if (!file) {
-		error = located(path, 0, std::string("cannot open: ") + strerror(errno));
-		return false;
+	if (!file) return failed("cannot open", errno);
+	struct _stat64 st;
+	bool stat_ok = _fstat64(_fileno(file), &st) == 0;
+	int stat_error = errno;
+	auto close_file = [&]() { fclose(file); };
+	auto read_block = [&](char* to, size_t n) -> long long {
+		size_t got = fread(to, 1, n, file);
+		return got == 0 && ferror(file) ? -1 : (long long)got;
+	};
+#else
+	// O_NONBLOCK: opening a FIFO without a writer must not hang before it is refused.
+	int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+	if (fd < 0) return failed("cannot open", errno);
+	struct stat st;
+	bool stat_ok = fstat(fd, &st) == 0;
+	int stat_error = errno;
+	auto close_file = [&]() { close(fd); };
+	auto read_block = [&](char* to, size_t n) -> long long {
+		for (;;) {
+			ssize_t got = read(fd, to, n);
+			if (got >= 0 || errno != EINTR) return (long long)got;
+		}
+	};
+#endif
+	if (!stat_ok) {
+		close_file();
+		return failed("cannot read", stat_error);
 	}
-	// Read in large chunks; works for regular files and pipes alike.
-	size_t used = 0;
-	out.resize(size_t(1) << 20);
+	if ((st.st_mode & S_IFMT) != S_IFREG) {
+		close_file();
+		return failed((st.st_mode & S_IFMT) == S_IFDIR ? "is a directory, not a file"
+		                                                : "not a regular file (a device, a FIFO or a socket)",
+		              0);
+	}
+	if (uint64_t(st.st_size) > max_bytes) {
+		close_file();
+		return failed("larger than the limit of " + std::to_string(max_bytes >> 20) + " MiB", 0);
+	}
+	// buffer[0, used) holds the start of a line not yet complete, then the block just read.
+	std::vector<char> buffer(size_t(1) << 20);
+	size_t used = 0, line = 1;
+	uint64_t total = 0;
+	bool first = true, ok = true;
 	for (;;) {
-		size_t got = fread(out.data() + used, 1, out.size() - used, file);
-		used += got;
-		if (used < out.size()) break;
-		out.resize(out.size() * 2);
+		if (used == buffer.size()) buffer.resize(buffer.size() * 2); // a line longer than the buffer
+		long long got = read_block(buffer.data() + used, buffer.size() - used);
+		if (got < 0) {
+			int code = errno;
+			close_file();
+			return failed("cannot read", code);
+		}
+		total += uint64_t(got);
+		if (total > max_bytes) {
+			close_file();
+			return failed("larger than the limit of " + std::to_string(max_bytes >> 20) + " MiB", 0);
+		}
+		bool at_end = got == 0;
+		used += size_t(got);
+		const char* begin = buffer.data();
+		const char* end = begin + used;
+		if (first && (used >= 3 || at_end)) {
+			size_t size = used;
+			begin = skip_bom(begin, size);
+			first = false;
+		} else if (first) {
+			continue; // fewer than 3 bytes so far: the mark may be incomplete
+		}
+		// Every complete line; at the end of the file also the last one without its '\n'.
+		const char* p = begin;
+		for (;;) {
+			const char* eol = static_cast<const char*>(memchr(p, '\n', size_t(end - p)));
+			if (!eol && !(at_end && p < end)) break;
+			const char* e = eol ? eol : end;
+			const char* line_end = e > p && e[-1] == '\r' ? e - 1 : e;
+			if (!f(line++, p, line_end)) {
+				ok = false;
+				break;
+			}
+			p = eol ? eol + 1 : end;
+		}
+		if (!ok || at_end) break;
+		used = size_t(end - p);
+		memmove(buffer.data(), p, used);
 	}
-	bool failed = ferror(file) != 0;
-	int reason = errno;
-	fclose(file);
-	out.resize(used);
-	if (failed) {
-		error = located(path, 0, std::string("cannot read: ") + strerror(reason));
-		return false;
-	}
-	return true;
+	close_file();
+	return ok;
 }
 
 } // namespace detail
@@ -198,13 +292,17 @@ inline bool read_file(const char* path, std::vector<char>& out, std::string& err
 // negative = relative to the last vertex so far); polygons are fanned into triangles (v0 vi vi+1).
 // Every other keyword (vt, vn, vp, o, g, s, usemtl, mtllib, l, p, ...) and `#` lines are ignored. A
 // positive index may refer to a vertex defined further down; it is checked when the file has been read.
-inline bool parse_obj(const char* text, size_t size, const char* name, ObjMesh& out, std::string& error) {
-	using namespace detail;
+// More vertices or triangles than the library takes (SKELFIT_MAX_VERTICES, SKELFIT_MAX_TRIANGLES) are refused.
+namespace detail {
+
+// The OBJ parser over a source of lines: lines(f) calls f(line_number, begin, end) per line.
+template <typename Lines>
+inline bool parse_obj_lines(Lines&& lines, const char* name, ObjMesh& out, std::string& error) {
 	out = ObjMesh();
 	std::vector<int64_t> polygon;
 	uint64_t max_index = 0; // largest positive index seen, and its first line
 	size_t max_index_line = 0;
-	bool ok = for_each_line(text, size, [&](size_t line, const char* p, const char* e) {
+	bool ok = lines([&](size_t line, const char* p, const char* e) {
 		p = skip_space(p, e);
 		if (p == e || *p == '#') return true;
 		const char* keyword = p;
@@ -212,8 +310,8 @@ inline bool parse_obj(const char* text, size_t size, const char* name, ObjMesh& 
 		size_t keyword_length = size_t(p - keyword);
 		// Vertex: three finite coordinates; anything after them (w, colours) is ignored.
 		if (keyword_length == 1 && keyword[0] == 'v') {
-			if (out.positions.size() / 3 >= UINT32_MAX) {
-				error = located(name, line, "too many vertices");
+			if (out.positions.size() / 3 >= SKELFIT_MAX_VERTICES) {
+				error = located(name, line, "more than " + std::to_string(SKELFIT_MAX_VERTICES) + " vertices");
 				return false;
 			}
 			for (int k = 0; k < 3; k++) {
@@ -285,6 +383,10 @@ inline bool parse_obj(const char* text, size_t size, const char* name, ObjMesh& 
 				error = located(name, line, "face has " + count + " vertices, needs at least 3");
 				return false;
 			}
+			if (out.indices.size() / 3 + polygon.size() - 2 > SKELFIT_MAX_TRIANGLES) {
+				error = located(name, line, "more than " + std::to_string(SKELFIT_MAX_TRIANGLES) + " triangles");
+				return false;
+			}
 			for (size_t i = 1; i + 1 < polygon.size(); i++) {
 				out.indices.push_back(uint32_t(polygon[0]));
 				out.indices.push_back(uint32_t(polygon[i]));
@@ -313,10 +415,25 @@ inline bool parse_obj(const char* text, size_t size, const char* name, ObjMesh& 
 	return true;
 }
 
+} // namespace detail
+
+inline bool parse_obj(const char* text, size_t size, const char* name, ObjMesh& out, std::string& error) {
+	text = detail::skip_bom(text, size);
+	return detail::parse_obj_lines([&](auto&& f) { return detail::for_each_line(text, size, f); }, name, out, error);
+}
+
+// Reads an OBJ file as it streams in (the file is never held whole); refuses what read_lines refuses (not a
+// regular file, more than max_obj_file_bytes). Running out of memory is an error too: "out of memory reading
+// PATH", with `out` emptied.
 inline bool read_obj_file(const char* path, ObjMesh& out, std::string& error) {
-	std::vector<char> text;
-	if (!detail::read_file(path, text, error)) return false;
-	return parse_obj(text.data(), text.size(), path, out, error);
+	try {
+		auto lines = [&](auto&& f) { return detail::read_lines(path, max_obj_file_bytes, f, error); };
+		return detail::parse_obj_lines(lines, path, out, error);
+	} catch (const std::bad_alloc&) {
+		out = ObjMesh();
+		error = std::string("out of memory reading ") + path;
+		return false;
+	}
 }
 
 // [SECTION] .joints
@@ -327,6 +444,7 @@ inline bool parse_joints(const char* text, size_t size, const char* name, std::v
                          std::string& error) {
 	using namespace detail;
 	out.clear();
+	text = skip_bom(text, size);
 	std::map<std::string, size_t> line_of; // joint name -> its line
 	std::vector<size_t> lines;
 	bool ok = for_each_line(text, size, [&](size_t line, const char* p, const char* e) {
@@ -379,10 +497,31 @@ inline bool parse_joints(const char* text, size_t size, const char* name, std::v
 	return true;
 }
 
+// Reads a .joints file: a regular file of at most max_joints_file_bytes.
 inline bool read_joints_file(const char* path, std::vector<NamedJoint>& out, std::string& error) {
-	std::vector<char> text;
-	if (!detail::read_file(path, text, error)) return false;
-	return parse_joints(text.data(), text.size(), path, out, error);
+	out.clear();
+	std::string text;
+	auto append = [&](size_t, const char* begin, const char* end) {
+		text.append(begin, end);
+		text += '\n';
+		return true;
+	};
+	try {
+		if (!detail::read_lines(path, max_joints_file_bytes, append, error)) return false;
+		return parse_joints(text.data(), text.size(), path, out, error);
+	} catch (const std::bad_alloc&) {
+		out.clear();
+		error = std::string("out of memory reading ") + path;
+		return false;
+	}
+}
+
+// v as printf("%.*g") (or "%.*f" when `fixed`) prints it in the C locale, whatever the current locale.
+inline std::string number_text(double v, int precision, bool fixed = false) {
+	char buffer[400]; // the longest "%.*f" of a double with a small precision
+	std::to_chars_result r = std::to_chars(buffer, buffer + sizeof(buffer), v,
+	                                       fixed ? std::chars_format::fixed : std::chars_format::general, precision);
+	return r.ec == std::errc() ? std::string(buffer, r.ptr) : std::string("nan");
 }
 
 // The `.joints` text of a fitted skeleton: "name x y z parent" per joint (no parent field for the root),
@@ -393,13 +532,9 @@ inline std::string format_joints(const skelfit_joint* joints, uint32_t count) {
 		return n ? std::string(n) : "joint_" + std::to_string(id);
 	};
 	std::string text;
-	char number[48];
 	for (uint32_t i = 0; i < count; i++) {
 		text += joint_name(joints[i].id);
-		for (int k = 0; k < 3; k++) {
-			snprintf(number, sizeof(number), " %.9g", double(joints[i].position[k]));
-			text += number;
-		}
+		for (int k = 0; k < 3; k++) text += " " + number_text(double(joints[i].position[k]), 9);
 		if (joints[i].parent >= 0) text += " " + joint_name(joints[i].parent);
 		text += "\n";
 	}

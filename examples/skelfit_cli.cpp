@@ -1,14 +1,24 @@
 // skelfit: the command-line tool. Fits the anatomical skeleton to an OBJ mesh and writes it as `.joints` text.
 // Contract (DESIGN.md §5): output only on success; on failure one line "skelfit: message" on stderr and an
-// exit status of 2 (usage), 3 (input/output) or 4 (the fit failed).
+// exit status of 2 (usage), 3 (input/output) or 4 (the fit failed). No file is truncated or removed that the
+// tool did not create: outputs are written to temporary files and renamed into place when complete
+// (see "Output files" below). POSIX (Linux, macOS).
 //
 // Copyright (c) 2026 the skelfit authors. MIT License, see README.md.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <chrono>
+#include <climits>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <map>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -21,6 +31,9 @@ namespace {
 // Exit statuses besides 0.
 const int exit_usage = 2, exit_io = 3, exit_fit = 4;
 
+// The shortest hint vector taken, and the sine of the smallest angle between the up and front hints (1 degree).
+const double min_hint_length = 1e-9, min_hint_sine = 0.0174524;
+
 const char* const usage_text =
     "usage: skelfit MESH.obj [-s ROUGH.joints] [-o OUT.(joints|json)] [--svg OUT.svg] [--up A] [--front A]\n"
     "               [--report]\n"
@@ -30,7 +43,8 @@ const char* const usage_text =
     "it as .joints text (\"name x y z parent\" per line) on stdout, or to the file given with -o.\n"
     "\n"
     "  -s FILE.joints  rough skeleton near the mesh (\"name x y z [parent]\"; H-Anim names give roles)\n"
-    "  -o FILE.joints  write the result to FILE instead of stdout\n"
+    "  -o FILE.joints  write the result to FILE instead of stdout (a device or FIFO such as /dev/stdout\n"
+    "                  gets .joints text; a file is replaced only when complete, a symbolic link followed)\n"
     "  -o FILE.json    write it as JSON: the joints with their parents, confidences and how each was placed,\n"
     "                  the body frame, the warnings, the characteristic points and the limbs' slices\n"
     "  --svg FILE.svg  also draw front and side views of the mesh outline, the joints, the spine and the\n"
@@ -42,9 +56,27 @@ const char* const usage_text =
     "An axis A is +x, -x, +y, -y, +z, -z (the sign is optional) or three numbers \"0.1,0.9,0\".\n"
     "Exit status: 0 success, 2 usage error, 3 input/output error, 4 the fit failed.\n";
 
+// Text for a one-line message: control characters (a newline in a file name, a terminal escape) as \n, \t, \r
+// or \xHH.
+std::string printable(const std::string& text) {
+	std::string out;
+	for (unsigned char c : text) {
+		if (c >= 0x20 && c != 0x7f) {
+			out += char(c);
+		} else if (c == '\n' || c == '\t' || c == '\r') {
+			out += c == '\n' ? "\\n" : c == '\t' ? "\\t" : "\\r";
+		} else {
+			char code[8];
+			snprintf(code, sizeof(code), "\\x%02x", c);
+			out += code;
+		}
+	}
+	return out;
+}
+
 // The one failure line; returns the exit code for `return fail(...)`.
 int fail(int code, const std::string& message) {
-	fprintf(stderr, "skelfit: %s\n", message.c_str());
+	fprintf(stderr, "skelfit: %s\n", printable(message).c_str());
 	return code;
 }
 
@@ -110,6 +142,10 @@ bool parse_arguments(int argc, char** argv, Arguments& args, std::string& error)
 			if (!value(args.rough)) return false;
 		} else if (arg == "-o" || arg == "--output") {
 			if (!value(args.output)) return false;
+			if (args.output.empty()) {
+				error = arg + " needs a file name";
+				return false;
+			}
 		} else if (arg == "--up") {
 			if (!axis(args.up)) return false;
 		} else if (arg == "--front") {
@@ -144,16 +180,25 @@ bool parse_arguments(int argc, char** argv, Arguments& args, std::string& error)
 		error = "no mesh given (usage: skelfit MESH.obj [options], see --help)";
 		return false;
 	}
-	// Up and front must span a plane (an unset hint is the zero vector and passes).
+	// A hint is a direction: long enough to normalise (the library refuses a length up to 1e-20), and up and
+	// front at least a degree from parallel (the library refuses 0.06 degrees); an unset hint is zero and passes.
 	const float* u = args.up;
 	const float* f = args.front;
-	double cross[3] = {double(u[1]) * f[2] - double(u[2]) * f[1], double(u[2]) * f[0] - double(u[0]) * f[2],
-	                   double(u[0]) * f[1] - double(u[1]) * f[0]};
 	double up_length = std::sqrt(double(u[0]) * u[0] + double(u[1]) * u[1] + double(u[2]) * u[2]);
 	double front_length = std::sqrt(double(f[0]) * f[0] + double(f[1]) * f[1] + double(f[2]) * f[2]);
+	for (int h = 0; h < 2; h++) {
+		double length = h == 0 ? up_length : front_length;
+		if (length > 0 && length < min_hint_length) {
+			error = std::string(h == 0 ? "--up" : "--front") + " is too short to give a direction (length " +
+			        skelfit_io::number_text(length, 3) + "; use e.g. +y or 0,1,0)";
+			return false;
+		}
+	}
+	double cross[3] = {double(u[1]) * f[2] - double(u[2]) * f[1], double(u[2]) * f[0] - double(u[0]) * f[2],
+	                   double(u[0]) * f[1] - double(u[1]) * f[0]};
 	double sine = std::sqrt(cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2]);
-	if (up_length > 0 && front_length > 0 && sine <= 1e-6 * up_length * front_length) {
-		error = "--up and --front are parallel";
+	if (up_length > 0 && front_length > 0 && sine < min_hint_sine * up_length * front_length) {
+		error = "--up and --front are parallel or less than 1 degree apart (they should be about 90 degrees)";
 		return false;
 	}
 	return true;
@@ -193,25 +238,195 @@ bool to_input_joints(const std::vector<skelfit_io::NamedJoint>& named, const std
 	return true;
 }
 
-// Writes text to path; on failure a message for fail() in `error` and no partial file left behind.
-bool write_file(const std::string& path, const std::string& text, std::string& error) {
-	FILE* file = fopen(path.c_str(), "wb");
-	if (!file) {
-		error = path + ": cannot open for writing: " + strerror(errno);
+// [SECTION] Output files
+//
+// Nothing the tool did not create is truncated or removed, whatever fails (a full disk, `ulimit -f`, a kill):
+// - a regular file, new or existing, is written to a temporary file ".NAME.skelfit-XXXXXX" in its folder,
+//   flushed to disk, and renamed over NAME once every output is complete; an existing file keeps its mode.
+// - a symbolic link is followed: the file it leads to is replaced so and the link stays. A link that leads
+//   nowhere is refused.
+// - a character device or a FIFO (/dev/null, a named pipe) is written in place, and so are the tool's own
+//   stdout and stderr when the path leads to them (/dev/stdout, even when that is redirected to a file).
+// - a directory, a block device, a socket, and a path that is one of the inputs (also through a link) are
+//   refused before anything is read.
+
+// One output of the tool (-o or --svg) and how it is written.
+struct Output {
+	std::string option;  // "-o" or "--svg", for messages
+	std::string path;    // as given; empty when the option is absent
+	std::string target;  // the file replaced: the path, or where its symbolic links lead
+	bool exists = false; // `st` describes the target
+	struct stat st = {};
+	int stream = -1;       // the path is the tool's stdout (1) or stderr (2): written to that descriptor
+	bool in_place = false; // a character device or a FIFO: opened and written directly
+	std::string temp;      // the temporary file while it exists
+};
+
+// Temporary files to remove when a signal ends the tool before they are renamed; slot 0 --svg, 1 -o.
+char pending_temp[2][PATH_MAX];
+
+extern "C" void remove_temps_and_die(int signal_number) {
+	for (char* path : pending_temp)
+		if (path[0]) unlink(path);
+	signal(signal_number, SIG_DFL);
+	raise(signal_number);
+}
+
+void set_pending(int slot, const std::string& path) {
+	pending_temp[slot][0] = 0;
+	if (path.size() < sizeof(pending_temp[slot])) memcpy(pending_temp[slot], path.c_str(), path.size() + 1);
+}
+
+// A file-system identity for comparing paths: "device:inode" of an existing file, else the path with its
+// folder resolved.
+std::string identity(const std::string& path) {
+	struct stat st;
+	if (stat(path.c_str(), &st) == 0) return std::to_string(st.st_dev) + ":" + std::to_string(st.st_ino);
+	size_t slash = path.rfind('/');
+	std::string folder = slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
+	char* resolved = realpath(folder.c_str(), nullptr);
+	std::string id = std::string(resolved ? resolved : folder.c_str()) + "/" + path.substr(slash + 1);
+	free(resolved);
+	return id;
+}
+
+// Decides how `o.path` is written (see above); false with a message for a path that cannot be written.
+bool resolve_output(Output& o, std::string& error) {
+	struct stat st;
+	if (lstat(o.path.c_str(), &st) != 0) {
+		if (errno != ENOENT) {
+			error = o.path + ": cannot open for writing: " + strerror(errno);
+			return false;
+		}
+		o.target = o.path; // a new file
+		return true;
+	}
+	o.target = o.path;
+	bool link = S_ISLNK(st.st_mode);
+	if (link && stat(o.path.c_str(), &st) != 0) {
+		error = o.path + ": a symbolic link that leads nowhere (" + strerror(errno) + ")";
 		return false;
 	}
-	errno = 0;
-	bool written = fwrite(text.data(), 1, text.size(), file) == text.size();
-	int code = errno;
-	if (fclose(file) != 0) {
-		written = false;
-		if (!code) code = errno;
+	o.exists = true;
+	o.st = st;
+	for (int fd : {STDOUT_FILENO, STDERR_FILENO}) {
+		struct stat standard;
+		if (fstat(fd, &standard) == 0 && standard.st_dev == st.st_dev && standard.st_ino == st.st_ino) {
+			o.stream = fd;
+			return true;
+		}
 	}
-	if (!written) {
-		error = path + ": cannot write: " + strerror(code ? code : EIO);
-		remove(path.c_str());
+	if (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode)) {
+		o.in_place = true;
+		return true;
 	}
-	return written;
+	if (!S_ISREG(st.st_mode)) {
+		error = o.path + (S_ISDIR(st.st_mode) ? ": is a directory" : ": not a file, a character device or a FIFO");
+		return false;
+	}
+	if (link) {
+		char* resolved = realpath(o.path.c_str(), nullptr);
+		if (!resolved) {
+			error = o.path + ": cannot follow the symbolic link: " + strerror(errno);
+			return false;
+		}
+		o.target = resolved;
+		free(resolved);
+	}
+	return true;
+}
+
+// Writes all of `text` to fd; false with errno set on failure.
+bool write_all(int fd, const std::string& text) {
+	const char* p = text.data();
+	size_t left = text.size();
+	while (left > 0) {
+		ssize_t n = write(fd, p, left);
+		if (n < 0 && errno == EINTR) continue;
+		if (n <= 0) {
+			if (n == 0) errno = EIO;
+			return false;
+		}
+		p += n;
+		left -= size_t(n);
+	}
+	return true;
+}
+
+// Removes the output's temporary file, if it has one.
+void discard(Output& o, int slot) {
+	if (o.temp.empty()) return;
+	unlink(o.temp.c_str());
+	o.temp.clear();
+	pending_temp[slot][0] = 0;
+}
+
+// Step 1 for a file: the whole text in a temporary file next to the target, on disk and closed.
+bool prepare(Output& o, int slot, const std::string& text, std::string& error) {
+	if (o.path.empty() || o.stream >= 0 || o.in_place) return true;
+	size_t slash = o.target.rfind('/');
+	std::string folder = slash == std::string::npos ? "" : o.target.substr(0, slash + 1);
+	std::string base = o.target.substr(slash == std::string::npos ? 0 : slash + 1);
+	std::string name = folder + "." + base.substr(0, 100) + ".skelfit-XXXXXX";
+	std::vector<char> buffer(name.begin(), name.end());
+	buffer.push_back(0);
+	int fd = mkstemp(buffer.data());
+	if (fd < 0) {
+		error = o.path + ": cannot open for writing: " + strerror(errno);
+		return false;
+	}
+	o.temp = buffer.data();
+	set_pending(slot, o.temp);
+	// The mode of the file replaced, or of a new file (0666 less the umask); the owner kept when allowed.
+	mode_t mode = o.st.st_mode & 07777;
+	if (!o.exists) {
+		mode_t mask = umask(0);
+		umask(mask);
+		mode = 0666 & ~mask;
+	}
+	int code = fchmod(fd, mode) == 0 ? 0 : errno;
+	if (o.exists && (o.st.st_uid != geteuid() || o.st.st_gid != getegid())) {
+		int refused = fchown(fd, o.st.st_uid, o.st.st_gid); // allowed to root; otherwise the file is the caller's
+		(void)refused;
+	}
+	if (!code && (!write_all(fd, text) || fsync(fd) != 0)) code = errno;
+	if (close(fd) != 0 && !code) code = errno;
+	if (code) {
+		discard(o, slot);
+		error = o.path + ": cannot write: " + strerror(code);
+		return false;
+	}
+	return true;
+}
+
+// Step 2 for a device, a FIFO or a standard stream: the text written there directly.
+bool write_in_place(Output& o, const std::string& text, std::string& error) {
+	int fd = o.stream;
+	if (fd < 0) {
+		fd = open(o.path.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);
+		if (fd < 0) {
+			error = o.path + ": cannot open for writing: " + strerror(errno);
+			return false;
+		}
+	}
+	int code = write_all(fd, text) ? 0 : errno;
+	if (fd != o.stream && close(fd) != 0 && !code) code = errno;
+	if (code) error = o.path + ": cannot write: " + strerror(code);
+	return code == 0;
+}
+
+// Step 3 for a file: the temporary file renamed over the target.
+bool commit(Output& o, int slot, std::string& error) {
+	if (o.temp.empty()) return true;
+	if (rename(o.temp.c_str(), o.target.c_str()) != 0) {
+		int code = errno;
+		discard(o, slot);
+		error = o.path + ": cannot replace: " + strerror(code);
+		return false;
+	}
+	o.temp.clear();
+	pending_temp[slot][0] = 0;
+	return true;
 }
 
 // [SECTION] --report
@@ -424,7 +639,9 @@ std::string svg_subtitle(const skelfit_report& r) {
 
 } // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv, Output outputs[2]) {
 	Arguments args;
 	std::string error;
 	if (!parse_arguments(argc, argv, args, error)) return fail(exit_usage, error);
@@ -437,6 +654,37 @@ int main(int argc, char** argv) {
 		printf("skelfit %d.%d.%d (library %u.%u.%u)\n", SKELFIT_VERSION_MAJOR, SKELFIT_VERSION_MINOR,
 		       SKELFIT_VERSION_PATCH, v >> 16, (v >> 8) & 255u, v & 255u);
 		return 0;
+	}
+
+	// The outputs, checked before anything is read: writable kinds, the -o format, none of them an input.
+	Output& svg = outputs[0];
+	Output& out = outputs[1];
+	svg.option = "--svg";
+	svg.path = args.svg;
+	out.option = "-o";
+	out.path = args.output;
+	for (int slot = 0; slot < 2; slot++)
+		if (!outputs[slot].path.empty() && !resolve_output(outputs[slot], error)) return fail(exit_io, error);
+	const std::string* inputs[2] = {&args.mesh, &args.rough};
+	for (int slot = 0; slot < 2; slot++) {
+		const Output& o = outputs[slot];
+		if (o.path.empty() || o.stream >= 0 || o.in_place) continue;
+		std::string id = identity(o.target);
+		for (int i = 0; i < 2; i++)
+			if (!inputs[i]->empty() && identity(*inputs[i]) == id)
+				return fail(exit_usage, o.option + " " + o.path + " is the input " + *inputs[i] + " (it would be replaced)");
+		if (slot == 1 && !svg.path.empty() && svg.stream < 0 && !svg.in_place && identity(svg.target) == id)
+			return fail(exit_usage, "-o and --svg name the same file " + o.path);
+	}
+
+	bool json = ends_with(args.output, ".json");
+	if (!out.path.empty() && out.stream < 0 && !out.in_place && !json && !ends_with(args.output, ".joints")) {
+		size_t dot = args.output.rfind('.'), slash = args.output.rfind('/');
+		bool has_extension = dot != std::string::npos && (slash == std::string::npos || dot > slash);
+		return fail(exit_usage, "-o " + args.output + ": " +
+		                            (has_extension ? "unknown extension '" + args.output.substr(dot) + "'"
+		                                           : std::string("no extension")) +
+		                            " (use .joints or .json)");
 	}
 
 	// Inputs: the mesh and the optional rough skeleton.
@@ -473,12 +721,15 @@ int main(int argc, char** argv) {
 			message += std::string(" (stage ") + stage_name(report.failed_stage) + ")";
 		std::string detail(report.message, strnlen(report.message, sizeof(report.message)));
 		if (!detail.empty()) message += ": " + detail;
-		return fail(exit_fit, message);
+		// Hints the CLI's own checks let through but the library refuses are still a usage error.
+		return fail(status == SKELFIT_ERROR_INVALID_OPTIONS ? exit_usage : exit_fit, message);
 	}
 
-	// Output, written only now that everything has succeeded: the picture first, so that a failure to write it
-	// leaves stdout empty; a later failure removes it again.
-	if (!args.svg.empty()) {
+	// Output, written only now that everything has succeeded, in three steps so that a failure leaves every
+	// existing file as it was and stdout empty: the files complete in their temporary files, then the devices
+	// and stdout, then the renames.
+	std::string svg_text;
+	if (!svg.path.empty()) {
 		skelfit_svg::Input picture;
 		picture.positions = mesh.positions.data();
 		picture.vertex_count = mesh.positions.size() / 3;
@@ -489,28 +740,49 @@ int main(int argc, char** argv) {
 		picture.report = &report;
 		picture.title = "skelfit: " + args.mesh;
 		picture.subtitle = svg_subtitle(report);
-		if (!write_file(args.svg, skelfit_svg::render(picture).svg, error)) return fail(exit_io, error);
+		svg_text = skelfit_svg::render(picture).svg;
 	}
-	auto undo_svg = [&args]() {
-		if (!args.svg.empty()) remove(args.svg.c_str());
-	};
 	char version[32];
 	snprintf(version, sizeof(version), "%d.%d.%d", SKELFIT_VERSION_MAJOR, SKELFIT_VERSION_MINOR, SKELFIT_VERSION_PATCH);
-	std::string text = ends_with(args.output, ".json")
-	                       ? format_json(args.mesh, version, joints.data(), joint_count, report)
-	                       : std::string("# skelfit ") + version + ": H-Anim joints fitted to " + args.mesh +
-	                             "\n# name x y z parent (mesh units)\n" +
-	                             skelfit_io::format_joints(joints.data(), joint_count);
-	if (args.output.empty()) {
-		if (fwrite(text.data(), 1, text.size(), stdout) != text.size() || fflush(stdout) != 0) {
-			undo_svg();
-			return fail(exit_io, std::string("cannot write to stdout: ") + strerror(errno));
-		}
-		return 0;
+	std::string text = json ? format_json(args.mesh, version, joints.data(), joint_count, report)
+	                        : std::string("# skelfit ") + version + ": H-Anim joints fitted to " + printable(args.mesh) +
+	                              "\n# name x y z parent (mesh units)\n" +
+	                              skelfit_io::format_joints(joints.data(), joint_count);
+	const std::string* texts[2] = {&svg_text, &text};
+	bool ok = true;
+	for (int slot = 0; slot < 2 && ok; slot++) ok = prepare(outputs[slot], slot, *texts[slot], error);
+	for (int slot = 0; slot < 2 && ok; slot++)
+		if (outputs[slot].stream >= 0 || outputs[slot].in_place) ok = write_in_place(outputs[slot], *texts[slot], error);
+	if (ok && out.path.empty() && (fwrite(text.data(), 1, text.size(), stdout) != text.size() || fflush(stdout) != 0)) {
+		error = std::string("cannot write to stdout: ") + strerror(errno);
+		ok = false;
 	}
-	if (!write_file(args.output, text, error)) {
-		undo_svg();
+	for (int slot = 0; slot < 2 && ok; slot++) ok = commit(outputs[slot], slot, error);
+	if (!ok) {
+		for (int slot = 0; slot < 2; slot++) discard(outputs[slot], slot);
 		return fail(exit_io, error);
 	}
 	return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+	// A write beyond `ulimit -f` fails with EFBIG and is reported, instead of SIGXFSZ ending the tool.
+	signal(SIGXFSZ, SIG_IGN);
+	// The signals that end the tool remove its temporary files first (a signal the caller ignores stays ignored).
+	for (int signal_number : {SIGHUP, SIGINT, SIGPIPE, SIGTERM}) {
+		struct sigaction action = {}, before = {};
+		action.sa_handler = remove_temps_and_die;
+		sigemptyset(&action.sa_mask);
+		if (sigaction(signal_number, &action, &before) == 0 && before.sa_handler == SIG_IGN)
+			sigaction(signal_number, &before, nullptr);
+	}
+	Output outputs[2];
+	try {
+		return run(argc, argv, outputs);
+	} catch (const std::bad_alloc&) {
+		for (int slot = 0; slot < 2; slot++) discard(outputs[slot], slot);
+		return fail(exit_io, "out of memory");
+	}
 }

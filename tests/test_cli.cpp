@@ -1,7 +1,11 @@
 // The command-line tool build/skelfit (SKELFIT_TOOL): exit statuses, the one-line error contract, empty stdout
 // on failure, .joints output that reads back and equals the library's own result, and the --svg picture
 // (examples/svg.hpp): its structure, where it puts the joints, and its silhouette.
+#include <dirent.h>
 #include <doctest/doctest.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -24,7 +28,19 @@
 
 namespace {
 
-// A fresh folder under /tmp, removed with the files written through it.
+// The names in a folder, sorted, without "." and "..".
+std::vector<std::string> folder_names(const std::string& folder) {
+	std::vector<std::string> names;
+	if (DIR* d = opendir(folder.c_str())) {
+		while (dirent* e = readdir(d))
+			if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0) names.push_back(e->d_name);
+		closedir(d);
+	}
+	std::sort(names.begin(), names.end());
+	return names;
+}
+
+// A fresh folder under /tmp, removed with everything in it (files, links, FIFOs, empty folders).
 struct TempDir {
 	std::string path;
 	std::vector<std::string> files;
@@ -33,8 +49,10 @@ struct TempDir {
 		if (mkdtemp(name)) path = name;
 	}
 	~TempDir() {
-		for (const std::string& f : files) remove(f.c_str());
-		if (!path.empty()) rmdir(path.c_str());
+		if (path.empty()) return;
+		for (const std::string& n : folder_names(path))
+			if (unlink((path + "/" + n).c_str()) != 0) rmdir((path + "/" + n).c_str());
+		rmdir(path.c_str());
 	}
 	std::string file(const std::string& name) {
 		std::string p = path + "/" + name;
@@ -72,10 +90,12 @@ struct Result {
 	}
 };
 
-// Runs the tool with the given (already shell-safe) arguments, capturing stdout and stderr.
-Result run(TempDir& dir, const std::string& arguments) {
+// Runs the tool with the given (already shell-safe) arguments, capturing stdout and stderr; `prefix` goes
+// before the command (a "ulimit -f 8;" or a "timeout 20").
+Result run(TempDir& dir, const std::string& arguments, const std::string& prefix = "") {
 	std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-	std::string command = std::string("'") + SKELFIT_TOOL + "' " + arguments + " >'" + out + "' 2>'" + err + "'";
+	std::string command =
+	    prefix + " '" + SKELFIT_TOOL + "' " + arguments + " >'" + out + "' 2>'" + err + "'";
 	int raw = std::system(command.c_str());
 	Result r;
 	if (raw != -1 && WIFEXITED(raw)) r.status = WEXITSTATUS(raw);
@@ -612,4 +632,250 @@ TEST_CASE("svg: the views follow the body frame, whatever the mesh axes") {
 	// The title is escaped: markup, a control character and a byte that is not UTF-8.
 	CHECK(picture.svg.find("a&lt;b&gt;&amp;&quot;c&apos;?\?</text>") != std::string::npos);
 	CHECK(picture.svg.find("<b>") == std::string::npos);
+}
+
+// [SECTION] The tool never destroys a file it did not create (issue 14, items 6 and 7)
+
+namespace {
+
+bool is_symlink(const std::string& path) {
+	struct stat st;
+	return lstat(path.c_str(), &st) == 0 && S_ISLNK(st.st_mode);
+}
+
+bool is_char_device(const std::string& path) {
+	struct stat st;
+	return lstat(path.c_str(), &st) == 0 && S_ISCHR(st.st_mode);
+}
+
+// Whether the tests run under AddressSanitizer, which cannot start under `ulimit -v`.
+bool under_asan() {
+#if defined(__SANITIZE_ADDRESS__)
+	return true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+	return true;
+#endif
+#endif
+	return false;
+}
+
+} // namespace
+
+TEST_CASE("cli: an output that is an input, by name, hard link or symbolic link, is refused with exit 2") {
+	TempDir dir;
+	REQUIRE(!dir.path.empty());
+	std::string mesh = dir.file("human.obj");
+	write_human(mesh);
+	const std::string mesh_text = read_text(mesh);
+	REQUIRE(mesh_text.size() > 100000);
+	std::string rough_text = "humanoid_root 0 0.9 0\n";
+	std::string rough = dir.write("rough.joints", rough_text);
+	REQUIRE(link(mesh.c_str(), (dir.path + "/hard.joints").c_str()) == 0);
+	REQUIRE(symlink(mesh.c_str(), (dir.path + "/soft.json").c_str()) == 0);
+	std::string m = "'" + mesh + "'", d = "'" + dir.path + "/";
+	// --svg over the mesh with a failing -o: the old tool wrote the picture over the mesh, then removed it.
+	const char* cases[][2] = {{"-o ", "human.obj'"},
+	                          {"-o ", "hard.joints'"},
+	                          {"-o ", "soft.json'"},
+	                          {"--svg ", "human.obj' -o /nonexistent/fit.joints"},
+	                          {"--svg ", "soft.json'"},
+	                          {"-s 'rough.joints' -o ", "rough.joints'"}};
+	for (const auto& c : cases) {
+		std::string arguments = m + " " + c[0] + d + c[1];
+		if (strncmp(c[0], "-s", 2) == 0) arguments = m + " -s " + d + "rough.joints' -o " + d + c[1];
+		CAPTURE(arguments);
+		Result r = run(dir, arguments);
+		check_failure(r, 2);
+		CHECK(r.err.find("is the input") != std::string::npos);
+		CHECK(read_text(mesh) == mesh_text);
+		CHECK(read_text(rough) == rough_text);
+		CHECK(is_symlink(dir.path + "/soft.json"));
+	}
+	// -o and --svg on one new file.
+	Result same = run(dir, m + " -o " + d + "fit.json' --svg " + d + "fit.json'");
+	check_failure(same, 2);
+	CHECK(same.err.find("the same file") != std::string::npos);
+	CHECK(!skelfit_test::file_exists(dir.path + "/fit.json"));
+}
+
+TEST_CASE("cli: a write that fails (ulimit -f) leaves the file and its link as they were: exit 3, no temporary") {
+	TempDir dir;
+	REQUIRE(!dir.path.empty());
+	std::string mesh = dir.file("human.obj");
+	write_human(mesh);
+	std::string json = dir.file("fit.json");
+	std::string m = "'" + mesh + "'";
+	Result whole = run(dir, m + " -o '" + json + "'");
+	REQUIRE(whole.status == 0);
+	REQUIRE(read_text(json).size() > 16384); // beyond the limit below in dash's and bash's units alike
+	const std::string old_text = "an older result\n";
+	dir.write("fit.json", old_text);
+	REQUIRE(symlink("fit.json", (dir.path + "/link.json").c_str()) == 0);
+	std::vector<std::string> before = folder_names(dir.path);
+	// 8 blocks: 4 KiB in dash (/bin/sh on Debian), 8 KiB in bash. The old tool died of SIGXFSZ (exit 153)
+	// and left the file cut at the limit.
+	const char* targets[] = {"fit.json", "link.json"};
+	for (const char* target : targets) {
+		CAPTURE(target);
+		Result r = run(dir, m + " -o '" + dir.path + "/" + target + "'", "ulimit -f 8;");
+		check_failure(r, 3);
+		CHECK(r.err == "skelfit: " + dir.path + "/" + target + ": cannot write: File too large\n");
+		CHECK(read_text(json) == old_text);
+		CHECK(is_symlink(dir.path + "/link.json"));
+		CHECK(folder_names(dir.path) == before);
+	}
+	// A picture that cannot be written leaves the joints file untouched too.
+	Result svg = run(dir, m + " -o '" + json + "' --svg '" + dir.path + "/fit.svg'", "ulimit -f 8;");
+	check_failure(svg, 3);
+	CHECK(read_text(json) == old_text);
+	CHECK(folder_names(dir.path) == before);
+}
+
+TEST_CASE("cli: a device as -o is written in place and never removed: /dev/null, a link to /dev/full") {
+	TempDir dir;
+	REQUIRE(!dir.path.empty());
+	std::string mesh = dir.file("human.obj");
+	write_human(mesh);
+	Result null = run(dir, "'" + mesh + "' -o /dev/null");
+	CHECK(null.status == 0);
+	CHECK(null.out.empty());
+	CHECK(is_char_device("/dev/null"));
+	// The old tool removed the link after the failed write (the device itself as root, given directly).
+	std::string link = dir.path + "/full.joints";
+	REQUIRE(symlink("/dev/full", link.c_str()) == 0);
+	Result full = run(dir, "'" + mesh + "' -o '" + link + "'");
+	check_failure(full, 3);
+	CHECK(full.err == "skelfit: " + link + ": cannot write: No space left on device\n");
+	CHECK(is_symlink(link));
+	CHECK(is_char_device("/dev/full"));
+}
+
+TEST_CASE("cli: as root, a failing write to a device node of the test's own leaves the node") {
+	TempDir dir;
+	REQUIRE(!dir.path.empty());
+	std::string node = dir.path + "/full";
+	if (geteuid() != 0 || mknod(node.c_str(), S_IFCHR | 0666, makedev(1, 7)) != 0) {
+		MESSAGE("skipped: not root (mknod of a /dev/full node is for root)");
+		return;
+	}
+	int fd = open(node.c_str(), O_WRONLY);
+	if (fd < 0) {
+		MESSAGE("skipped: /tmp does not allow device nodes (nodev)");
+		return;
+	}
+	close(fd);
+	std::string mesh = dir.file("human.obj");
+	write_human(mesh);
+	Result r = run(dir, "'" + mesh + "' -o '" + node + "'");
+	check_failure(r, 3);
+	CHECK(r.err == "skelfit: " + node + ": cannot write: No space left on device\n");
+	CHECK(is_char_device(node));
+}
+
+TEST_CASE("cli: -o /dev/stdout writes to stdout, appending where stdout is a file opened to append") {
+	TempDir dir;
+	REQUIRE(!dir.path.empty());
+	std::string mesh = dir.file("human.obj");
+	write_human(mesh);
+	Result plain = run(dir, "'" + mesh + "'");
+	REQUIRE(plain.status == 0);
+	std::string log = dir.write("log.txt", "kept\n"), err = dir.file("err.txt");
+	std::string command =
+	    std::string("'") + SKELFIT_TOOL + "' '" + mesh + "' -o /dev/stdout >>'" + log + "' 2>'" + err + "'";
+	int raw = std::system(command.c_str());
+	CHECK((raw != -1 && WIFEXITED(raw) && WEXITSTATUS(raw) == 0));
+	CHECK(read_text(log) == "kept\n" + plain.out); // the old tool truncated the file
+	CHECK(read_text(err).empty());
+}
+
+TEST_CASE("cli: -o through a symbolic link replaces what it leads to, keeping the link and the mode") {
+	TempDir dir;
+	REQUIRE(!dir.path.empty());
+	std::string mesh = dir.file("human.obj");
+	write_human(mesh);
+	Result plain = run(dir, "'" + mesh + "'");
+	REQUIRE(plain.status == 0);
+	std::string real = dir.write("real.joints", "old\n"), link = dir.path + "/link.joints";
+	REQUIRE(chmod(real.c_str(), 0640) == 0);
+	REQUIRE(symlink("real.joints", link.c_str()) == 0);
+	Result r = run(dir, "'" + mesh + "' -o '" + link + "'");
+	CHECK(r.status == 0);
+	CHECK(is_symlink(link));
+	CHECK(read_text(real) == plain.out);
+	struct stat st;
+	REQUIRE(stat(real.c_str(), &st) == 0);
+	CHECK((st.st_mode & 0777) == 0640);
+	// A new file gets 0666 less the umask, as any file the shell creates.
+	std::string fresh = dir.path + "/fresh.joints";
+	CHECK(run(dir, "'" + mesh + "' -o '" + fresh + "'").status == 0);
+	mode_t mask = umask(0);
+	umask(mask);
+	REQUIRE(stat(fresh.c_str(), &st) == 0);
+	CHECK((st.st_mode & 0777) == (0666 & ~mask));
+	// A link that leads nowhere is refused; the old tool created the file it names.
+	std::string dangling = dir.path + "/dangling.joints";
+	REQUIRE(symlink("nowhere.joints", dangling.c_str()) == 0);
+	Result d = run(dir, "'" + mesh + "' -o '" + dangling + "'");
+	check_failure(d, 3);
+	CHECK(d.err.find("a symbolic link that leads nowhere") != std::string::npos);
+	CHECK(!skelfit_test::file_exists(dir.path + "/nowhere.joints"));
+}
+
+// [SECTION] Meshes the reader refuses (issue 14, item 8)
+
+TEST_CASE("cli: a mesh or skeleton that is not a regular file (/dev/zero, a FIFO, a folder) is refused at once") {
+	TempDir dir;
+	REQUIRE(!dir.path.empty());
+	std::string fifo = dir.path + "/pipe.obj";
+	REQUIRE(mkfifo(fifo.c_str(), 0600) == 0);
+	std::string mesh = dir.write("t.obj", triangle_obj);
+	// The old tool read /dev/zero until memory ran out and waited for a writer on the FIFO: `timeout` ends it.
+	const std::string inputs[] = {"/dev/zero", fifo};
+	for (const std::string& input : inputs) {
+		CAPTURE(input);
+		Result r = run(dir, "'" + input + "'", "timeout 10");
+		check_failure(r, 3);
+		CHECK(r.err == "skelfit: " + input + ": not a regular file (a device, a FIFO or a socket)\n");
+		Result s = run(dir, "'" + mesh + "' -s '" + input + "'", "timeout 10");
+		check_failure(s, 3);
+		CHECK(s.err == "skelfit: " + input + ": not a regular file (a device, a FIFO or a socket)\n");
+	}
+	Result folder = run(dir, "'" + dir.path + "'", "timeout 10");
+	check_failure(folder, 3);
+	CHECK(folder.err == "skelfit: " + dir.path + ": is a directory, not a file\n");
+}
+
+TEST_CASE("cli: a mesh file over the size limit is refused without reading it") {
+	TempDir dir;
+	REQUIRE(!dir.path.empty());
+	// A sparse file one byte over the limit: no disk space, and the old tool would have read 8 GiB of zeros.
+	std::string big = dir.file("big.obj");
+	int fd = open(big.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+	REQUIRE(fd >= 0);
+	bool sized = ftruncate(fd, off_t(skelfit_io::max_obj_file_bytes + 1)) == 0;
+	close(fd);
+	REQUIRE(sized);
+	Result r = run(dir, "'" + big + "'", "timeout 10");
+	check_failure(r, 3);
+	CHECK(r.err == "skelfit: " + big + ": larger than the limit of 8192 MiB\n");
+}
+
+TEST_CASE("cli: running out of memory while reading the mesh is reported: 'out of memory reading MESH', exit 3") {
+	if (under_asan()) {
+		MESSAGE("skipped: AddressSanitizer cannot run under ulimit -v");
+		return;
+	}
+	TempDir dir;
+	REQUIRE(!dir.path.empty());
+	// 6 million triangles need 72 MB of indices, beyond a 64 MiB address space (the tool itself needs under 8).
+	std::string text = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+	text.reserve(text.size() + 6000000 * 8);
+	for (int i = 0; i < 6000000; i++) text += "f 1 2 3\n";
+	std::string mesh = dir.write("faces.obj", text);
+	text = std::string();
+	// The old tool aborted on an uncaught std::bad_alloc (exit 134, no message).
+	Result r = run(dir, "'" + mesh + "'", "ulimit -v 65536;");
+	check_failure(r, 3);
+	CHECK(r.err == "skelfit: out of memory reading " + mesh + "\n");
 }
