@@ -10,10 +10,12 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "skelfit.hpp"
@@ -99,11 +101,12 @@ const char* const point_names[SKELFIT_POINT_COUNT] = {
 
 // [SECTION] Text helpers
 
-inline void number(std::string& s, double v) {
-	char buffer[32];
-	if (std::fabs(v) < 0.05) v = 0;
-	snprintf(buffer, sizeof(buffer), "%.1f", v);
-	s += buffer;
+// v with `decimals` decimals, whatever the C locale (std::to_chars, not printf: no "0,5" under a comma locale).
+inline void number(std::string& s, double v, int decimals = 1) {
+	char buffer[400];
+	if (decimals == 1 && std::fabs(v) < 0.05) v = 0;
+	std::to_chars_result r = std::to_chars(buffer, buffer + sizeof(buffer), v, std::chars_format::fixed, decimals);
+	s.append(buffer, r.ec == std::errc() ? r.ptr : buffer);
 }
 
 // ` name="v"` with one decimal.
@@ -376,7 +379,6 @@ inline void overlay(std::string& s, const Input& in, const View& view, bool labe
 	}
 	// Joints, coloured by how they were placed.
 	s += "<g class=\"joints\">\n";
-	char buffer[64];
 	for (uint32_t i = 0; i < in.joint_count; i++) {
 		if (!valid(i)) continue;
 		s += "<circle class=\"joint ";
@@ -384,9 +386,9 @@ inline void overlay(std::string& s, const Input& in, const View& view, bool labe
 		s += '"';
 		attribute(s, "cx", view.x(joints[i].position));
 		attribute(s, "cy", view.y(joints[i].position));
-		snprintf(buffer, sizeof(buffer), ": %s, confidence %.2f", joint_class(joints[i].flags),
-		         double(joints[i].confidence));
-		s += " r=\"3.2\"><title>" + joint_label(joints[i].id) + buffer + "</title></circle>\n";
+		s += " r=\"3.2\"><title>" + joint_label(joints[i].id) + ": " + joint_class(joints[i].flags) + ", confidence ";
+		number(s, double(joints[i].confidence), 2);
+		s += "</title></circle>\n";
 	}
 	s += "</g>\n";
 	// Characteristic points as crosses, labelled away from the spine: a point behind the vertebral joint

@@ -879,3 +879,62 @@ TEST_CASE("cli: running out of memory while reading the mesh is reported: 'out o
 	check_failure(r, 3);
 	CHECK(r.err == "skelfit: out of memory reading " + mesh + "\n");
 }
+
+// [SECTION] Smaller edges (issue 14, item 9)
+
+TEST_CASE("cli: -o '' and an -o without .joints or .json are usage errors naming the extensions") {
+	TempDir dir;
+	REQUIRE(!dir.path.empty());
+	std::string mesh = dir.write("t.obj", triangle_obj);
+	// The old tool wrote to stdout for -o "" and .joints text into any other name.
+	Result empty = run(dir, "'" + mesh + "' -o ''");
+	check_failure(empty, 2);
+	CHECK(empty.err == "skelfit: -o needs a file name\n");
+	check_failure(run(dir, "'" + mesh + "' --output="), 2);
+	const char* names[][2] = {{"fit.txt", "unknown extension '.txt'"}, {"fit", "no extension"}, {"a.b/fit", "no extension"}};
+	for (const auto& n : names) {
+		std::string out = dir.path + "/" + n[0];
+		CAPTURE(out);
+		Result r = run(dir, "'" + mesh + "' -o '" + out + "'");
+		check_failure(r, 2);
+		CHECK(r.err == "skelfit: -o " + out + ": " + n[1] + " (use .joints or .json)\n");
+		CHECK(!skelfit_test::file_exists(out));
+	}
+}
+
+TEST_CASE("cli: a hint too short to normalise and nearly parallel hints are usage errors, exit 2") {
+	TempDir dir;
+	REQUIRE(!dir.path.empty());
+	std::string mesh = dir.write("t.obj", triangle_obj);
+	// The library refuses these (SKELFIT_ERROR_INVALID_OPTIONS); the old tool let them through to exit 4.
+	const char* hints[][2] = {{"--up 1e-30,0,0", "--up is too short"},
+	                          {"--front=0,0,-1e-25", "--front is too short"},
+	                          {"--up 0,1,0 --front 0.0001,1,0", "parallel"},
+	                          {"--up 0,1,0 --front 0.01,-1,0", "parallel"}};
+	for (const auto& h : hints) {
+		CAPTURE(h[0]);
+		Result r = run(dir, "'" + mesh + "' " + h[0]);
+		check_failure(r, 2);
+		CHECK(r.err.find(h[1]) != std::string::npos);
+	}
+	// Two degrees apart is a hint like any other: the fit of a triangle fails (exit 4), not the arguments.
+	check_failure(run(dir, "'" + mesh + "' --up 0,1,0 --front 0.035,1,0"), 4);
+}
+
+TEST_CASE("cli: a file name with a newline or a terminal escape is printed escaped, the message one line") {
+	TempDir dir;
+	REQUIRE(!dir.path.empty());
+	std::string name = dir.path + "/a\nb\x1b[31m.obj";
+	Result r = run(dir, "'" + name + "'");
+	check_failure(r, 3); // one line on stderr: the old tool printed two
+	CHECK(r.err == "skelfit: " + dir.path + "/a\\nb\\x1b[31m.obj: cannot open: No such file or directory\n");
+	// In the .joints header comment too, so that the file reads back.
+	std::string mesh = dir.file("human\n.obj");
+	write_human(mesh);
+	Result ok = run(dir, "'" + mesh + "'");
+	REQUIRE(ok.status == 0);
+	std::vector<skelfit_io::NamedJoint> joints;
+	std::string error;
+	CHECK(skelfit_io::parse_joints(ok.out.data(), ok.out.size(), "stdout", joints, error));
+	CHECK(joints.size() == SKELFIT_JOINT_COUNT);
+}

@@ -3,9 +3,11 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <clocale>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <map>
 #include <string>
 #include <utility>
@@ -13,6 +15,7 @@
 
 #include "examples/decimate.hpp"
 #include "examples/obj_io.hpp"
+#include "examples/svg.hpp"
 #include "tests/test_util.hpp"
 
 namespace {
@@ -386,4 +389,194 @@ TEST_CASE("decimate: a closed sphere keeps its shape, stays closed and 2-manifol
 	skelfit_io::ObjMesh a = skelfit_io::decimate(m, 700), b = skelfit_io::decimate(m, 700);
 	CHECK(a.indices == b.indices);
 	CHECK(a.positions == b.positions);
+}
+
+// [SECTION] Issue 14: the byte order mark, streaming, the locale
+
+namespace {
+
+// A file in a fresh folder under /tmp, removed with it.
+struct TempFile {
+	std::string folder, path;
+	explicit TempFile(const std::string& text, const char* name = "f.obj") {
+		char templ[] = "/tmp/skelfit_obj_XXXXXX";
+		if (!mkdtemp(templ)) return;
+		folder = templ;
+		path = folder + "/" + name;
+		if (FILE* f = fopen(path.c_str(), "wb")) {
+			fwrite(text.data(), 1, text.size(), f);
+			fclose(f);
+		}
+	}
+	~TempFile() {
+		remove(path.c_str());
+		rmdir(folder.c_str());
+	}
+};
+
+} // namespace
+
+TEST_CASE("obj: a UTF-8 byte order mark is skipped in OBJ and .joints text and files") {
+	const std::string bom = "\xEF\xBB\xBF";
+	// The old reader took "\xEF\xBB\xBFv" for an unknown keyword and dropped the first vertex.
+	Parsed p = parse(bom + "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+	REQUIRE(p.ok);
+	CHECK(p.mesh.positions.size() == 9);
+	CHECK(p.mesh.indices == ids({0, 1, 2}));
+	std::vector<skelfit_io::NamedJoint> joints;
+	std::string error;
+	std::string rough = bom + "root 0 1 0\nhip 0 0.9 0 root\n";
+	REQUIRE(skelfit_io::parse_joints(rough.data(), rough.size(), "r.joints", joints, error));
+	REQUIRE(joints.size() == 2);
+	CHECK(joints[0].name == "root");
+	TempFile obj(bom + "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+	skelfit_io::ObjMesh mesh;
+	REQUIRE(skelfit_io::read_obj_file(obj.path.c_str(), mesh, error));
+	CHECK(mesh.positions.size() == 9);
+	TempFile joints_file(rough, "r.joints");
+	REQUIRE(skelfit_io::read_joints_file(joints_file.path.c_str(), joints, error));
+	CHECK(joints.size() == 2);
+	// Only at the start: a mark inside the text is what it was before.
+	Parsed inside = parse("v 0 0 0\n" + bom + "v 1 0 0\n");
+	REQUIRE(inside.ok);
+	CHECK(inside.mesh.positions.size() == 3);
+}
+
+TEST_CASE("obj: read_obj_file streams the file and reads what parse_obj reads, across block boundaries") {
+	// Over 3 MiB: lines that straddle the reader's 1 MiB blocks, a CRLF split between two of them, a comment
+	// line longer than a block, a last line without its newline, and the line numbers in errors.
+	std::string text = "\xEF\xBB\xBF# start\r\n";
+	for (int i = 0; text.size() < (size_t(1) << 20) - 3; i++)
+		text += "v " + std::to_string(i % 97) + ".25 " + std::to_string(i % 13) + " -" + std::to_string(i % 7) + "\r\n";
+	text += "# " + std::string(size_t(3) << 20, 'x') + "\n";
+	for (int i = 1; i + 2 < 60000; i++)
+		text += "f " + std::to_string(i) + " " + std::to_string(i + 1) + " " + std::to_string(i + 2) + "\n";
+	text += "v 1 2 3";
+	Parsed whole = parse(text, "s.obj");
+	REQUIRE(whole.ok);
+	TempFile file(text, "s.obj");
+	skelfit_io::ObjMesh streamed;
+	std::string error;
+	REQUIRE(skelfit_io::read_obj_file(file.path.c_str(), streamed, error));
+	CHECK(streamed.positions == whole.mesh.positions);
+	CHECK(streamed.indices == whole.mesh.indices);
+	CHECK(streamed.polygons == whole.mesh.polygons);
+	CHECK(streamed.positions.back() == 3.0f);
+	// An error after the long line names the same line either way.
+	std::string bad = text + "\nv 1 x 3\n";
+	Parsed bad_whole = parse(bad, "s.obj");
+	TempFile bad_file(bad, "s.obj");
+	CHECK_FALSE(bad_whole.ok);
+	CHECK_FALSE(skelfit_io::read_obj_file(bad_file.path.c_str(), streamed, error));
+	CHECK(error == bad_file.path + bad_whole.error.substr(strlen("s.obj")));
+}
+
+namespace {
+
+// Switches LC_ALL to a locale whose decimal point is a comma for the test's lifetime, back to "C" after. The
+// locale is made with localedef into a temporary folder (LOCPATH; needs no locale package and no root), else
+// an installed one; `name` is empty when neither is available.
+struct CommaLocale {
+	std::string name, folder;
+	CommaLocale() {
+		char templ[] = "/tmp/skelfit_locale_XXXXXX";
+		if (mkdtemp(templ)) {
+			folder = templ;
+			std::string source = folder + "/comma.src";
+			if (FILE* f = fopen(source.c_str(), "w")) {
+				fputs("LC_NUMERIC\ndecimal_point \",\"\nthousands_sep \".\"\ngrouping 3;3\nEND LC_NUMERIC\n", f);
+				fclose(f);
+			}
+			// localedef warns about the categories left out, and exits 1 for the warnings: its output decides.
+			std::string command = "localedef -c -i '" + source + "' '" + folder + "/comma' >/dev/null 2>&1";
+			if (std::system(command.c_str()) != -1) {
+				setenv("LOCPATH", folder.c_str(), 1);
+				if (use("comma")) return;
+				unsetenv("LOCPATH");
+			}
+		}
+		for (const char* installed : {"de_DE.UTF-8", "de_DE.utf8", "fr_FR.UTF-8", "fr_FR.utf8", "nl_NL.UTF-8"})
+			if (use(installed)) return;
+	}
+	bool use(const char* candidate) {
+		if (!setlocale(LC_ALL, candidate)) return false;
+		if (strcmp(localeconv()->decimal_point, ",") == 0) {
+			name = candidate;
+			return true;
+		}
+		setlocale(LC_ALL, "C");
+		return false;
+	}
+	~CommaLocale() {
+		setlocale(LC_ALL, "C");
+		unsetenv("LOCPATH");
+		if (folder.empty()) return;
+		std::string command = "rm -rf '" + folder + "'";
+		int removed = std::system(command.c_str());
+		(void)removed;
+	}
+};
+
+} // namespace
+
+TEST_CASE("obj: the readers and writers give the same numbers under a locale with a decimal comma") {
+	// Under the C locale first: the texts to compare with.
+	std::string obj = "v 1.5e30 0.5 -2.25e-3\nv 0.1 12345678901234567890123 7e-46\nv 1 0 0\nf 1 2 3\n";
+	Parsed c_parsed = parse(obj);
+	REQUIRE(c_parsed.ok);
+	std::vector<skelfit_joint> joints(SKELFIT_JOINT_COUNT);
+	for (int32_t i = 0; i < SKELFIT_JOINT_COUNT; i++) {
+		joints[size_t(i)].id = i;
+		joints[size_t(i)].parent = skelfit_joint_parent(i);
+		joints[size_t(i)].flags = SKELFIT_JOINT_FLAG_VALID | SKELFIT_JOINT_FLAG_FEATURE;
+		joints[size_t(i)].confidence = 0.75f;
+		for (int k = 0; k < 3; k++) joints[size_t(i)].position[k] = 0.5f + 0.01f * float(i) - 0.3f * float(k);
+	}
+	std::string c_joints = skelfit_io::format_joints(joints.data(), SKELFIT_JOINT_COUNT);
+	std::vector<float> positions = {-0.2f, 0, 0, 0.2f, 0, 0, 0, 0, 1.5f, 0, 0.1f, 0.75f};
+	std::vector<uint32_t> indices = {0, 1, 2, 0, 2, 3, 1, 3, 2, 0, 3, 1};
+	skelfit_report report = {};
+	report.struct_size = sizeof(report);
+	report.frame.up[2] = 1;
+	report.frame.front[1] = -1;
+	report.frame.left[0] = 1;
+	report.frame.height = 1.5f;
+	skelfit_svg::Input input;
+	input.positions = positions.data();
+	input.vertex_count = positions.size() / 3;
+	input.indices = indices.data();
+	input.index_count = indices.size();
+	input.joints = joints.data();
+	input.joint_count = SKELFIT_JOINT_COUNT;
+	input.report = &report;
+	std::string c_svg = skelfit_svg::render(input).svg;
+	REQUIRE(c_svg.find("cx=\"") != std::string::npos);
+	float axis[3] = {};
+	REQUIRE(skelfit_io::parse_axis("0.25,0.5,-1.5", axis));
+
+	CommaLocale comma;
+	if (comma.name.empty()) {
+		MESSAGE("skipped: no locale with a decimal comma (localedef failed and none is installed)");
+		return;
+	}
+	CAPTURE(comma.name);
+	char printed[32];
+	snprintf(printed, sizeof(printed), "%.1f", 0.5);
+	REQUIRE(std::string(printed) == "0,5"); // the C library does follow the locale now
+	// The old reader read "1.5e30" as 1 here (strtod stops at the '.'), the old writers printed "0,5".
+	Parsed p = parse(obj);
+	REQUIRE(p.ok);
+	CHECK(p.mesh.positions == c_parsed.mesh.positions);
+	CHECK(p.mesh.positions[0] == 1.5e30f);
+	CHECK(skelfit_io::format_joints(joints.data(), SKELFIT_JOINT_COUNT) == c_joints);
+	CHECK(skelfit_svg::render(input).svg == c_svg);
+	std::vector<skelfit_io::NamedJoint> named;
+	std::string error;
+	REQUIRE(skelfit_io::parse_joints(c_joints.data(), c_joints.size(), "j", named, error));
+	for (int32_t i = 0; i < SKELFIT_JOINT_COUNT; i++)
+		for (int k = 0; k < 3; k++) CHECK(float(named[size_t(i)].position[k]) == joints[size_t(i)].position[k]);
+	float comma_axis[3] = {};
+	REQUIRE(skelfit_io::parse_axis("0.25,0.5,-1.5", comma_axis));
+	CHECK(comma_axis[2] == axis[2]);
+	CHECK(skelfit_io::number_text(0.5, 1, true) == "0.5");
 }
