@@ -850,6 +850,7 @@ struct Mesh {
 struct PrepareStats {
 	uint32_t welded_vertices = 0, degenerate_triangles = 0, component_count = 0, body_component_count = 0;
 	uint32_t body_triangles = 0, open_edges = 0, filled_holes = 0;
+	size_t hole_search_work = 0; // open edges examined by the hole search (fill_small_holes), a measure of its cost
 	bool parts_dropped = false;
 };
 
@@ -926,9 +927,12 @@ inline void sort3(uint32_t& a, uint32_t& b, uint32_t& c) {
 // back to its start. Scattered holes open every section through them, and the stages that read closed section
 // curves (head slices, envelopes, Plumber loops) then fail or mislead: the probe with 1..5% of a mesh's triangles
 // removed gave wrong skeletons in 197 of 480 runs with no filling, 53 while holes touching at a vertex stayed
-// open, none since. Eyes, mouth and larger openings stay open.
+// open, none since. Eyes, mouth and larger openings stay open. No loop passes through a vertex with more than 8
+// open edges out (a junction of many parts, a fan of spikes: no scattered hole), which keeps the search's work
+// a constant per open edge.
 static bool fill_small_holes(Arena& arena, Mesh& mesh, double diag, PrepareStats& stats) {
 	const size_t kMaxEdges = 16;
+	const uint32_t kMaxBranches = 8;
 	size_t nt = mesh.triangle_count(), nv = mesh.vertices.size();
 	struct HalfEdge {
 		uint64_t key; // undirected edge
@@ -996,16 +1000,19 @@ static bool fill_small_holes(Arena& arena, Mesh& mesh, double diag, PrepareStats
 			loop.clear();
 			if (!loop.push_back(uint32_t(v0))) return false;
 			while (steps++ < 512) {
+				++stats.hole_search_work;
 				uint32_t v = to[path_edge[depth]];
 				if (v == v0) {
 					if (best.empty() || depth + 1 < best.size()) {
 						best.clear();
 						for (size_t d = 0; d <= depth; ++d) best.push_back(path_edge[d]);
 					}
-				} else if (depth + 1 < kMaxEdges && (best.empty() || depth + 2 < best.size())) {
+				} else if (depth + 1 < kMaxEdges && (best.empty() || depth + 2 < best.size()) &&
+				           first[v + 1] - first[v] <= kMaxBranches) {
 					// Next unused edge out of v to a vertex not on the path.
 					bool advanced = false;
 					for (uint32_t& k = branch[depth]; k < first[v + 1]; ++k) {
+						++stats.hole_search_work;
 						if (used[k]) continue;
 						uint32_t w = to[k];
 						bool on_path = false;
@@ -1472,11 +1479,13 @@ struct Section {
 	Buf<Vec3> points;
 	Buf<Loop> loops;
 	uint32_t blob_count = 0;
+	size_t cluster_work = 0; // candidates, loop edges and edge pairs cluster_loops looked at (its cost)
 	explicit Section(Arena& a) : points(a), loops(a) {}
 	void clear() {
 		points.clear();
 		loops.clear();
 		blob_count = 0;
+		cluster_work = 0;
 	}
 };
 
@@ -1678,6 +1687,26 @@ static bool section_mesh(Arena& arena, const Mesh& mesh, const uint32_t* tris, s
 	return !arena.failed;
 }
 
+// Compressed bucket lists (CSR), shared by the slicing indices and cluster_loops: visit(t, emit) calls emit(b) for
+// every bucket b that item t belongs to; afterwards the items of bucket b are items[start[b] .. start[b + 1]).
+template <typename Visit>
+static bool build_buckets(size_t buckets, size_t item_count, Visit visit, Buf<uint32_t>& start, Buf<uint32_t>& items) {
+	if (!start.resize(buckets + 1)) return false;
+	memset(start.data, 0, start.size() * sizeof(uint32_t));
+	for (size_t t = 0; t < item_count; ++t) visit(t, [&](size_t b) { start[b]++; });
+	uint32_t sum = 0;
+	for (size_t b = 0; b <= buckets; ++b) {
+		uint32_t c = start[b];
+		start[b] = sum;
+		sum += c;
+	}
+	if (!items.resize(sum)) return false;
+	for (size_t t = 0; t < item_count; ++t) visit(t, [&](size_t b) { items[start[b]++] = uint32_t(t); });
+	for (size_t b = buckets; b > 0; --b) start[b] = start[b - 1];
+	start[0] = 0;
+	return true;
+}
+
 // 2D coordinates of a point in the plane with orthonormal basis (u, w).
 inline Vec2 plane_coords(Vec3 p, Vec3 u, Vec3 w) {
 	return Vec2(dot(p, u), dot(p, w));
@@ -1728,20 +1757,91 @@ static void cluster_loops(Arena& arena, Section& s, Vec3 n) {
 		all_lo = Vec2(std::min(all_lo.x, lo[i].x), std::min(all_lo.y, lo[i].y));
 		all_hi = Vec2(std::max(all_hi.x, hi[i].x), std::max(all_hi.y, hi[i].y));
 	}
-	// Containment: a loop inside a closed one (a hole, a piece within another).
-	for (size_t i = 0; i < nl; ++i)
-		for (size_t j = i + 1; j < nl; ++j) {
-			const Loop &a = s.loops[i], &b = s.loops[j];
-			if (lo[i].x > hi[j].x || lo[j].x > hi[i].x || lo[i].y > hi[j].y || lo[j].y > hi[i].y) continue;
-			if ((b.closed && point_in_loop(s, b, pc[a.first], u, w)) ||
-			    (a.closed && point_in_loop(s, a, pc[b.first], u, w)))
-				uf.unite(uint32_t(i), uint32_t(j));
+	// Containment: a loop inside a closed one (a hole, a piece within another). Each loop is joined to its
+	// smallest container only, the closed loop of least area at least its own whose box overlaps its box and
+	// that holds its first point: loops that do not cross nest, so every larger container holds that one and
+	// is reached through it; loops that cross are joined below. Candidates come from a grid over the section
+	// (loops whose boxes cover at most 16 cells are listed in them, larger ones in one list sorted by area), and
+	// at most 64 are looked at per loop, so that nested or scattered loops cost a constant each.
+	{
+		const int kMaxCovered = 16, kMaxCandidates = 64;
+		int g = int(std::min(256.0, std::max(1.0, std::sqrt(double(nl)))));
+		double ex = std::max(all_hi.x - all_lo.x, 1e-300), ey = std::max(all_hi.y - all_lo.y, 1e-300);
+		auto cell = [&](double v, double o, double e) { return std::min(g - 1, std::max(0, int((v - o) / e * g))); };
+		Buf<double> area(arena);
+		Buf<uint32_t> large(arena), start(arena), items(arena), cand(arena);
+		if (!area.resize(nl)) return;
+		for (size_t i = 0; i < nl; ++i) {
+			const Loop& l = s.loops[i];
+			double a2 = 0;
+			if (l.closed)
+				for (uint32_t q = 0; q < l.count; ++q) a2 += cross(pc[l.first + q], pc[l.first + (q + 1) % l.count]);
+			area[i] = 0.5 * fabs(a2);
 		}
-	// Crossings: every edge (the closing one of closed loops included) goes into the cells of a uniform grid
+		auto covered = [&](size_t i, int& x0, int& x1, int& y0, int& y1) {
+			x0 = cell(lo[i].x, all_lo.x, ex);
+			x1 = cell(hi[i].x, all_lo.x, ex);
+			y0 = cell(lo[i].y, all_lo.y, ey);
+			y1 = cell(hi[i].y, all_lo.y, ey);
+			return (x1 - x0 + 1) * (y1 - y0 + 1);
+		};
+		size_t cells = size_t(g) * size_t(g);
+		if (!build_buckets(
+		        cells, nl,
+		        [&](size_t i, auto emit) {
+			        int x0, x1, y0, y1;
+			        if (!s.loops[i].closed || covered(i, x0, x1, y0, y1) > kMaxCovered) return;
+			        for (int y = y0; y <= y1; ++y)
+				        for (int x = x0; x <= x1; ++x) emit(size_t(y) * size_t(g) + size_t(x));
+		        },
+		        start, items))
+			return;
+		for (size_t i = 0; i < nl; ++i) {
+			int x0, x1, y0, y1;
+			if (s.loops[i].closed && covered(i, x0, x1, y0, y1) > kMaxCovered) large.push_back(uint32_t(i));
+		}
+		auto by_area = [&](uint32_t x, uint32_t y) { return area[x] != area[y] ? area[x] < area[y] : x < y; };
+		std::sort(large.begin(), large.end(), by_area);
+		if (arena.failed) return;
+		for (size_t i = 0; i < nl; ++i) {
+			const Loop& a = s.loops[i];
+			Vec2 p = pc[a.first];
+			auto fits = [&](uint32_t j) {
+				return j != i && area[j] >= area[i] &&
+				       !(lo[i].x > hi[j].x || lo[j].x > hi[i].x || lo[i].y > hi[j].y || lo[j].y > hi[i].y);
+			};
+			// Small candidates from p's cell, then the large ones from area[i] up, merged by area.
+			size_t c = size_t(cell(p.y, all_lo.y, ey)) * size_t(g) + size_t(cell(p.x, all_lo.x, ex));
+			cand.clear();
+			for (uint32_t k = start[c]; k < start[c + 1]; ++k)
+				if (fits(items[k])) cand.push_back(items[k]);
+			if (arena.failed) return;
+			std::sort(cand.begin(), cand.end(), by_area);
+			uint32_t* big = std::lower_bound(large.begin(), large.end(), uint32_t(i),
+			                                 [&](uint32_t x, uint32_t ref) { return area[x] < area[ref]; });
+			size_t k = 0;
+			for (int looked = 0; looked < kMaxCandidates; ++looked) {
+				bool from_cell = k < cand.size() && (big == large.end() || by_area(cand[k], *big));
+				if (!from_cell && big == large.end()) break;
+				uint32_t j = from_cell ? cand[k++] : *big++;
+				++s.cluster_work;
+				if (!fits(j)) continue;
+				s.cluster_work += s.loops[j].count;
+				if (point_in_loop(s, s.loops[j], p, u, w)) {
+					uf.unite(uint32_t(i), j);
+					break;
+				}
+			}
+		}
+	}
+	// Crossings (none to find when containment left one blob): every edge (the closing one of closed loops
+	// included) goes into the cells of a uniform grid
 	// over the section that its box touches; only edges sharing a cell are tested. Testing all pairs of edges
 	// of overlapping loops was quadratic: on a mesh with holes a section falls into dozens of open chains whose
 	// boxes overlap, and that took seconds per section.
-	if (nl > 1) {
+	bool one_blob = true;
+	for (size_t i = 1; i < nl && one_blob; ++i) one_blob = uf.find(uint32_t(i)) == uf.find(0);
+	if (!one_blob) {
 		size_t edges = 0;
 		for (size_t i = 0; i < nl; ++i) edges += s.loops[i].closed ? s.loops[i].count : s.loops[i].count - 1;
 		int g = int(std::min(256.0, std::max(1.0, std::sqrt(double(edges)))));
@@ -1776,16 +1876,36 @@ static void cluster_loops(Arena& arena, Section& s, Vec3 n) {
 			for (uint32_t p = 0; p < ne; ++p)
 				each_cell(li, p, [&](size_t c) { items[start[c] + count[c]++] = Edge{li, p}; });
 		}
-		for (size_t c = 0; c < cells; ++c)
-			for (uint32_t x = start[c]; x < start[c + 1]; ++x)
-				for (uint32_t y = x + 1; y < start[c + 1]; ++y) {
-					Edge ea = items[x], eb = items[y];
-					if (ea.loop == eb.loop || uf.find(ea.loop) == uf.find(eb.loop)) continue;
+		// Per cell, the edges' blobs are looked up once (again after a join); a cell within one blob is skipped.
+		Buf<uint32_t> root(arena);
+		for (size_t c = 0; c < cells; ++c) {
+			uint32_t c0 = start[c], n_in = start[c + 1] - c0;
+			if (n_in < 2) continue;
+			if (!root.resize(n_in)) return;
+			auto refresh = [&]() {
+				s.cluster_work += n_in;
+				bool one = true;
+				for (uint32_t x = 0; x < n_in; ++x) {
+					root[x] = uf.find(items[c0 + x].loop);
+					one = one && root[x] == root[0];
+				}
+				return one;
+			};
+			if (refresh()) continue;
+			bool one = false;
+			for (uint32_t x = 0; x < n_in && !one; ++x)
+				for (uint32_t y = x + 1; y < n_in; ++y) {
+					Edge ea = items[c0 + x], eb = items[c0 + y];
+					++s.cluster_work;
+					if (root[x] == root[y]) continue;
 					const Loop &a = s.loops[ea.loop], &b = s.loops[eb.loop];
 					if (segments_cross(pc[a.first + ea.p], pc[a.first + (ea.p + 1) % a.count], pc[b.first + eb.p],
-					                   pc[b.first + (eb.p + 1) % b.count]))
+					                   pc[b.first + (eb.p + 1) % b.count])) {
 						uf.unite(ea.loop, eb.loop);
+						if ((one = refresh())) break;
+					}
 				}
+		}
 	}
 	Buf<uint32_t> id(arena);
 	if (!id.resize(nl)) return;
@@ -1828,26 +1948,6 @@ static void blobs_of(const Section& s, Blob* out, uint32_t capacity) {
 	}
 	for (uint32_t b = 0; b < capacity; ++b)
 		if (out[b].perimeter > 0) out[b].centroid = out[b].centroid * (1 / out[b].perimeter);
-}
-
-// Compressed bucket lists (CSR), shared by the slicing indices: visit(t, emit) calls emit(b) for every bucket b
-// that item t belongs to; afterwards the items of bucket b are items[start[b] .. start[b + 1]).
-template <typename Visit>
-static bool build_buckets(size_t buckets, size_t item_count, Visit visit, Buf<uint32_t>& start, Buf<uint32_t>& items) {
-	if (!start.resize(buckets + 1)) return false;
-	memset(start.data, 0, start.size() * sizeof(uint32_t));
-	for (size_t t = 0; t < item_count; ++t) visit(t, [&](size_t b) { start[b]++; });
-	uint32_t sum = 0;
-	for (size_t b = 0; b <= buckets; ++b) {
-		uint32_t c = start[b];
-		start[b] = sum;
-		sum += c;
-	}
-	if (!items.resize(sum)) return false;
-	for (size_t t = 0; t < item_count; ++t) visit(t, [&](size_t b) { items[start[b]++] = uint32_t(t); });
-	for (size_t b = buckets; b > 0; --b) start[b] = start[b - 1];
-	start[0] = 0;
-	return true;
 }
 
 // Slicing index for many parallel planes along one axis: triangles bucketed by their extent along the axis,

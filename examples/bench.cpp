@@ -1,11 +1,16 @@
 // skelfit_bench (`make bench`): times skelfit_fit on synthetic humans of 3k..1M triangles (A-pose) and on the
 // MakeHuman corpus meshes male_average (27k) and male_average__sub1 (107k) when ../shared/data is present.
-//     skelfit_bench [--quick] [--sizes N,N,...] [--data DIR]
+//     skelfit_bench [--quick] [--adversarial] [--sizes N,N,...] [--data DIR]
 // Per mesh: median and min wall time of skelfit_fit over R repetitions (R chosen for about one second of
 // fitting per mesh, at least 3; --quick: R = 3 and synthetic sizes up to 100k), the peak bytes the library held
 // through its allocator and its number of allocations (counted by a skelfit_allocator passed in the options),
 // the time of one plain pass over the mesh (each triangle's area plus the bounding box: the least work any
 // method must do) and the ratio fit / pass.
+// Adversarial rows (skipped with --sizes; alone with --adversarial): meshes built to make a careless algorithm
+// quadratic (tests/adversarial.hpp). Each must cost at most kAdversarialLimit plain passes over its own mesh
+// (most are refused as not human, and the refusal is what is timed); the human with a spike fan on its head is
+// fitted, and its spikes may add at most that many passes to the fit of the same human without them. A row
+// over its limit counts as a failure.
 // Only the whole fit is timed ("fit" column). Time per stage cannot be measured honestly from outside the
 // library: it needs a field in skelfit_report (e.g. per-stage milliseconds) filled by skelfit_fit.
 // Exit status 0 when every fit returns SKELFIT_OK, 1 when one fails, 2 for a usage error.
@@ -25,6 +30,7 @@
 
 #include "examples/obj_io.hpp"
 #include "skelfit.hpp"
+#include "tests/adversarial.hpp"
 #include "tests/synth.hpp"
 
 namespace {
@@ -139,8 +145,9 @@ int32_t fit_once(const Mesh& m, AllocationCounter& counter, skelfit_report& repo
 	                   m.positions.data(), m.vertices(), 3 * sizeof(float), nullptr, 0, &options, &report);
 }
 
-// Fits `m` R times (adaptive unless fixed_repetitions > 0) and times the plain pass.
-Result measure(const Mesh& m, int fixed_repetitions) {
+// Fits `m` R times (adaptive unless fixed_repetitions > 0) and times the plain pass. A failed fit ends the
+// repetitions unless `any_status` (adversarial meshes are refused, and that refusal is what is timed).
+Result measure(const Mesh& m, int fixed_repetitions, bool any_status = false) {
 	Result r;
 	std::vector<double> fits;
 	skelfit_report report;
@@ -153,12 +160,11 @@ Result measure(const Mesh& m, int fixed_repetitions) {
 		r.peak_bytes = std::max(r.peak_bytes, counter.peak);
 		r.allocations = std::max(r.allocations, counter.allocations);
 		r.leaked_bytes = std::max(r.leaked_bytes, counter.current);
-		if (status != SKELFIT_OK) {
-			r.status = status;
-			r.message = std::string(skelfit_status_string(status)) + ": " + report.message;
-			break;
-		}
 		r.status = status;
+		if (status != SKELFIT_OK) {
+			r.message = std::string(skelfit_status_string(status)) + ": " + report.message;
+			if (!any_status) break;
+		}
 		if (fixed_repetitions <= 0 && i == 0) {
 			double want = std::ceil(1.0 / std::max(fits[0], 1e-6));
 			fixed_repetitions = int(std::min(200.0, std::max(3.0, want)));
@@ -199,8 +205,9 @@ bool parse_sizes(const char* text, std::vector<int>& out) {
 
 int usage(const char* message) {
 	fprintf(stderr, "skelfit_bench: %s\n", message);
-	fprintf(stderr, "usage: skelfit_bench [--quick] [--sizes N,N,...] [--data DIR]\n"
+	fprintf(stderr, "usage: skelfit_bench [--quick] [--adversarial] [--sizes N,N,...] [--data DIR]\n"
 	                "  --quick   synthetic sizes up to 100k triangles, 3 repetitions each\n"
+	                "  --adversarial  only the adversarial rows\n"
 	                "  --sizes   synthetic triangle counts (2000..1000000), comma-separated; no corpus meshes\n"
 	                "  --data    data folder (default ../shared/data)\n");
 	return 2;
@@ -221,10 +228,68 @@ void print_row(const Mesh& m, const Result& r) {
 	fflush(stdout);
 }
 
+// [SECTION] Adversarial rows
+
+const double kAdversarialLimit = 50; // plain passes over the mesh
+
+Mesh from_soup(const char* name, skelfit_adversarial::Soup&& s) {
+	Mesh m;
+	m.name = name;
+	m.positions = std::move(s.positions);
+	m.indices = std::move(s.indices);
+	return m;
+}
+
+void print_adversarial(const Mesh& m, const Result& r, double passes, bool over) {
+	printf("%-26s %9zu %9zu %4d %10.2f %10.3f %9.1f %6.0f %-4s %s\n", m.name.c_str(), m.triangles(), m.vertices(),
+	       r.repetitions, 1e3 * r.fit_median, 1e3 * r.pass_median, passes, kAdversarialLimit, over ? "OVER" : "ok",
+	       r.status == SKELFIT_OK ? "SKELFIT_OK" : r.message.c_str());
+	fflush(stdout);
+}
+
+// Times the adversarial meshes; returns the number of rows over their limit.
+int adversarial_rows(bool quick) {
+	namespace adv = skelfit_adversarial;
+	int repetitions = quick ? 3 : 0, over_count = 0;
+	printf("\nadversarial rows: at most %.0f plain passes over the mesh each (spike head: the spikes' extra cost)\n",
+	       kAdversarialLimit);
+	printf("%-26s %9s %9s %4s %10s %10s %9s %6s %-4s %s\n", "mesh", "triangles", "vertices", "R", "fit med", "pass",
+	       "passes", "limit", "", "status");
+	auto row = [&](Mesh m) {
+		Result r = measure(m, repetitions, true);
+		double passes = r.pass_median > 0 ? r.fit_median / r.pass_median : 0;
+		bool over = passes > kAdversarialLimit;
+		over_count += over ? 1 : 0;
+		print_adversarial(m, r, passes, over);
+	};
+	row(from_soup("fan 100k", adv::fan(100000)));
+	row(from_soup("fan 200k", adv::fan(200000)));
+	row(from_soup("nested shells 24k", adv::nested_shells(24, 32, 16)));
+	row(from_soup("nested shells 96k", adv::nested_shells(48, 64, 16)));
+	row(from_soup("nested shells 192k", adv::nested_shells(96, 64, 16)));
+	row(from_soup("thin tube 100k", adv::thin_tube(6250)));
+	row(from_soup("separate triangles 100k", adv::separate_triangles(100000)));
+	row(from_soup("pillars 10k", adv::pillars(10000)));
+	// The spike head: the spikes' cost over the plain human's fit, in passes over the spiked mesh.
+	Mesh plain = from_soup("human 30k", adv::from_human([] {
+		                       skelfit_synth::Params p;
+		                       p.target_triangles = 30000;
+		                       return skelfit_synth::generate(p);
+	                       }()));
+	Mesh spiked = from_soup("human 30k + 50k spikes", adv::spike_head_human(30000, 50000));
+	Result rp = measure(plain, repetitions), rs = measure(spiked, repetitions, true);
+	double extra = rs.pass_median > 0 ? (rs.fit_median - rp.fit_median) / rs.pass_median : 0;
+	bool over = extra > kAdversarialLimit || rs.status != SKELFIT_OK;
+	over_count += over ? 1 : 0;
+	print_adversarial(plain, rp, rp.pass_median > 0 ? rp.fit_median / rp.pass_median : 0, false);
+	print_adversarial(spiked, rs, extra, over);
+	return over_count;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
-	bool quick = false, sizes_given = false;
+	bool quick = false, sizes_given = false, adversarial_only = false;
 	std::vector<int> sizes = {3000, 10000, 30000, 100000, 300000, 1000000};
 	std::string data = "../shared/data";
 	for (int i = 1; i < argc; i++) {
@@ -236,6 +301,8 @@ int main(int argc, char** argv) {
 			if (!parse_sizes(argv[++i], sizes))
 				return usage("--sizes wants triangle counts 2000..1000000, e.g. 3000,30000");
 			sizes_given = true;
+		} else if (a == "--adversarial") {
+			adversarial_only = true;
 		} else if (a == "--data") {
 			if (i + 1 >= argc) return usage("missing value after --data");
 			data = argv[++i];
@@ -279,9 +346,11 @@ int main(int argc, char** argv) {
 		run(m);
 	}
 
+	if (adversarial_only) sizes.clear();
+
 	// MakeHuman corpus meshes when present (skipped with --sizes).
 	const char* const corpus[] = {"male_average", "male_average__sub1"};
-	if (!sizes_given) {
+	if (!sizes_given && !adversarial_only) {
 		for (const char* name : corpus) {
 			std::string path = data + "/makehuman/corpus/" + name + ".obj";
 			if (!is_file(path)) {
@@ -302,6 +371,8 @@ int main(int argc, char** argv) {
 			run(m);
 		}
 	}
+
+	if (!sizes_given) failures += adversarial_rows(quick);
 
 	printf("\npass = one loop over all triangles computing each area and the bounding box (median of >= 5).\n");
 	printf("Reference (Rau & Brunnett 2010): \"not longer than half a second for up to 81,000 triangles on a "

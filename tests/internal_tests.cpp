@@ -15,3 +15,4 @@
 #include "internal_sections.inl"
 #include "internal_torso.inl"
 #include "internal_prealign.inl"
+#include "internal_adversarial.inl"
