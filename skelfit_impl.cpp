@@ -3113,10 +3113,11 @@ struct FrameResult {
 // the front axis. A head that is not (a helmet, a stylised head, hair wider than long) has its major axis across
 // the body: where it lies more than 30 degrees from the normal of the line through the two hips (`body_axis`,
 // unsigned, zero when unknown), that normal is the front axis. Its sign, in order of strength: the caller's
-// hint; the feet, where they point clearly along the axis (within 25 degrees: toes forward is the standing
-// body's most constant cue; a ponytail or a bun is a sharp protrusion at the back of a head, and voted the face
-// backwards on game characters); the face, i.e. the side of the sharpest protrusion (the nose: at 1% of H behind
-// the extreme point its chord is narrow, while the occiput's is wide); the neck (behind the head's centroid).
+// hint; the face, i.e. the side of the sharpest protrusion (the nose: at 1% of H behind the extreme point its
+// chord is narrow, while the occiput's is wide), where the feet agree or do not point clearly; the feet, where
+// they point clearly along the axis (within 25 degrees) against the face (toes forward is the standing body's
+// most constant cue; a ponytail or a bun is a sharp protrusion at the back of a head, and voted the face
+// backwards on game characters); the neck (behind the head's centroid).
 // left = up x front. Where face and feet disagree the caller warns (SKELFIT_WARNING_FRONT_GUESSED).
 static void frame_from_head(Arena& arena, const HeadResult& hr, const Frame& pre, const Vec3* front_hint,
                             Vec3 body_axis, FrameResult& out) {
@@ -3185,7 +3186,8 @@ static void frame_from_head(Arena& arena, const HeadResult& hr, const Frame& pre
 	if (front_hint) {
 		sign = dot(*front_hint, major) >= 0 ? 1 : -1;
 		f.front_cue = SKELFIT_CUE_HINT;
-	} else if (fabs(out.feet_vote) >= 0.9) {
+	} else if (fabs(out.feet_vote) >= 0.9 && !(fabs(out.face_vote) > 0.15 && out.face_vote * out.feet_vote > 0)) {
+		// Clear feet against a face that disagrees (or is too weak to tell): the feet decide.
 		sign = out.feet_vote > 0 ? 1 : -1;
 		f.front_cue = SKELFIT_CUE_FEET;
 	} else if (fabs(out.face_vote) > 0.15) {
