@@ -29,7 +29,8 @@ LDFLAGS += $(LDSAN)
 LIB_OBJ := $(BUILD)/skelfit_impl.o
 SYNTH_OBJ := $(BUILD)/synth.o
 TEST_SRC := tests/test_main.cpp tests/test_api.cpp tests/test_obj.cpp tests/test_synth.cpp \
-            tests/test_prealign.cpp tests/test_corpus.cpp tests/test_cli.cpp tests/test_limbs.cpp tests/test_spine.cpp
+            tests/test_prealign.cpp tests/test_corpus.cpp tests/test_cli.cpp tests/test_limbs.cpp tests/test_spine.cpp \
+            tests/test_adversarial.cpp
 TEST_OBJ := $(patsubst tests/%.cpp,$(BUILD)/tests/%.o,$(TEST_SRC))
 INTERNAL_INC := $(wildcard tests/internal_*.inl)
 EXAMPLE_HDR := examples/obj_io.hpp examples/svg.hpp examples/decimate.hpp
@@ -62,10 +63,10 @@ $(BUILD)/skelfit_synth: tests/synth_main.cpp $(SYNTH_OBJ) $(EXAMPLE_HDR)
 $(BUILD)/skelfit_eval: examples/eval.cpp $(EXAMPLE_HDR) skelfit.hpp $(SYNTH_OBJ) $(BUILD)/libskelfit.a
 	$(CXX) $(CXXFLAGS) -I. $< $(SYNTH_OBJ) $(BUILD)/libskelfit.a $(LDFLAGS) -o $@
 
-$(BUILD)/skelfit_bench: examples/bench.cpp $(EXAMPLE_HDR) skelfit.hpp $(SYNTH_OBJ) $(BUILD)/libskelfit.a
+$(BUILD)/skelfit_bench: examples/bench.cpp tests/adversarial.hpp $(EXAMPLE_HDR) skelfit.hpp $(SYNTH_OBJ) $(BUILD)/libskelfit.a
 	$(CXX) $(CXXFLAGS) -I. $< $(SYNTH_OBJ) $(BUILD)/libskelfit.a $(LDFLAGS) -o $@
 
-$(BUILD)/tests/%.o: tests/%.cpp tests/synth.hpp tests/test_util.hpp tests/test_data.hpp $(EXAMPLE_HDR) skelfit.hpp
+$(BUILD)/tests/%.o: tests/%.cpp tests/synth.hpp tests/adversarial.hpp tests/test_util.hpp tests/test_data.hpp $(EXAMPLE_HDR) skelfit.hpp
 	@mkdir -p $(BUILD)/tests
 	$(CXX) $(CXXFLAGS) -I. -DSKELFIT_TOOL='"$(abspath $(BUILD)/skelfit)"' -c $< -o $@
 

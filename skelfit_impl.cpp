@@ -5359,6 +5359,24 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 		report->stages_done |= 1u << SKELFIT_STAGE_PREPARE;
 	}
 
+	// The rough skeleton must lie on the mesh: at least half of its joints within the body's bounding box grown by
+	// 10% of its diagonal. A rig of another mesh, or one in other units or far away, would seed every limb off the
+	// body.
+	if (rough_count) {
+		double margin = 0.1 * length(mesh.bbox_max - mesh.bbox_min);
+		size_t inside = 0;
+		for (size_t i = 0; i < rough_count; ++i) {
+			bool in = true;
+			for (int ax = 0; ax < 3; ++ax)
+				in = in && rough[i].position[ax] >= mesh.bbox_min[ax] - margin &&
+				     rough[i].position[ax] <= mesh.bbox_max[ax] + margin;
+			inside += in ? 1 : 0;
+		}
+		if (2 * inside < rough_count)
+			return fail(SKELFIT_ERROR_INVALID_SKELETON, SKELFIT_STAGE_PREPARE, report,
+			            "the rough skeleton does not overlap the mesh (most joints outside its bounding box)");
+	}
+
 	// Rough skeleton: the transverse normal from its legs (§3.1) unless the caller gave up.
 	bool up_from_skeleton = false;
 	if (!has_up && rough_count && up_from_rough(rough, rough_count, up_hint)) {
