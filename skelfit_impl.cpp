@@ -1271,6 +1271,66 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 		                  : comps[i].area > comps[largest].area;
 		if (better) largest = i;
 	}
+	// A base the body stands on (a floor slab, a plinth, a thick ground) is a separate part, thin (its least
+	// principal spread under 20% of its largest, its thickness under 10% of the body's length), its thin axis within 30
+	// degrees of the body's long axis, lying beyond one end of the body along it (the soles within 2% of the body's
+	// length of its top), and wider than the stance: the body's corners in the tenth of its length next to the part all
+	// lie over the part (5% margin). Dropped like a flat floor. (At most 8 candidates, one pass over the triangles
+	// each.)
+	auto principal = [&](const Comp& c) {
+		Vec3 mean = c.m1 * (1 / c.area);
+		Mat3 cov;
+		for (int r = 0; r < 3; ++r)
+			for (int k = 0; k < 3; ++k) cov.m[r][k] = c.m2.m[r][k] / c.area - mean[r] * mean[k];
+		return eigen_symmetric3(cov);
+	};
+	if (round_parts > 1 && comps[largest].area > 0) {
+		Vec3 body_axis = principal(comps[largest]).vectors[0];
+		int candidates = 0;
+		for (size_t i = 0; i < comps.size() && candidates < 8; ++i) {
+			Comp& c = comps[i];
+			if (i == largest || c.flat || !(c.area > 0)) continue;
+			Eigen3 e = principal(c);
+			if (!(e.values[2] < 0.04 * e.values[0]) || fabs(dot(e.vectors[2], body_axis)) < cos(kPi / 6)) continue;
+			++candidates;
+			Vec3 n = e.vectors[2], a = e.vectors[0], b = e.vectors[1];
+			double plo[3] = {DBL_MAX, DBL_MAX, DBL_MAX}, phi[3] = {-DBL_MAX, -DBL_MAX, -DBL_MAX};
+			double blo = DBL_MAX, bhi = -DBL_MAX;
+			for (size_t t = 0; t < tri_count; ++t) {
+				if (tri_comp[t] != i && tri_comp[t] != largest) continue;
+				for (int k = 0; k < 3; ++k) {
+					Vec3 q = mesh.vertices[tris[t * 3 + size_t(k)]];
+					if (tri_comp[t] == largest) {
+						blo = std::min(blo, dot(q, n));
+						bhi = std::max(bhi, dot(q, n));
+						continue;
+					}
+					double d[3] = {dot(q, n), dot(q, a), dot(q, b)};
+					for (int ax = 0; ax < 3; ++ax) {
+						plo[ax] = std::min(plo[ax], d[ax]);
+						phi[ax] = std::max(phi[ax], d[ax]);
+					}
+				}
+			}
+			double len = bhi - blo;
+			// Orient n from the part towards the body; the part must lie beyond the body's end.
+			double sign = phi[0] <= blo + 0.02 * len ? 1 : plo[0] >= bhi - 0.02 * len ? -1 : 0;
+			if (sign == 0 || !(phi[0] - plo[0] < 0.1 * len)) continue;
+			double end = sign > 0 ? blo : bhi;
+			double ma = 0.05 * (phi[1] - plo[1]), mb = 0.05 * (phi[2] - plo[2]);
+			bool over = true;
+			for (size_t t = 0; t < tri_count && over; ++t) {
+				if (tri_comp[t] != largest) continue;
+				for (int k = 0; k < 3; ++k) {
+					Vec3 q = mesh.vertices[tris[t * 3 + size_t(k)]];
+					if (sign * (dot(q, n) - end) > 0.1 * len) continue;
+					double da = dot(q, a), db = dot(q, b);
+					if (da < plo[1] - ma || da > phi[1] + ma || db < plo[2] - mb || db > phi[2] + mb) over = false;
+				}
+			}
+			if (over) c.flat = true;
+		}
+	}
 	Vec3 body_lo = comps[largest].lo, body_hi = comps[largest].hi;
 	// A large part counts where it reaches the largest one (a head, clothes, hands modelled apart), not where
 	// it stands apart (a prop or a second figure beside the body, refused as "not human" before): one of its

@@ -61,3 +61,35 @@ TEST_CASE("rough skeleton: one 2..100 m away from the mesh is refused as INVALID
 		CHECK(f.status == SKELFIT_OK);
 	}
 }
+
+TEST_CASE("floor: a human on a floor slab 2.5..10 cm thick or a round plinth is fitted as without it") {
+	namespace adv = skelfit_adversarial;
+	const skelfit_synth::Human& h = human();
+	skelfit_test::Fit plain = skelfit_test::fit(h.positions, h.indices);
+	REQUIRE(plain.status == SKELFIT_OK);
+	const char* ankles[] = {"l_talocrural", "r_talocrural"};
+	auto error = [&](const skelfit_test::Fit& f, const char* name) {
+		return skelfit_test::distance(f.joints[skelfit_joint_from_name(name)].position, h.find(name)->position);
+	};
+	struct Base {
+		double width, thickness;
+		bool round;
+	} bases[] = {{1.2, 0.025, false}, {1.2, 0.05, false}, {1.2, 0.10, false}, {1.0, 0.05, true}, {1.0, 0.10, true}};
+	for (const Base& b : bases) {
+		CAPTURE(b.thickness);
+		CAPTURE(b.round);
+		adv::Soup s = adv::from_human(h);
+		adv::add_base(s, b.width, 0.8, b.thickness, 0, b.round); // touching the soles, not welded
+		skelfit_test::Fit f = skelfit_test::fit(s.positions, s.indices);
+		REQUIRE(f.status == SKELFIT_OK);
+		CHECK(f.report.body_component_count == 1);
+		CHECK((f.report.warnings & SKELFIT_WARNING_PARTS_DROPPED) != 0);
+		// Stature: the body's, not the body's plus the base's (10 cm too high before).
+		CHECK(std::fabs(f.report.frame.height - plain.report.frame.height) < 0.002);
+		// Ankles within the error of the fit without the base (23..66 mm off before).
+		for (const char* a : ankles) {
+			CAPTURE(a);
+			CHECK(error(f, a) < error(plain, a) + 0.002);
+		}
+	}
+}
