@@ -102,10 +102,17 @@ eval: $(BUILD)/skelfit_eval
 bench: $(BUILD)/skelfit_bench
 	$(BUILD)/skelfit_bench
 
-fuzz:
-	@mkdir -p build/fuzz/corpus
+# make fuzz [seconds=60] [seed=1] [max_len=140000]: seeds from tests/fuzz_seeds.cpp (real meshes when present).
+seconds ?= 60
+seed ?= 1
+max_len ?= 140000
+fuzz: $(SYNTH_OBJ)
+	@mkdir -p build/fuzz/corpus build/fuzz/seeds
 	clang++ -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined -I. tests/fuzz_fit.cpp skelfit_impl.cpp -o build/fuzz/fuzz_fit
-	build/fuzz/fuzz_fit -artifact_prefix=build/fuzz/ -max_total_time=60 -max_len=4096 build/fuzz/corpus
+	$(CXX) -std=c++17 -O1 -I. tests/fuzz_seeds.cpp $(SYNTH_OBJ) -o build/fuzz/fuzz_seeds
+	build/fuzz/fuzz_seeds build/fuzz/seeds
+	build/fuzz/fuzz_fit -artifact_prefix=build/fuzz/ -max_total_time=$(seconds) -seed=$(seed) -max_len=$(max_len) \
+	  -rss_limit_mb=4096 -print_final_stats=1 build/fuzz/corpus build/fuzz/seeds
 
 format:
 	clang-format -i skelfit.hpp skelfit_impl.cpp examples/*.cpp examples/*.hpp tests/*.cpp tests/*.hpp tests/*.c

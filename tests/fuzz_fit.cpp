@@ -6,6 +6,8 @@
 // Input: an 8-byte header, then data read on demand (missing bytes read as 0).
 //   h[0] mode       bit 0: OBJ text (the rest of the input, parsed by skelfit_io::parse_obj, fitted if it parses);
 //                   else bit 1: a crude standing body of tubes whose shape, pose and noise come from the bytes;
+//                   with bit 2 also an adversarial part (tests/adversarial.hpp) from the next bytes: a spike fan
+//                   on a vertex of the body, nested closed shells, pillars or a floor slab, sized by the bytes;
 //                   else raw arrays: u16 vertex count, u16 index count, int16 coordinates, u16 indices (mostly
 //                   modulo vertex_count + 2, 0xFFFF = UINT32_MAX, 0xFFF0.. just past the end).
 //   h[1] bits 0-2   stride: 12, 16, 20, 32 or the invalid 0, 8, 13, 18 bytes; bits 3-4 raw coordinate unit
@@ -32,6 +34,7 @@
 
 #include "examples/obj_io.hpp"
 #include "skelfit.hpp"
+#include "tests/adversarial.hpp"
 
 namespace {
 
@@ -424,6 +427,43 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
 		body = make_body(in, unit * 1e4f);
 		c.xyz = body.positions;
 		c.indices = body.indices;
+		if (h[0] & 4) {
+			// An adversarial part in the body's frame (height 1 before scaling), placed as the body is.
+			skelfit_adversarial::Soup a;
+			uint8_t kind = in.u8() % 4;
+			uint32_t base = uint32_t(c.xyz.size() / 3);
+			if (kind == 0) {
+				size_t n = 1 + in.u16() % 20000;
+				uint32_t at = c.xyz.empty() ? 0 : in.u16() % uint32_t(c.xyz.size() / 3);
+				a.vertex(0, 0, 0); // placeholder for the shared vertex, replaced below
+				skelfit_adversarial::add_spike_fan(a, 0, 0, 0, n, 0.01 + 0.5 * in.u8() / 255.0, 0);
+				// Move the fan onto body vertex `at` (in body coordinates: undo nothing, offset by its position).
+				float px = c.xyz[3 * size_t(at)], py = c.xyz[3 * size_t(at) + 1], pz = c.xyz[3 * size_t(at) + 2];
+				for (size_t v = 1; v < a.vertices(); ++v) {
+					a.positions[3 * v] = a.positions[3 * v] * body.scale + px;
+					a.positions[3 * v + 1] = a.positions[3 * v + 1] * body.scale + py;
+					a.positions[3 * v + 2] = a.positions[3 * v + 2] * body.scale + pz;
+				}
+				for (uint32_t& i : a.indices) i = i == 0 ? at - base : i - 1;
+				a.positions.erase(a.positions.begin(), a.positions.begin() + 3);
+			} else {
+				if (kind == 1)
+					a = skelfit_adversarial::nested_shells(1 + in.u8() % 200, 3 + in.u8() % 16, 1 + in.u8() % 8);
+				else if (kind == 2) a = skelfit_adversarial::pillars(1 + in.u16() % 5000);
+				else
+					skelfit_adversarial::add_base(a, 0.3 + in.u8() / 128.0, 0.3 + in.u8() / 128.0,
+					                              0.005 + in.u8() / 1000.0, in.u8() / 2000.0, in.u8() & 1);
+				for (size_t v = 0; v < a.vertices(); ++v) {
+					V3 q = body.place(
+					    {a.positions[3 * v] / 1.7f, a.positions[3 * v + 1] / 1.7f, a.positions[3 * v + 2] / 1.7f});
+					a.positions[3 * v] = q.x;
+					a.positions[3 * v + 1] = q.y;
+					a.positions[3 * v + 2] = q.z;
+				}
+			}
+			c.xyz.insert(c.xyz.end(), a.positions.begin(), a.positions.end());
+			for (uint32_t i : a.indices) c.indices.push_back(base + i);
+		}
 	} else {
 		size_t vertices = in.u16() % 600, index_count = in.u16() % 1800;
 		c.xyz.resize(3 * vertices);

@@ -1,0 +1,6 @@
+#!/bin/sh
+# The CI's seeded fuzz run: `sh tests/fuzz_ci.sh [SECONDS]` from the repository root (default 60 s, seed 1).
+# Exit status 0 when libFuzzer found no oracle violation, crash or sanitizer report.
+set -eu
+seconds=${1:-60}
+make fuzz seconds="$seconds" seed=1
