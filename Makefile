@@ -29,7 +29,8 @@ LDFLAGS += $(LDSAN)
 LIB_OBJ := $(BUILD)/skelfit_impl.o
 SYNTH_OBJ := $(BUILD)/synth.o
 TEST_SRC := tests/test_main.cpp tests/test_api.cpp tests/test_obj.cpp tests/test_synth.cpp \
-            tests/test_prealign.cpp tests/test_corpus.cpp tests/test_cli.cpp tests/test_limbs.cpp tests/test_spine.cpp tests/test_characters.cpp
+            tests/test_prealign.cpp tests/test_corpus.cpp tests/test_cli.cpp tests/test_limbs.cpp tests/test_spine.cpp \
+            tests/test_adversarial.cpp tests/test_characters.cpp
 TEST_OBJ := $(patsubst tests/%.cpp,$(BUILD)/tests/%.o,$(TEST_SRC))
 INTERNAL_INC := $(wildcard tests/internal_*.inl)
 EXAMPLE_HDR := examples/obj_io.hpp examples/svg.hpp examples/decimate.hpp
@@ -62,10 +63,10 @@ $(BUILD)/skelfit_synth: tests/synth_main.cpp $(SYNTH_OBJ) $(EXAMPLE_HDR)
 $(BUILD)/skelfit_eval: examples/eval.cpp $(EXAMPLE_HDR) skelfit.hpp $(SYNTH_OBJ) $(BUILD)/libskelfit.a
 	$(CXX) $(CXXFLAGS) -I. $< $(SYNTH_OBJ) $(BUILD)/libskelfit.a $(LDFLAGS) -o $@
 
-$(BUILD)/skelfit_bench: examples/bench.cpp $(EXAMPLE_HDR) skelfit.hpp $(SYNTH_OBJ) $(BUILD)/libskelfit.a
+$(BUILD)/skelfit_bench: examples/bench.cpp tests/adversarial.hpp $(EXAMPLE_HDR) skelfit.hpp $(SYNTH_OBJ) $(BUILD)/libskelfit.a
 	$(CXX) $(CXXFLAGS) -I. $< $(SYNTH_OBJ) $(BUILD)/libskelfit.a $(LDFLAGS) -o $@
 
-$(BUILD)/tests/%.o: tests/%.cpp tests/synth.hpp tests/test_util.hpp tests/test_data.hpp $(EXAMPLE_HDR) skelfit.hpp
+$(BUILD)/tests/%.o: tests/%.cpp tests/synth.hpp tests/adversarial.hpp tests/test_util.hpp tests/test_data.hpp $(EXAMPLE_HDR) skelfit.hpp
 	@mkdir -p $(BUILD)/tests
 	$(CXX) $(CXXFLAGS) -I. -DSKELFIT_TOOL='"$(abspath $(BUILD)/skelfit)"' \
 	  -DSKELFIT_MINIMAL='"$(abspath $(BUILD)/minimal)"' -c $< -o $@
@@ -111,10 +112,17 @@ eval: $(BUILD)/skelfit_eval
 bench: $(BUILD)/skelfit_bench
 	$(BUILD)/skelfit_bench
 
-fuzz:
-	@mkdir -p build/fuzz/corpus
+# make fuzz [seconds=60] [seed=1] [max_len=140000]: seeds from tests/fuzz_seeds.cpp (real meshes when present).
+seconds ?= 60
+seed ?= 1
+max_len ?= 140000
+fuzz: $(SYNTH_OBJ)
+	@mkdir -p build/fuzz/corpus build/fuzz/seeds
 	clang++ -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined -I. tests/fuzz_fit.cpp skelfit_impl.cpp -o build/fuzz/fuzz_fit
-	build/fuzz/fuzz_fit -artifact_prefix=build/fuzz/ -max_total_time=60 -max_len=4096 build/fuzz/corpus
+	$(CXX) -std=c++17 -O1 -I. tests/fuzz_seeds.cpp $(SYNTH_OBJ) -o build/fuzz/fuzz_seeds
+	build/fuzz/fuzz_seeds build/fuzz/seeds
+	build/fuzz/fuzz_fit -artifact_prefix=build/fuzz/ -max_total_time=$(seconds) -seed=$(seed) -max_len=$(max_len) \
+	  -rss_limit_mb=4096 -print_final_stats=1 build/fuzz/corpus build/fuzz/seeds
 
 format:
 	clang-format -i skelfit.hpp skelfit_impl.cpp examples/*.cpp examples/*.hpp tests/*.cpp tests/*.hpp tests/*.c
