@@ -2936,6 +2936,169 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 	return SKELFIT_OK;
 }
 
+
+// A part covering the skull (a hat, a helmet or a hood modelled as a closed solid, a cap of hair) is not the head:
+// its top is not the skull's, and the stature, from which every proportion of the body is read, comes out too
+// high (a witch's hat: 0.22 m; the head was found in the hat's cone and the fit refused). Vertical lines through
+// the head (a 3 x 3 bundle around the neck's axis, 2% of H apart) are cut with every part of the mesh. A part
+// that lies wholly above the shoulders (`h_shoulders`) and whose crossings on a line enclose the crossing of
+// another part coming from further down (the scalp under the hat's crown, the hat's floor sunk into the head;
+// not the eyes or teeth inside a head modelled apart, which lie wholly within it) covers that part; it is an
+// accessory if it does so on most of the lines that cross it, and its triangles are marked in `drop`. The body's
+// largest part, a part touching the head from outside (hair on the scalp, a bun) and a segmented mannequin's
+// head (its crossings enclose no other part's) stay.
+// Input: the prepared mesh, the frame (up, left, front), a point on the neck's axis, the shoulders' height along
+// up. Output: `drop` (per triangle), the number of triangles marked.
+static bool head_covers(Arena& arena, const Mesh& m, const Frame& f, Vec3 neck, double h_shoulders, Buf<uint8_t>& drop,
+                        size_t& dropped) {
+	dropped = 0;
+	const size_t n = m.triangle_count(), nv = m.vertices.size();
+	UnionFind uf(arena);
+	Buf<uint32_t> size_of(arena), covering(arena), crossed(arena);
+	Buf<double> lowest(arena);
+	if (!uf.init(nv) || !drop.resize(n) || !size_of.resize(nv) || !covering.resize(nv) || !crossed.resize(nv) ||
+	    !lowest.resize(nv))
+		return false;
+	memset(drop.data, 0, n);
+	for (size_t t = 0; t < n; ++t) {
+		uf.unite(m.triangles[3 * t], m.triangles[3 * t + 1]);
+		uf.unite(m.triangles[3 * t], m.triangles[3 * t + 2]);
+	}
+	for (size_t v = 0; v < nv; ++v) {
+		size_of[v] = covering[v] = crossed[v] = 0;
+		lowest[v] = DBL_MAX;
+	}
+	uint32_t body = n ? uf.find(m.triangles[0]) : 0;
+	for (size_t t = 0; t < n; ++t) {
+		uint32_t r = uf.find(m.triangles[3 * t]);
+		if (++size_of[r] > size_of[body]) body = r;
+		for (int k = 0; k < 3; ++k) lowest[r] = std::min(lowest[r], dot(m.corner(t, k), f.up));
+	}
+	const double reach = 0.02 * f.height, nu = dot(neck, f.left), nw = dot(neck, f.front);
+	// The triangles above the shoulders near the bundle.
+	Buf<uint32_t> near(arena);
+	for (size_t t = 0; t < n; ++t) {
+		double ulo = DBL_MAX, uhi = -DBL_MAX, wlo = DBL_MAX, whi = -DBL_MAX, hhi = -DBL_MAX;
+		for (int k = 0; k < 3; ++k) {
+			Vec3 c = m.corner(t, k);
+			double u = dot(c, f.left) - nu, w = dot(c, f.front) - nw;
+			ulo = std::min(ulo, u), uhi = std::max(uhi, u), wlo = std::min(wlo, w), whi = std::max(whi, w);
+			hhi = std::max(hhi, dot(c, f.up));
+		}
+		if (hhi > h_shoulders && uhi >= -1.01 * reach && ulo <= 1.01 * reach && whi >= -1.01 * reach &&
+		    wlo <= 1.01 * reach && !near.push_back(uint32_t(t)))
+			return false;
+	}
+	// How far from the neck's axis a part reaches at height h (within 0.15 H of the axis: the head's
+	// surroundings, not the arms), from the part's triangles that cross that height.
+	Buf<uint32_t> around(arena);
+	for (size_t t = 0; t < n; ++t) {
+		double hhi = -DBL_MAX, r = DBL_MAX;
+		for (int k = 0; k < 3; ++k) {
+			Vec3 c = m.corner(t, k);
+			hhi = std::max(hhi, dot(c, f.up));
+			r = std::min(r, length(reject(c - neck, f.up)));
+		}
+		if (hhi > h_shoulders && r < 0.15 * f.height && !around.push_back(uint32_t(t))) return false;
+	}
+	auto reach_of = [&](uint32_t part, double h) {
+		double reach_max = 0;
+		for (uint32_t t : around) {
+			if (uf.find(m.triangles[3 * size_t(t)]) != part) continue;
+			for (int k = 0; k < 3; ++k) {
+				Vec3 a = m.corner(t, k), b = m.corner(t, (k + 1) % 3);
+				double ha = dot(a, f.up) - h, hb = dot(b, f.up) - h;
+				if ((ha >= 0) == (hb >= 0)) continue;
+				Vec3 q = lerp(a, b, ha / (ha - hb));
+				double r = length(reject(q - neck, f.up));
+				if (r < 0.15 * f.height) reach_max = std::max(reach_max, r);
+			}
+		}
+		return reach_max;
+	};
+	struct Hit {
+		double h;
+		uint32_t part;
+	};
+	struct Span {
+		double lo, hi;
+		uint32_t part;
+	};
+	Buf<Hit> hits(arena);
+	Buf<Span> spans(arena);
+	bool any = false;
+	for (int a = -1; a <= 1; ++a)
+		for (int b = -1; b <= 1; ++b) {
+			double pu = nu + a * reach, pw = nw + b * reach;
+			hits.clear();
+			for (uint32_t t : near) {
+				Vec3 c0 = m.corner(t, 0), c1 = m.corner(t, 1), c2 = m.corner(t, 2);
+				// The line's crossing: barycentric coordinates of (pu, pw) in the triangle's transverse projection.
+				double x0 = dot(c0, f.left) - pu, y0 = dot(c0, f.front) - pw;
+				double x1 = dot(c1, f.left) - pu, y1 = dot(c1, f.front) - pw;
+				double x2 = dot(c2, f.left) - pu, y2 = dot(c2, f.front) - pw;
+				double w0 = x1 * y2 - x2 * y1, w1 = x2 * y0 - x0 * y2, w2 = x0 * y1 - x1 * y0;
+				double sum = w0 + w1 + w2;
+				if (fabs(sum) < 1e-300) continue;
+				if (!((w0 >= 0 && w1 >= 0 && w2 >= 0) || (w0 <= 0 && w1 <= 0 && w2 <= 0))) continue;
+				double h = (w0 * dot(c0, f.up) + w1 * dot(c1, f.up) + w2 * dot(c2, f.up)) / sum;
+				if (h > h_shoulders && !hits.push_back(Hit{h, uf.find(m.triangles[3 * size_t(t)])})) return false;
+			}
+			// Each part's span of crossings on this line.
+			spans.clear();
+			for (const Hit& hit : hits) {
+				size_t i = 0;
+				while (i < spans.size() && spans[i].part != hit.part) ++i;
+				if (i == spans.size()) {
+					if (!spans.push_back(Span{hit.h, hit.h, hit.part})) return false;
+				} else {
+					spans[i].lo = std::min(spans[i].lo, hit.h);
+					spans[i].hi = std::max(spans[i].hi, hit.h);
+				}
+			}
+			for (const Span& s : spans) {
+				++crossed[s.part];
+				if (s.part == body || !(lowest[s.part] > h_shoulders)) continue;
+				for (const Hit& hit : hits)
+					if (hit.part != s.part && hit.h > s.lo && hit.h < s.hi && lowest[hit.part] < lowest[s.part] &&
+					    reach_of(s.part, hit.h - 0.01 * f.height) > reach_of(hit.part, hit.h - 0.01 * f.height)) {
+						++covering[s.part];
+						any = true;
+						break;
+					}
+			}
+		}
+	if (!any) return true;
+	for (size_t t = 0; t < n; ++t) {
+		uint32_t r = uf.find(m.triangles[3 * t]);
+		drop[t] = 2 * covering[r] > crossed[r];
+		dropped += drop[t];
+	}
+	return !arena.failed;
+}
+
+// Removes the triangles marked in `drop` from the mesh (order kept) and updates its bounding box.
+static void drop_triangles(Mesh& m, const Buf<uint8_t>& drop) {
+	size_t kept = 0, fill = m.first_fill;
+	m.bbox_min = Vec3(DBL_MAX, DBL_MAX, DBL_MAX);
+	m.bbox_max = -m.bbox_min;
+	for (size_t t = 0; t < m.triangle_count(); ++t) {
+		if (t == m.first_fill) fill = kept;
+		if (drop[t]) continue;
+		for (int k = 0; k < 3; ++k) {
+			uint32_t v = m.triangles[3 * t + size_t(k)];
+			m.triangles[3 * kept + size_t(k)] = v;
+			for (int ax = 0; ax < 3; ++ax) {
+				m.bbox_min[ax] = std::min(m.bbox_min[ax], m.vertices[v][ax]);
+				m.bbox_max[ax] = std::max(m.bbox_max[ax], m.vertices[v][ax]);
+			}
+		}
+		++kept;
+	}
+	if (m.first_fill != SIZE_MAX) m.first_fill = fill;
+	m.triangles.count = 3 * kept;
+	m.diagonal = length(m.bbox_max - m.bbox_min);
+}
 } // namespace skelfit
 
 // [SECTION] body frame & head
@@ -5548,6 +5711,32 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 	st = prealign(arena, mesh, has_up ? &up_hint : nullptr, has_front ? &front_hint : nullptr, pa, message,
 	              sizeof(message));
 	if (st != SKELFIT_OK) return fail(st, SKELFIT_STAGE_PREALIGN, report, message);
+	// Parts covering the skull (hats, helmets, hoods) are dropped and the pre-alignment run again without them:
+	// the stature is the skull's.
+	{
+		Buf<uint8_t> drop(arena);
+		size_t dropped = 0;
+		const Skeleton& s0 = pa.seeds;
+		double h_sh = 0.5 * (dot(s0.p[SKELFIT_JOINT_L_SHOULDER], pa.frame.up) +
+		                     dot(s0.p[SKELFIT_JOINT_R_SHOULDER], pa.frame.up));
+		// Below the shoulders even where a hat adds a fifth to the stature and the seeds went up with it.
+		h_sh = std::min(h_sh, pa.frame.h_min + 0.75 * pa.frame.height);
+		if (!head_covers(arena, mesh, pa.frame, s0.p[SKELFIT_JOINT_VC7], h_sh, drop, dropped))
+			return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_PREALIGN, report, nullptr);
+		if (dropped && dropped < mesh.triangle_count()) {
+			drop_triangles(mesh, drop);
+			ps.body_triangles = uint32_t(mesh.triangle_count());
+			warnings |= SKELFIT_WARNING_PARTS_DROPPED;
+			if (report) report->body_triangles = ps.body_triangles;
+			Prealign again;
+			Vec3 up = pa.frame.up;
+			st = prealign(arena, mesh, &up, has_front ? &front_hint : nullptr, again, message, sizeof(message));
+			if (st != SKELFIT_OK) return fail(st, SKELFIT_STAGE_PREALIGN, report, message);
+			again.frame.up_cue = pa.frame.up_cue;
+			again.warnings |= pa.warnings;
+			pa = again;
+		}
+	}
 	if (up_from_skeleton) pa.frame.up_cue = SKELFIT_CUE_ROUGH_SKELETON;
 	warnings |= pa.warnings;
 	Skeleton sk = pa.seeds;

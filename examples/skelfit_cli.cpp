@@ -575,6 +575,19 @@ std::string format_json(const std::string& mesh, const char* version, const skel
                         const skelfit_report& r) {
 	std::string j = "{\n  \"generator\": " + json_string(std::string("skelfit ") + version) +
 	                ",\n  \"mesh\": " + json_string(mesh) + ",\n  \"units\": \"mesh\",\n";
+	// The outcome: "ok", or the refusal with its stage and message (the joints are then empty, and what the
+	// stages found before it is still here: frame, seeds, points, limbs).
+	j += "  \"status\": " + json_string(r.status == SKELFIT_OK ? "ok" : skelfit_status_string(r.status));
+	if (r.status != SKELFIT_OK)
+		j += ", \"failed_stage\": " + json_string(stage_name(r.failed_stage)) + ", \"message\": " +
+		     json_string(std::string(r.message, strnlen(r.message, sizeof(r.message))));
+	j += ",\n  \"prealign\": {";
+	for (int32_t k = 0, first_seed = 1; k < SKELFIT_JOINT_COUNT; k++)
+		if (r.prealign_mask & (uint64_t(1) << k)) {
+			j += std::string(first_seed ? "" : ", ") + json_string(skelfit_joint_name(k)) + ": " + json_vector(r.prealign[k]);
+			first_seed = 0;
+		}
+	j += "},\n";
 	j += "  \"frame\": {\"origin\": " + json_vector(r.frame.origin) + ", \"up\": " + json_vector(r.frame.up) +
 	     ", \"front\": " + json_vector(r.frame.front) + ", \"left\": " + json_vector(r.frame.left) +
 	     ", \"height\": " + json_number(r.frame.height) + ", \"up_cue\": " + json_string(cue_name(r.frame.up_cue)) +
@@ -640,6 +653,72 @@ std::string svg_subtitle(const skelfit_report& r) {
 } // namespace
 
 namespace {
+
+// Writes the outputs in three steps so that a failure leaves every existing file as it was and stdout empty:
+// the files complete in their temporary files, then the devices and stdout, then the renames. After a refusal
+// (`refused`) only the picture and a JSON file are written, nothing to stdout.
+bool write_outputs(Output outputs[2], const Arguments& args, const skelfit_io::ObjMesh& mesh,
+                   const skelfit_report& report, const skelfit_joint* joints, uint32_t joint_count, bool json,
+                   bool refused, std::string& error) {
+	std::string svg_text;
+	if (!outputs[0].path.empty()) {
+		skelfit_svg::Input picture;
+		picture.positions = mesh.positions.data();
+		picture.vertex_count = mesh.positions.size() / 3;
+		picture.indices = mesh.indices.data();
+		picture.index_count = mesh.indices.size();
+		picture.joints = joints;
+		picture.joint_count = joint_count;
+		picture.report = &report;
+		picture.title = "skelfit: " + args.mesh;
+		picture.subtitle = svg_subtitle(report);
+		if (refused) {
+			std::string detail(report.message, strnlen(report.message, sizeof(report.message)));
+			picture.subtitle = std::string("refused (stage ") + stage_name(report.failed_stage) + "): " + detail +
+			                   "; the seeds and points found before it are shown";
+		}
+		svg_text = skelfit_svg::render(picture).svg;
+	}
+	char version[32];
+	snprintf(version, sizeof(version), "%d.%d.%d", SKELFIT_VERSION_MAJOR, SKELFIT_VERSION_MINOR, SKELFIT_VERSION_PATCH);
+	std::string text;
+	if (json) text = format_json(args.mesh, version, joints, joint_count, report);
+	else if (!refused)
+		text = std::string("# skelfit ") + version + ": H-Anim joints fitted to " + printable(args.mesh) +
+		       "\n# name x y z parent (mesh units)\n" + skelfit_io::format_joints(joints, joint_count);
+	Output skip; // after a refusal without JSON, -o is left alone
+	Output* slots[2] = {&outputs[0], refused && !json ? &skip : &outputs[1]};
+	const std::string* texts[2] = {&svg_text, &text};
+	bool ok = true;
+	for (int slot = 0; slot < 2 && ok; slot++) ok = prepare(*slots[slot], slot, *texts[slot], error);
+	for (int slot = 0; slot < 2 && ok; slot++)
+		if (slots[slot]->stream >= 0 || slots[slot]->in_place) ok = write_in_place(*slots[slot], *texts[slot], error);
+	if (ok && !refused && outputs[1].path.empty() &&
+	    (fwrite(text.data(), 1, text.size(), stdout) != text.size() || fflush(stdout) != 0)) {
+		error = std::string("cannot write to stdout: ") + strerror(errno);
+		ok = false;
+	}
+	for (int slot = 0; slot < 2 && ok; slot++) ok = commit(*slots[slot], slot, error);
+	if (!ok)
+		for (int slot = 0; slot < 2; slot++) discard(*slots[slot], slot);
+	return ok;
+}
+
+// What the user can try after a refusal, from the stage that refused and whether hints were given.
+std::string next_step(const skelfit_report& r, const Arguments& args) {
+	bool hinted = args.up[0] != 0 || args.up[1] != 0 || args.up[2] != 0;
+	std::string look = args.svg.empty() ? "; --svg OUT.svg shows what was found" : "; see the picture";
+	switch (r.failed_stage) {
+	case SKELFIT_STAGE_PREALIGN:
+	case SKELFIT_STAGE_FRAME:
+		return hinted ? " (the fit needs a standing body, arms below the head" + look + ")"
+		              : " (try --up and --front: the axis towards the head and the direction the face looks" + look + ")";
+	default:
+		return std::string(" (") + (hinted ? "" : "try --up and --front; ") +
+		       "the fit needs a standing body, arms from hanging to horizontal, elbows bent at most 90 degrees" + look +
+		       ")";
+	}
+}
 
 int run(int argc, char** argv, Output outputs[2]) {
 	Arguments args;
@@ -722,46 +801,22 @@ int run(int argc, char** argv, Output outputs[2]) {
 		std::string detail(report.message, strnlen(report.message, sizeof(report.message)));
 		if (!detail.empty()) message += ": " + detail;
 		// Hints the CLI's own checks let through but the library refuses are still a usage error.
-		return fail(status == SKELFIT_ERROR_INVALID_OPTIONS ? exit_usage : exit_fit, message);
+		if (status == SKELFIT_ERROR_INVALID_OPTIONS) return fail(exit_usage, message);
+		if (status == SKELFIT_ERROR_NOT_HUMAN || status == SKELFIT_ERROR_FRAME || status == SKELFIT_ERROR_STAGE_FAILED) {
+			message += next_step(report, args);
+			// A refusal still writes the picture and the JSON, with what the stages found before it.
+			if (!svg.path.empty() || json) {
+				std::string write_error;
+				if (!write_outputs(outputs, args, mesh, report, joints.data(), 0, json, true, write_error))
+					message += " (" + write_error + ")";
+			}
+		}
+		return fail(exit_fit, message);
 	}
 
-	// Output, written only now that everything has succeeded, in three steps so that a failure leaves every
-	// existing file as it was and stdout empty: the files complete in their temporary files, then the devices
-	// and stdout, then the renames.
-	std::string svg_text;
-	if (!svg.path.empty()) {
-		skelfit_svg::Input picture;
-		picture.positions = mesh.positions.data();
-		picture.vertex_count = mesh.positions.size() / 3;
-		picture.indices = mesh.indices.data();
-		picture.index_count = mesh.indices.size();
-		picture.joints = joints.data();
-		picture.joint_count = joint_count;
-		picture.report = &report;
-		picture.title = "skelfit: " + args.mesh;
-		picture.subtitle = svg_subtitle(report);
-		svg_text = skelfit_svg::render(picture).svg;
-	}
-	char version[32];
-	snprintf(version, sizeof(version), "%d.%d.%d", SKELFIT_VERSION_MAJOR, SKELFIT_VERSION_MINOR, SKELFIT_VERSION_PATCH);
-	std::string text = json ? format_json(args.mesh, version, joints.data(), joint_count, report)
-	                        : std::string("# skelfit ") + version + ": H-Anim joints fitted to " + printable(args.mesh) +
-	                              "\n# name x y z parent (mesh units)\n" +
-	                              skelfit_io::format_joints(joints.data(), joint_count);
-	const std::string* texts[2] = {&svg_text, &text};
-	bool ok = true;
-	for (int slot = 0; slot < 2 && ok; slot++) ok = prepare(outputs[slot], slot, *texts[slot], error);
-	for (int slot = 0; slot < 2 && ok; slot++)
-		if (outputs[slot].stream >= 0 || outputs[slot].in_place) ok = write_in_place(outputs[slot], *texts[slot], error);
-	if (ok && out.path.empty() && (fwrite(text.data(), 1, text.size(), stdout) != text.size() || fflush(stdout) != 0)) {
-		error = std::string("cannot write to stdout: ") + strerror(errno);
-		ok = false;
-	}
-	for (int slot = 0; slot < 2 && ok; slot++) ok = commit(outputs[slot], slot, error);
-	if (!ok) {
-		for (int slot = 0; slot < 2; slot++) discard(outputs[slot], slot);
+	// Output, written only now that everything has succeeded.
+	if (!write_outputs(outputs, args, mesh, report, joints.data(), joint_count, json, false, error))
 		return fail(exit_io, error);
-	}
 	return 0;
 }
 

@@ -12,6 +12,7 @@
 
 #include "examples/obj_io.hpp"
 #include "skelfit.hpp"
+#include "tests/synth.hpp"
 #include "tests/test_util.hpp"
 
 namespace {
@@ -119,4 +120,68 @@ TEST_CASE("characters: every character that fits without hints has its left join
 		for (const char* side : {"hip", "knee", "shoulder", "elbow", "radiocarpal"})
 			CHECK(joint(f, ("l_" + std::string(side)).c_str())[0] > joint(f, ("r_" + std::string(side)).c_str())[0]);
 	}
+}
+
+// A witch's hat as a separate closed part: a brim disc sunk into the head (`sink` below the top of the head) and
+// a cone over it to `rise` above, the brim `brim` wide (radius), all fractions of the height H.
+void add_hat(skelfit_synth::Human& h, double sink, double brim, double rise, double lean) {
+	const double H = h.height;
+	double top = -1e30, cx = 0, cz = 0;
+	size_t n = 0;
+	for (size_t i = 0; i + 2 < h.positions.size(); i += 3) top = std::max(top, double(h.positions[i + 1]));
+	for (size_t i = 0; i + 2 < h.positions.size(); i += 3)
+		if (h.positions[i + 1] > top - 0.05 * H) {
+			cx += h.positions[i];
+			cz += h.positions[i + 2];
+			n++;
+		}
+	cx /= double(n);
+	cz /= double(n);
+	const int sides = 24;
+	uint32_t base = uint32_t(h.positions.size() / 3);
+	double y0 = top - sink * H;
+	auto push = [&](double x, double y, double z) {
+		h.positions.push_back(float(x));
+		h.positions.push_back(float(y));
+		h.positions.push_back(float(z));
+	};
+	push(cx, y0, cz);                                    // base + 0: the brim's centre
+	push(cx + lean * H, top + rise * H, cz - lean * H); // base + 1: the apex
+	for (int k = 0; k < sides; k++) {
+		double a = 2 * 3.14159265358979 * k / sides;
+		push(cx + brim * H * std::cos(a), y0, cz + brim * H * std::sin(a));
+	}
+	for (int k = 0; k < sides; k++) {
+		uint32_t a = base + 2 + uint32_t(k), b = base + 2 + uint32_t((k + 1) % sides);
+		h.indices.insert(h.indices.end(), {base, b, a});     // the disc, facing down
+		h.indices.insert(h.indices.end(), {a, b, base + 1}); // the cone
+	}
+}
+
+TEST_CASE("characters: a hat over the head is not the head: the stature and the joints are those without it") {
+	skelfit_synth::Params p;
+	p.arm_abduction_deg = 80;
+	skelfit_synth::Human bare = skelfit_synth::generate(p);
+	for (bool hints : {true, false})
+		for (double rise : {0.12, 0.25}) {
+			CAPTURE(hints);
+			CAPTURE(rise);
+			skelfit_synth::Human hatted = bare;
+			add_hat(hatted, 0.04, 0.2, rise, 0.03);
+			skelfit_options o = {};
+			if (hints) {
+				o.up[1] = 1;
+				o.front[2] = 1;
+			}
+			skelfit_test::Fit a = skelfit_test::fit(bare.positions, bare.indices, &o);
+			skelfit_test::Fit b = skelfit_test::fit(hatted.positions, hatted.indices, &o);
+			REQUIRE(a.status == SKELFIT_OK);
+			REQUIRE(b.status == SKELFIT_OK);
+			CHECK(std::fabs(b.report.frame.height - a.report.frame.height) < 0.01f);
+			CHECK((b.report.warnings & SKELFIT_WARNING_PARTS_DROPPED) != 0);
+			for (int32_t j = 0; j < SKELFIT_JOINT_COUNT; j++) {
+				CAPTURE(skelfit_joint_name(j));
+				CHECK(skelfit_test::distance(b.joints[j].position, a.joints[j].position) < 0.010);
+			}
+		}
 }

@@ -527,13 +527,27 @@ TEST_CASE("cli: --svg to an unwritable path exits 3 with one stderr line and not
 	CHECK(!skelfit_test::file_exists(joints));
 }
 
-TEST_CASE("cli: a failed fit writes no --svg file") {
+TEST_CASE("cli: a refused fit still writes --svg and -o .json with what was found, never -o .joints") {
 	TempDir dir;
 	REQUIRE(!dir.path.empty());
 	std::string mesh = dir.write("t.obj", triangle_obj);
-	std::string svg = dir.file("fit.svg");
-	check_failure(run(dir, "'" + mesh + "' --up +y --front +z --svg '" + svg + "'"), 4);
-	CHECK(!skelfit_test::file_exists(svg));
+	std::string svg = dir.file("fit.svg"), json = dir.file("fit.json"), joints = dir.file("fit.joints");
+	Result r = run(dir, "'" + mesh + "' --up +y --front +z --svg '" + svg + "' -o '" + json + "'");
+	check_failure(r, 4);
+	// The message names the stage and the next step.
+	CHECK(r.err.find("(stage ") != std::string::npos);
+	CHECK(r.err.find("see the picture") != std::string::npos);
+	std::string picture = read_text(svg), text = read_text(json);
+	CHECK(picture.find("<svg") != std::string::npos);
+	CHECK(picture.find("refused (stage ") != std::string::npos);
+	CHECK(text.find("\"status\": \"the mesh does not show the structure of a standing human\"") != std::string::npos);
+	CHECK(text.find("\"failed_stage\": ") != std::string::npos);
+	CHECK(text.find("\"joints\": [\n  ]") != std::string::npos);
+	// Without hints the message suggests them; a .joints output is not written at all.
+	Result q = run(dir, "'" + mesh + "' -o '" + joints + "'");
+	check_failure(q, 4);
+	CHECK(q.err.find("try --up and --front") != std::string::npos);
+	CHECK(!skelfit_test::file_exists(joints));
 }
 
 TEST_CASE("svg: a sphere's silhouette covers pi r^2 in both views to within the grid's cell") {
