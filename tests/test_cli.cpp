@@ -938,3 +938,49 @@ TEST_CASE("cli: a file name with a newline or a terminal escape is printed escap
 	CHECK(skelfit_io::parse_joints(ok.out.data(), ok.out.size(), "stdout", joints, error));
 	CHECK(joints.size() == SKELFIT_JOINT_COUNT);
 }
+
+// [SECTION] make test's summary (issue 14, item 18)
+
+TEST_CASE("run_tests.sh: cases that skip themselves count as skipped, not passed, on the line before the last") {
+	REQUIRE(skelfit_test::file_exists("tests/run_tests.sh")); // the tests run from the repository root
+	TempDir dir;
+	REQUIRE(!dir.path.empty());
+	// A build folder of two stand-in suites printing doctest's output: three cases skip for want of the data
+	// (one of them fails as well, so it stays failed), one skips for another reason. "sanitize" in the name
+	// leaves the ctypes test out.
+	std::string build = dir.path + "/fake_sanitize";
+	REQUIRE(mkdir(build.c_str(), 0700) == 0);
+	auto suite = [&](const char* name, const std::string& output) {
+		std::string path = build + "/" + name;
+		FILE* f = fopen(path.c_str(), "w");
+		REQUIRE(f != nullptr);
+		fprintf(f, "#!/bin/sh\ncat <<'END'\n%sEND\n", output.c_str());
+		fclose(f);
+		REQUIRE(chmod(path.c_str(), 0700) == 0);
+	};
+	auto case_text = [](const char* name, const char* message) {
+		return std::string("===============================================================================\n"
+		                   "tests/x.cpp:1:\nTEST CASE:  ") +
+		       name + "\n\ntests/x.cpp:2: " + message + "\n\n";
+	};
+	suite("skelfit_internal_tests",
+	      "[doctest] test cases: 5 | 5 passed | 0 failed | 0 skipped\n[doctest] assertions: 9 | 9 passed | 0 failed |\n");
+	suite("skelfit_tests", case_text("corpus: a", "MESSAGE: skipped: ../shared/data is absent (corpus)") +
+	                           case_text("corpus: b", "MESSAGE: skipped: ../shared/data is absent (corpus)") +
+	                           case_text("limbs: c", "MESSAGE: skipped: ../shared/data is absent") +
+	                           case_text("limbs: c", "ERROR: CHECK( 1 == 2 ) is NOT correct!") +
+	                           case_text("cli: d", "MESSAGE: skipped: not root") +
+	                           "[doctest] test cases: 10 | 9 passed | 1 failed | 0 skipped\n"
+	                           "[doctest] assertions: 30 | 29 passed | 1 failed |\n");
+	std::string log = dir.path + "/log.txt";
+	std::string command = "sh tests/run_tests.sh '" + build + "' >'" + log + "' 2>&1";
+	int raw = std::system(command.c_str());
+	CHECK((raw != -1 && WIFEXITED(raw) && WEXITSTATUS(raw) == 1)); // a case failed
+	std::string text = read_text(log);
+	size_t last = text.rfind('\n', text.size() - 2), before = text.rfind('\n', last - 1);
+	REQUIRE(before != std::string::npos);
+	// 5 + 9 passed less the 3 that only skipped; the old script counted them as passed: "14 passed, 1 failed".
+	CHECK(text.substr(last + 1) == "11 passed, 1 failed\n");
+	CHECK(text.substr(before + 1, last - before) ==
+	      "2 skipped (no ../shared/data), 1 skipped otherwise (see their 'skipped:' messages)\n");
+}
