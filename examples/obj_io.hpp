@@ -148,7 +148,8 @@ inline const char* parse_number(const char* p, const char* end, double& out) {
 	const char* digits_start = start + (start < p && (*start == '+' || *start == '-'));
 	double value = 0;
 	std::from_chars_result r = std::from_chars(digits_start, p, value, std::chars_format::general);
-	if (r.ec == std::errc::result_out_of_range) value = shift + (significant < 19 ? significant : 19) > 0 ? HUGE_VAL : 0.0;
+	if (r.ec == std::errc::result_out_of_range)
+		value = shift + (significant < 19 ? significant : 19) > 0 ? HUGE_VAL : 0.0;
 	out = negative ? -value : value;
 	return p;
 }
@@ -227,7 +228,7 @@ inline bool read_lines(const char* path, uint64_t max_bytes, F&& f, std::string&
 	if ((st.st_mode & S_IFMT) != S_IFREG) {
 		close_file();
 		return failed((st.st_mode & S_IFMT) == S_IFDIR ? "is a directory, not a file"
-		                                                : "not a regular file (a device, a FIFO or a socket)",
+		                                               : "not a regular file (a device, a FIFO or a socket)",
 		              0);
 	}
 	if (uint64_t(st.st_size) > max_bytes) {

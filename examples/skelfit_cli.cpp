@@ -548,12 +548,10 @@ std::string json_string(const std::string& v) {
 	return out + "\"";
 }
 
-// A number as JSON: 9 significant digits (floats read back exactly); null where it is not finite.
+// A number as JSON: 9 significant digits (floats read back exactly), whatever the locale; null where it is not
+// finite.
 std::string json_number(double v) {
-	if (!std::isfinite(v)) return "null";
-	char buffer[32];
-	snprintf(buffer, sizeof(buffer), "%.9g", v);
-	return buffer;
+	return std::isfinite(v) ? skelfit_io::number_text(v, 9) : "null";
 }
 
 std::string json_vector(const float* v) {
@@ -672,7 +670,8 @@ int run(int argc, char** argv, Output outputs[2]) {
 		std::string id = identity(o.target);
 		for (int i = 0; i < 2; i++)
 			if (!inputs[i]->empty() && identity(*inputs[i]) == id)
-				return fail(exit_usage, o.option + " " + o.path + " is the input " + *inputs[i] + " (it would be replaced)");
+				return fail(exit_usage,
+				            o.option + " " + o.path + " is the input " + *inputs[i] + " (it would be replaced)");
 		if (slot == 1 && !svg.path.empty() && svg.stream < 0 && !svg.in_place && identity(svg.target) == id)
 			return fail(exit_usage, "-o and --svg name the same file " + o.path);
 	}
@@ -745,14 +744,15 @@ int run(int argc, char** argv, Output outputs[2]) {
 	char version[32];
 	snprintf(version, sizeof(version), "%d.%d.%d", SKELFIT_VERSION_MAJOR, SKELFIT_VERSION_MINOR, SKELFIT_VERSION_PATCH);
 	std::string text = json ? format_json(args.mesh, version, joints.data(), joint_count, report)
-	                        : std::string("# skelfit ") + version + ": H-Anim joints fitted to " + printable(args.mesh) +
-	                              "\n# name x y z parent (mesh units)\n" +
+	                        : std::string("# skelfit ") + version + ": H-Anim joints fitted to " +
+	                              printable(args.mesh) + "\n# name x y z parent (mesh units)\n" +
 	                              skelfit_io::format_joints(joints.data(), joint_count);
 	const std::string* texts[2] = {&svg_text, &text};
 	bool ok = true;
 	for (int slot = 0; slot < 2 && ok; slot++) ok = prepare(outputs[slot], slot, *texts[slot], error);
 	for (int slot = 0; slot < 2 && ok; slot++)
-		if (outputs[slot].stream >= 0 || outputs[slot].in_place) ok = write_in_place(outputs[slot], *texts[slot], error);
+		if (outputs[slot].stream >= 0 || outputs[slot].in_place)
+			ok = write_in_place(outputs[slot], *texts[slot], error);
 	if (ok && out.path.empty() && (fwrite(text.data(), 1, text.size(), stdout) != text.size() || fflush(stdout) != 0)) {
 		error = std::string("cannot write to stdout: ") + strerror(errno);
 		ok = false;

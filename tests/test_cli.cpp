@@ -94,8 +94,7 @@ struct Result {
 // before the command (a "ulimit -f 8;" or a "timeout 20").
 Result run(TempDir& dir, const std::string& arguments, const std::string& prefix = "") {
 	std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-	std::string command =
-	    prefix + " '" + SKELFIT_TOOL + "' " + arguments + " >'" + out + "' 2>'" + err + "'";
+	std::string command = prefix + " '" + SKELFIT_TOOL + "' " + arguments + " >'" + out + "' 2>'" + err + "'";
 	int raw = std::system(command.c_str());
 	Result r;
 	if (raw != -1 && WIFEXITED(raw)) r.status = WEXITSTATUS(raw);
@@ -674,16 +673,14 @@ TEST_CASE("cli: an output that is an input, by name, hard link or symbolic link,
 	REQUIRE(link(mesh.c_str(), (dir.path + "/hard.joints").c_str()) == 0);
 	REQUIRE(symlink(mesh.c_str(), (dir.path + "/soft.json").c_str()) == 0);
 	std::string m = "'" + mesh + "'", d = "'" + dir.path + "/";
-	// --svg over the mesh with a failing -o: the old tool wrote the picture over the mesh, then removed it.
-	const char* cases[][2] = {{"-o ", "human.obj'"},
-	                          {"-o ", "hard.joints'"},
-	                          {"-o ", "soft.json'"},
-	                          {"--svg ", "human.obj' -o /nonexistent/fit.joints"},
-	                          {"--svg ", "soft.json'"},
-	                          {"-s 'rough.joints' -o ", "rough.joints'"}};
-	for (const auto& c : cases) {
-		std::string arguments = m + " " + c[0] + d + c[1];
-		if (strncmp(c[0], "-s", 2) == 0) arguments = m + " -s " + d + "rough.joints' -o " + d + c[1];
+	// The arguments after the mesh, D standing for the folder. --svg over the mesh with a failing -o: the old
+	// tool wrote the picture over the mesh, then removed it.
+	const char* cases[] = {"-o Dhuman.obj'",    "-o Dhard.joints'",
+	                       "-o Dsoft.json'",    "--svg Dhuman.obj' -o /nonexistent/fit.joints",
+	                       "--svg Dsoft.json'", "-s Drough.joints' -o Drough.joints'"};
+	for (const char* c : cases) {
+		std::string arguments = m + " ";
+		for (const char* p = c; *p; p++) arguments += *p == 'D' ? d : std::string(1, *p);
 		CAPTURE(arguments);
 		Result r = run(dir, arguments);
 		check_failure(r, 2);
@@ -891,7 +888,8 @@ TEST_CASE("cli: -o '' and an -o without .joints or .json are usage errors naming
 	check_failure(empty, 2);
 	CHECK(empty.err == "skelfit: -o needs a file name\n");
 	check_failure(run(dir, "'" + mesh + "' --output="), 2);
-	const char* names[][2] = {{"fit.txt", "unknown extension '.txt'"}, {"fit", "no extension"}, {"a.b/fit", "no extension"}};
+	const char* names[][2] = {
+	    {"fit.txt", "unknown extension '.txt'"}, {"fit", "no extension"}, {"a.b/fit", "no extension"}};
 	for (const auto& n : names) {
 		std::string out = dir.path + "/" + n[0];
 		CAPTURE(out);
@@ -963,8 +961,9 @@ TEST_CASE("run_tests.sh: cases that skip themselves count as skipped, not passed
 		                   "tests/x.cpp:1:\nTEST CASE:  ") +
 		       name + "\n\ntests/x.cpp:2: " + message + "\n\n";
 	};
-	suite("skelfit_internal_tests",
-	      "[doctest] test cases: 5 | 5 passed | 0 failed | 0 skipped\n[doctest] assertions: 9 | 9 passed | 0 failed |\n");
+	suite(
+	    "skelfit_internal_tests",
+	    "[doctest] test cases: 5 | 5 passed | 0 failed | 0 skipped\n[doctest] assertions: 9 | 9 passed | 0 failed |\n");
 	suite("skelfit_tests", case_text("corpus: a", "MESSAGE: skipped: ../shared/data is absent (corpus)") +
 	                           case_text("corpus: b", "MESSAGE: skipped: ../shared/data is absent (corpus)") +
 	                           case_text("limbs: c", "MESSAGE: skipped: ../shared/data is absent") +

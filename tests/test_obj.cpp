@@ -474,21 +474,29 @@ TEST_CASE("obj: read_obj_file streams the file and reads what parse_obj reads, a
 namespace {
 
 // Switches LC_ALL to a locale whose decimal point is a comma for the test's lifetime, back to "C" after. The
-// locale is made with localedef into a temporary folder (LOCPATH; needs no locale package and no root), else
-// an installed one; `name` is empty when neither is available.
+// locale is made by localedef (glibc's libc-bin) from an LC_NUMERIC and an ASCII character map written here,
+// into a temporary folder named by LOCPATH: no locale package, no root. Else an installed locale; `name` is
+// empty when neither is available.
 struct CommaLocale {
 	std::string name, folder;
 	CommaLocale() {
 		char templ[] = "/tmp/skelfit_locale_XXXXXX";
 		if (mkdtemp(templ)) {
 			folder = templ;
-			std::string source = folder + "/comma.src";
+			std::string source = folder + "/comma.src", charmap = folder + "/ascii.cm";
 			if (FILE* f = fopen(source.c_str(), "w")) {
 				fputs("LC_NUMERIC\ndecimal_point \",\"\nthousands_sep \".\"\ngrouping 3;3\nEND LC_NUMERIC\n", f);
 				fclose(f);
 			}
+			if (FILE* f = fopen(charmap.c_str(), "w")) {
+				fputs("<code_set_name> SKELFIT_ASCII\n<escape_char> /\n<mb_cur_max> 1\n<mb_cur_min> 1\nCHARMAP\n", f);
+				for (int c = 0; c < 128; c++) fprintf(f, "<U%04X> /x%02x\n", c, c);
+				fputs("END CHARMAP\n", f);
+				fclose(f);
+			}
 			// localedef warns about the categories left out, and exits 1 for the warnings: its output decides.
-			std::string command = "localedef -c -i '" + source + "' '" + folder + "/comma' >/dev/null 2>&1";
+			std::string command =
+			    "localedef -c -f '" + charmap + "' -i '" + source + "' '" + folder + "/comma' >/dev/null 2>&1";
 			if (std::system(command.c_str()) != -1) {
 				setenv("LOCPATH", folder.c_str(), 1);
 				if (use("comma")) return;
