@@ -49,10 +49,16 @@ struct TempDir {
 		if (mkdtemp(name)) path = name;
 	}
 	~TempDir() {
-		if (path.empty()) return;
-		for (const std::string& n : folder_names(path))
-			if (unlink((path + "/" + n).c_str()) != 0) rmdir((path + "/" + n).c_str());
-		rmdir(path.c_str());
+		if (!path.empty()) remove_all(path);
+	}
+	static void remove_all(const std::string& folder) {
+		for (const std::string& n : folder_names(folder)) {
+			std::string p = folder + "/" + n;
+			struct stat st;
+			if (lstat(p.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) remove_all(p);
+			else unlink(p.c_str());
+		}
+		rmdir(folder.c_str());
 	}
 	std::string file(const std::string& name) {
 		std::string p = path + "/" + name;
