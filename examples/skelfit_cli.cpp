@@ -548,12 +548,10 @@ std::string json_string(const std::string& v) {
 	return out + "\"";
 }
 
-// A number as JSON: 9 significant digits (floats read back exactly); null where it is not finite.
+// A number as JSON: 9 significant digits (floats read back exactly), whatever the locale; null where it is not
+// finite.
 std::string json_number(double v) {
-	if (!std::isfinite(v)) return "null";
-	char buffer[32];
-	snprintf(buffer, sizeof(buffer), "%.9g", v);
-	return buffer;
+	return std::isfinite(v) ? skelfit_io::number_text(v, 9) : "null";
 }
 
 std::string json_vector(const float* v) {
@@ -579,12 +577,13 @@ std::string format_json(const std::string& mesh, const char* version, const skel
 	// stages found before it is still here: frame, seeds, points, limbs).
 	j += "  \"status\": " + json_string(r.status == SKELFIT_OK ? "ok" : skelfit_status_string(r.status));
 	if (r.status != SKELFIT_OK)
-		j += ", \"failed_stage\": " + json_string(stage_name(r.failed_stage)) + ", \"message\": " +
-		     json_string(std::string(r.message, strnlen(r.message, sizeof(r.message))));
+		j += ", \"failed_stage\": " + json_string(stage_name(r.failed_stage)) +
+		     ", \"message\": " + json_string(std::string(r.message, strnlen(r.message, sizeof(r.message))));
 	j += ",\n  \"prealign\": {";
 	for (int32_t k = 0, first_seed = 1; k < SKELFIT_JOINT_COUNT; k++)
 		if (r.prealign_mask & (uint64_t(1) << k)) {
-			j += std::string(first_seed ? "" : ", ") + json_string(skelfit_joint_name(k)) + ": " + json_vector(r.prealign[k]);
+			j += std::string(first_seed ? "" : ", ") + json_string(skelfit_joint_name(k)) + ": " +
+			     json_vector(r.prealign[k]);
 			first_seed = 0;
 		}
 	j += "},\n";
@@ -711,8 +710,9 @@ std::string next_step(const skelfit_report& r, const Arguments& args) {
 	switch (r.failed_stage) {
 	case SKELFIT_STAGE_PREALIGN:
 	case SKELFIT_STAGE_FRAME:
-		return hinted ? " (the fit needs a standing body, arms below the head" + look + ")"
-		              : " (try --up and --front: the axis towards the head and the direction the face looks" + look + ")";
+		return hinted
+		           ? " (the fit needs a standing body, arms below the head" + look + ")"
+		           : " (try --up and --front: the axis towards the head and the direction the face looks" + look + ")";
 	default:
 		return std::string(" (") + (hinted ? "" : "try --up and --front; ") +
 		       "the fit needs a standing body, arms from hanging to horizontal, elbows bent at most 90 degrees" + look +
@@ -751,7 +751,8 @@ int run(int argc, char** argv, Output outputs[2]) {
 		std::string id = identity(o.target);
 		for (int i = 0; i < 2; i++)
 			if (!inputs[i]->empty() && identity(*inputs[i]) == id)
-				return fail(exit_usage, o.option + " " + o.path + " is the input " + *inputs[i] + " (it would be replaced)");
+				return fail(exit_usage,
+				            o.option + " " + o.path + " is the input " + *inputs[i] + " (it would be replaced)");
 		if (slot == 1 && !svg.path.empty() && svg.stream < 0 && !svg.in_place && identity(svg.target) == id)
 			return fail(exit_usage, "-o and --svg name the same file " + o.path);
 	}
@@ -802,7 +803,8 @@ int run(int argc, char** argv, Output outputs[2]) {
 		if (!detail.empty()) message += ": " + detail;
 		// Hints the CLI's own checks let through but the library refuses are still a usage error.
 		if (status == SKELFIT_ERROR_INVALID_OPTIONS) return fail(exit_usage, message);
-		if (status == SKELFIT_ERROR_NOT_HUMAN || status == SKELFIT_ERROR_FRAME || status == SKELFIT_ERROR_STAGE_FAILED) {
+		if (status == SKELFIT_ERROR_NOT_HUMAN || status == SKELFIT_ERROR_FRAME ||
+		    status == SKELFIT_ERROR_STAGE_FAILED) {
 			message += next_step(report, args);
 			// A refusal still writes the picture and the JSON, with what the stages found before it.
 			if (!svg.path.empty() || json) {

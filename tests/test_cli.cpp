@@ -49,10 +49,16 @@ struct TempDir {
 		if (mkdtemp(name)) path = name;
 	}
 	~TempDir() {
-		if (path.empty()) return;
-		for (const std::string& n : folder_names(path))
-			if (unlink((path + "/" + n).c_str()) != 0) rmdir((path + "/" + n).c_str());
-		rmdir(path.c_str());
+		if (!path.empty()) remove_all(path);
+	}
+	static void remove_all(const std::string& folder) {
+		for (const std::string& n : folder_names(folder)) {
+			std::string p = folder + "/" + n;
+			struct stat st;
+			if (lstat(p.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) remove_all(p);
+			else unlink(p.c_str());
+		}
+		rmdir(folder.c_str());
 	}
 	std::string file(const std::string& name) {
 		std::string p = path + "/" + name;
@@ -94,8 +100,7 @@ struct Result {
 // before the command (a "ulimit -f 8;" or a "timeout 20").
 Result run(TempDir& dir, const std::string& arguments, const std::string& prefix = "") {
 	std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-	std::string command =
-	    prefix + " '" + SKELFIT_TOOL + "' " + arguments + " >'" + out + "' 2>'" + err + "'";
+	std::string command = prefix + " '" + SKELFIT_TOOL + "' " + arguments + " >'" + out + "' 2>'" + err + "'";
 	int raw = std::system(command.c_str());
 	Result r;
 	if (raw != -1 && WIFEXITED(raw)) r.status = WEXITSTATUS(raw);
@@ -688,16 +693,14 @@ TEST_CASE("cli: an output that is an input, by name, hard link or symbolic link,
 	REQUIRE(link(mesh.c_str(), (dir.path + "/hard.joints").c_str()) == 0);
 	REQUIRE(symlink(mesh.c_str(), (dir.path + "/soft.json").c_str()) == 0);
 	std::string m = "'" + mesh + "'", d = "'" + dir.path + "/";
-	// --svg over the mesh with a failing -o: the old tool wrote the picture over the mesh, then removed it.
-	const char* cases[][2] = {{"-o ", "human.obj'"},
-	                          {"-o ", "hard.joints'"},
-	                          {"-o ", "soft.json'"},
-	                          {"--svg ", "human.obj' -o /nonexistent/fit.joints"},
-	                          {"--svg ", "soft.json'"},
-	                          {"-s 'rough.joints' -o ", "rough.joints'"}};
-	for (const auto& c : cases) {
-		std::string arguments = m + " " + c[0] + d + c[1];
-		if (strncmp(c[0], "-s", 2) == 0) arguments = m + " -s " + d + "rough.joints' -o " + d + c[1];
+	// The arguments after the mesh, D standing for the folder. --svg over the mesh with a failing -o: the old
+	// tool wrote the picture over the mesh, then removed it.
+	const char* cases[] = {"-o Dhuman.obj'",    "-o Dhard.joints'",
+	                       "-o Dsoft.json'",    "--svg Dhuman.obj' -o /nonexistent/fit.joints",
+	                       "--svg Dsoft.json'", "-s Drough.joints' -o Drough.joints'"};
+	for (const char* c : cases) {
+		std::string arguments = m + " ";
+		for (const char* p = c; *p; p++) arguments += *p == 'D' ? d : std::string(1, *p);
 		CAPTURE(arguments);
 		Result r = run(dir, arguments);
 		check_failure(r, 2);
@@ -905,7 +908,8 @@ TEST_CASE("cli: -o '' and an -o without .joints or .json are usage errors naming
 	check_failure(empty, 2);
 	CHECK(empty.err == "skelfit: -o needs a file name\n");
 	check_failure(run(dir, "'" + mesh + "' --output="), 2);
-	const char* names[][2] = {{"fit.txt", "unknown extension '.txt'"}, {"fit", "no extension"}, {"a.b/fit", "no extension"}};
+	const char* names[][2] = {
+	    {"fit.txt", "unknown extension '.txt'"}, {"fit", "no extension"}, {"a.b/fit", "no extension"}};
 	for (const auto& n : names) {
 		std::string out = dir.path + "/" + n[0];
 		CAPTURE(out);
@@ -951,4 +955,51 @@ TEST_CASE("cli: a file name with a newline or a terminal escape is printed escap
 	std::string error;
 	CHECK(skelfit_io::parse_joints(ok.out.data(), ok.out.size(), "stdout", joints, error));
 	CHECK(joints.size() == SKELFIT_JOINT_COUNT);
+}
+
+// [SECTION] make test's summary (issue 14, item 18)
+
+TEST_CASE("run_tests.sh: cases that skip themselves count as skipped, not passed, on the line before the last") {
+	REQUIRE(skelfit_test::file_exists("tests/run_tests.sh")); // the tests run from the repository root
+	TempDir dir;
+	REQUIRE(!dir.path.empty());
+	// A build folder of two stand-in suites printing doctest's output: three cases skip for want of the data
+	// (one of them fails as well, so it stays failed), one skips for another reason. "sanitize" in the name
+	// leaves the ctypes test out.
+	std::string build = dir.path + "/fake_sanitize";
+	REQUIRE(mkdir(build.c_str(), 0700) == 0);
+	auto suite = [&](const char* name, const std::string& output) {
+		std::string path = build + "/" + name;
+		FILE* f = fopen(path.c_str(), "w");
+		REQUIRE(f != nullptr);
+		fprintf(f, "#!/bin/sh\ncat <<'END'\n%sEND\n", output.c_str());
+		fclose(f);
+		REQUIRE(chmod(path.c_str(), 0700) == 0);
+	};
+	auto case_text = [](const char* name, const char* message) {
+		return std::string("===============================================================================\n"
+		                   "tests/x.cpp:1:\nTEST CASE:  ") +
+		       name + "\n\ntests/x.cpp:2: " + message + "\n\n";
+	};
+	suite(
+	    "skelfit_internal_tests",
+	    "[doctest] test cases: 5 | 5 passed | 0 failed | 0 skipped\n[doctest] assertions: 9 | 9 passed | 0 failed |\n");
+	suite("skelfit_tests", case_text("corpus: a", "MESSAGE: skipped: ../shared/data is absent (corpus)") +
+	                           case_text("corpus: b", "MESSAGE: skipped: ../shared/data is absent (corpus)") +
+	                           case_text("limbs: c", "MESSAGE: skipped: ../shared/data is absent") +
+	                           case_text("limbs: c", "ERROR: CHECK( 1 == 2 ) is NOT correct!") +
+	                           case_text("cli: d", "MESSAGE: skipped: not root") +
+	                           "[doctest] test cases: 10 | 9 passed | 1 failed | 0 skipped\n"
+	                           "[doctest] assertions: 30 | 29 passed | 1 failed |\n");
+	std::string log = dir.path + "/log.txt";
+	std::string command = "sh tests/run_tests.sh '" + build + "' >'" + log + "' 2>&1";
+	int raw = std::system(command.c_str());
+	CHECK((raw != -1 && WIFEXITED(raw) && WEXITSTATUS(raw) == 1)); // a case failed
+	std::string text = read_text(log);
+	size_t last = text.rfind('\n', text.size() - 2), before = text.rfind('\n', last - 1);
+	REQUIRE(before != std::string::npos);
+	// 5 + 9 passed less the 3 that only skipped; the old script counted them as passed: "14 passed, 1 failed".
+	CHECK(text.substr(last + 1) == "11 passed, 1 failed\n");
+	CHECK(text.substr(before + 1, last - before) ==
+	      "2 skipped (no ../shared/data), 1 skipped otherwise (see their 'skipped:' messages)\n");
 }
