@@ -2224,7 +2224,23 @@ static void refine_up_by_soles(Arena& arena, const Mesh& m, Vec3& up) {
 // reach: within tan(3.6 degrees) x the low region's span of it (both feet of a wide stance: 0.7 m apart, 44 mm;
 // no fewer than 1.2% of H). A face more than 3 degrees from `up`, or at the search box's edge (the centre of mass
 // not above the feet: one foot lifted, a lean, or a start too far off), is no resting face: false then.
+static bool resting_plane_up_once(Arena& arena, const Mesh& m, Vec3 com, Vec3& up, Vec3& tilted);
+
+// The resting plane from a start up to 9 degrees off (a backpack tilts the principal axes by 5): where the face
+// lies at the search box's edge, the search starts again from that edge's tilt, at most twice more.
 static bool resting_plane_up(Arena& arena, const Mesh& m, Vec3 com, Vec3& up) {
+	Vec3 start = up;
+	for (int round = 0; round < 3; ++round) {
+		Vec3 tilted = up;
+		if (resting_plane_up_once(arena, m, com, up, tilted)) return true;
+		if (arena.failed || !(dot(tilted, start) > cos(9 * kPi / 180))) break;
+		up = tilted;
+	}
+	up = start;
+	return false;
+}
+
+static bool resting_plane_up_once(Arena& arena, const Mesh& m, Vec3 com, Vec3& up, Vec3& tilted) {
 	double lo, hi;
 	extent_along(m, up, lo, hi);
 	const double H = hi - lo;
@@ -2283,7 +2299,10 @@ static bool resting_plane_up(Arena& arena, const Mesh& m, Vec3 com, Vec3& up) {
 	};
 	golden(best_over_b, ba);
 	golden([&](double v) { return f(ba, v); }, bb);
-	if (ba * ba + bb * bb > limit * limit) return false;
+	if (ba * ba + bb * bb > limit * limit) {
+		tilted = normalize(up - e1 * ba - e2 * bb);
+		return false;
+	}
 	up = normalize(up - e1 * ba - e2 * bb);
 	return true;
 }
