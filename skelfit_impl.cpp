@@ -2955,7 +2955,6 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 	return SKELFIT_OK;
 }
 
-
 // A part covering the skull (a hat, a helmet or a hood modelled as a closed solid, a cap of hair) is not the head:
 // its top is not the skull's, and the stature, from which every proportion of the body is read, comes out too
 // high (a witch's hat: 0.22 m; the head was found in the hat's cone and the fit refused). Vertical lines through
@@ -3353,8 +3352,8 @@ struct FrameResult {
 // Sagittal and frontal normals (§3.1): principal axes of all head-slice outline points projected into one
 // transverse plane (length-weighted); the head is longer front-to-back than side-to-side, so the major axis is
 // the front axis. A head that is not (a helmet, a stylised head, hair wider than long) has its major axis across
-// the body: where it lies more than 30 degrees from the normal of the line through the two hips (`body_axis`,
-// unsigned, zero when unknown), that normal is the front axis. Its sign, in order of strength: the caller's
+// the body: where it lies far from the body's own axis (the normals of the hip and shoulder lines, unsigned, zero
+// when unknown; see below), that axis is the front axis. Its sign, in order of strength: the caller's
 // hint; the face, i.e. the side of the sharpest protrusion (the nose: at 1% of H behind the extreme point its
 // chord is narrow, while the occiput's is wide), where the feet agree or do not point clearly; the feet, where
 // they point clearly along the axis (within 25 degrees) against the face (toes forward is the standing body's
@@ -3362,7 +3361,7 @@ struct FrameResult {
 // backwards on game characters); the neck (behind the head's centroid).
 // left = up x front. Where face and feet disagree the caller warns (SKELFIT_WARNING_FRONT_GUESSED).
 static void frame_from_head(Arena& arena, const HeadResult& hr, const Frame& pre, const Vec3* front_hint,
-                            Vec3 body_axis, FrameResult& out) {
+                            Vec3 hips_axis, Vec3 shoulders_axis, FrameResult& out) {
 	Frame f = pre;
 	const double H = f.height;
 	// Slices cut open by a hole (closed by their chords) have lost part of their outline, perhaps the nose:
@@ -3391,8 +3390,19 @@ static void frame_from_head(Arena& arena, const HeadResult& hr, const Frame& pre
 	Eigen2 e = eigen_symmetric2(mo.xx, mo.xy, mo.yy);
 	Vec2 a = e.vectors[0], b = e.vectors[1];
 	Vec3 major = normalize(hr.u * a.x + hr.w * a.y);
-	if (length(body_axis) > 0.5 && fabs(dot(major, body_axis)) < cos(30 * kPi / 180)) {
-		major = normalize(reject(body_axis, f.up)) * (dot(major, body_axis) >= 0 ? 1.0 : -1.0);
+	// The body's axis: the normals of the hip line and of the shoulder line where they agree within 10 degrees
+	// (their mean), else the hips'. The head's axis stands unless it lies more than 30 degrees from it, or more
+	// than 10 degrees from it while hips and shoulders agree (a hat or hair asymmetric over the head turned the
+	// head's axis 13 degrees).
+	Vec3 body = hips_axis;
+	bool agreed = false;
+	if (length(shoulders_axis) > 0.5 && length(hips_axis) > 0.5 &&
+	    fabs(dot(hips_axis, shoulders_axis)) > cos(10 * kPi / 180)) {
+		body = normalize(hips_axis + shoulders_axis * (dot(hips_axis, shoulders_axis) >= 0 ? 1.0 : -1.0));
+		agreed = true;
+	}
+	if (length(body) > 0.5 && fabs(dot(major, body)) < cos((agreed ? 10 : 30) * kPi / 180)) {
+		major = normalize(reject(body, f.up)) * (dot(major, body) >= 0 ? 1.0 : -1.0);
 		a = Vec2(dot(major, hr.u), dot(major, hr.w));
 		a = a * (1 / length(a));
 		b = Vec2(-a.y, a.x);
@@ -5615,7 +5625,8 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 	if (joint_capacity < SKELFIT_JOINT_COUNT) return fail(SKELFIT_ERROR_CAPACITY, V, report, nullptr);
 	skelfit_options options;
 	int32_t st = read_options(options_in, options);
-	if (st == SKELFIT_ERROR_STRUCT_SIZE) return fail(st, V, report, "options.struct_size is not a size this version knows");
+	if (st == SKELFIT_ERROR_STRUCT_SIZE)
+		return fail(st, V, report, "options.struct_size is not a size this version knows");
 	if (st != SKELFIT_OK)
 		return fail(st, V, report,
 		            options.flags ? "options.flags must be 0" : "options.allocator: set both callbacks or neither");
@@ -5736,8 +5747,8 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 		Buf<uint8_t> drop(arena);
 		size_t dropped = 0;
 		const Skeleton& s0 = pa.seeds;
-		double h_sh = 0.5 * (dot(s0.p[SKELFIT_JOINT_L_SHOULDER], pa.frame.up) +
-		                     dot(s0.p[SKELFIT_JOINT_R_SHOULDER], pa.frame.up));
+		double h_sh =
+		    0.5 * (dot(s0.p[SKELFIT_JOINT_L_SHOULDER], pa.frame.up) + dot(s0.p[SKELFIT_JOINT_R_SHOULDER], pa.frame.up));
 		// Below the shoulders even where a hat adds a fifth to the stature and the seeds went up with it.
 		h_sh = std::min(h_sh, pa.frame.h_min + 0.75 * pa.frame.height);
 		if (!head_covers(arena, mesh, pa.frame, s0.p[SKELFIT_JOINT_VC7], h_sh, drop, dropped))
@@ -5802,9 +5813,14 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 		                       : "the top of the body is too wide to be a head");
 	}
 	FrameResult fr;
-	Vec3 hips_axis = cross(pa.frame.up, reject(pa.seeds.p[SKELFIT_JOINT_L_HIP] - pa.seeds.p[SKELFIT_JOINT_R_HIP], pa.frame.up));
+	// The normals of the hip and shoulder lines (unsigned): the body's own front axis, against the head's.
+	Vec3 hips_axis =
+	    cross(pa.frame.up, reject(pa.seeds.p[SKELFIT_JOINT_L_HIP] - pa.seeds.p[SKELFIT_JOINT_R_HIP], pa.frame.up));
+	Vec3 shoulders_axis = cross(
+	    pa.frame.up, reject(pa.seeds.p[SKELFIT_JOINT_L_SHOULDER] - pa.seeds.p[SKELFIT_JOINT_R_SHOULDER], pa.frame.up));
 	if (length(hips_axis) > 0) hips_axis = normalize(hips_axis);
-	frame_from_head(arena, head, pa.frame, has_front ? &front_hint : nullptr, hips_axis, fr);
+	if (length(shoulders_axis) > 0) shoulders_axis = normalize(shoulders_axis);
+	frame_from_head(arena, head, pa.frame, has_front ? &front_hint : nullptr, hips_axis, shoulders_axis, fr);
 	{
 		double crown = crown_height(arena, mesh, head, fr.frame);
 		if (crown > fr.frame.height) {

@@ -862,9 +862,9 @@ const char* const char_mode_names[char_modes] = {"hinted (--up +y --front +z)", 
                                                  "turned Z-up facing +X, unhinted"};
 // The joints compared with the artist's: knees, ankles, shoulders, elbows, wrists (the hips apart: Mixamo-style
 // and Quaternius rigs put them 3..8 cm from the anatomical centre).
-const int32_t char_limb_joints[] = {SKELFIT_JOINT_L_KNEE,     SKELFIT_JOINT_R_KNEE,      SKELFIT_JOINT_L_TALOCRURAL,
+const int32_t char_limb_joints[] = {SKELFIT_JOINT_L_KNEE,       SKELFIT_JOINT_R_KNEE,     SKELFIT_JOINT_L_TALOCRURAL,
                                     SKELFIT_JOINT_R_TALOCRURAL, SKELFIT_JOINT_L_SHOULDER, SKELFIT_JOINT_R_SHOULDER,
-                                    SKELFIT_JOINT_L_ELBOW,    SKELFIT_JOINT_R_ELBOW,     SKELFIT_JOINT_L_RADIOCARPAL,
+                                    SKELFIT_JOINT_L_ELBOW,      SKELFIT_JOINT_R_ELBOW,    SKELFIT_JOINT_L_RADIOCARPAL,
                                     SKELFIT_JOINT_R_RADIOCARPAL};
 
 struct Character {
@@ -915,12 +915,14 @@ bool enclosed(const skelfit_io::ObjMesh& m, const float* point, int* hits) {
 						e2[k] = double(c[k]) - a[k];
 						s[k] = o[k] - a[k];
 					}
-					double p[3] = {d[1] * e2[2] - d[2] * e2[1], d[2] * e2[0] - d[0] * e2[2], d[0] * e2[1] - d[1] * e2[0]};
+					double p[3] = {d[1] * e2[2] - d[2] * e2[1], d[2] * e2[0] - d[0] * e2[2],
+					               d[0] * e2[1] - d[1] * e2[0]};
 					double det = e1[0] * p[0] + e1[1] * p[1] + e1[2] * p[2];
 					if (std::fabs(det) < 1e-18) continue;
 					double u = (s[0] * p[0] + s[1] * p[1] + s[2] * p[2]) / det;
 					if (u < 0 || u > 1) continue;
-					double q[3] = {s[1] * e1[2] - s[2] * e1[1], s[2] * e1[0] - s[0] * e1[2], s[0] * e1[1] - s[1] * e1[0]};
+					double q[3] = {s[1] * e1[2] - s[2] * e1[1], s[2] * e1[0] - s[0] * e1[2],
+					               s[0] * e1[1] - s[1] * e1[0]};
 					double v = (d[0] * q[0] + d[1] * q[1] + d[2] * q[2]) / det;
 					if (v < 0 || u + v > 1) continue;
 					double t_hit = (e2[0] * q[0] + e2[1] * q[1] + e2[2] * q[2]) / det;
@@ -965,14 +967,11 @@ std::string structural_checks(const Character& ch, const Run& r, const skelfit_i
 		int32_t a, b;
 		int limb; // 0 left arm, 1 right arm, 2 left leg, 3 right leg
 	};
-	const Chain chains[] = {{SKELFIT_JOINT_L_SHOULDER, SKELFIT_JOINT_L_ELBOW, 0},
-	                        {SKELFIT_JOINT_L_ELBOW, SKELFIT_JOINT_L_RADIOCARPAL, 0},
-	                        {SKELFIT_JOINT_R_SHOULDER, SKELFIT_JOINT_R_ELBOW, 1},
-	                        {SKELFIT_JOINT_R_ELBOW, SKELFIT_JOINT_R_RADIOCARPAL, 1},
-	                        {SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_L_KNEE, 2},
-	                        {SKELFIT_JOINT_L_KNEE, SKELFIT_JOINT_L_TALOCRURAL, 2},
-	                        {SKELFIT_JOINT_R_HIP, SKELFIT_JOINT_R_KNEE, 3},
-	                        {SKELFIT_JOINT_R_KNEE, SKELFIT_JOINT_R_TALOCRURAL, 3}};
+	const Chain chains[] = {
+	    {SKELFIT_JOINT_L_SHOULDER, SKELFIT_JOINT_L_ELBOW, 0}, {SKELFIT_JOINT_L_ELBOW, SKELFIT_JOINT_L_RADIOCARPAL, 0},
+	    {SKELFIT_JOINT_R_SHOULDER, SKELFIT_JOINT_R_ELBOW, 1}, {SKELFIT_JOINT_R_ELBOW, SKELFIT_JOINT_R_RADIOCARPAL, 1},
+	    {SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_L_KNEE, 2},       {SKELFIT_JOINT_L_KNEE, SKELFIT_JOINT_L_TALOCRURAL, 2},
+	    {SKELFIT_JOINT_R_HIP, SKELFIT_JOINT_R_KNEE, 3},       {SKELFIT_JOINT_R_KNEE, SKELFIT_JOINT_R_TALOCRURAL, 3}};
 	auto segment_distance = [](const float* p, const double* a, const double* b) {
 		double ab[3], ap[3], len2 = 0, dot = 0;
 		for (int k = 0; k < 3; k++) {
@@ -985,10 +984,10 @@ std::string structural_checks(const Character& ch, const Run& r, const skelfit_i
 		for (int k = 0; k < 3; k++) d2 += (ap[k] - t * ab[k]) * (ap[k] - t * ab[k]);
 		return std::sqrt(d2);
 	};
-	const int32_t limb_of[][2] = {{SKELFIT_JOINT_L_ELBOW, 0},       {SKELFIT_JOINT_L_RADIOCARPAL, 0},
-	                              {SKELFIT_JOINT_R_ELBOW, 1},       {SKELFIT_JOINT_R_RADIOCARPAL, 1},
-	                              {SKELFIT_JOINT_L_KNEE, 2},        {SKELFIT_JOINT_L_TALOCRURAL, 2},
-	                              {SKELFIT_JOINT_R_KNEE, 3},        {SKELFIT_JOINT_R_TALOCRURAL, 3}};
+	const int32_t limb_of[][2] = {{SKELFIT_JOINT_L_ELBOW, 0}, {SKELFIT_JOINT_L_RADIOCARPAL, 0},
+	                              {SKELFIT_JOINT_R_ELBOW, 1}, {SKELFIT_JOINT_R_RADIOCARPAL, 1},
+	                              {SKELFIT_JOINT_L_KNEE, 2},  {SKELFIT_JOINT_L_TALOCRURAL, 2},
+	                              {SKELFIT_JOINT_R_KNEE, 3},  {SKELFIT_JOINT_R_TALOCRURAL, 3}};
 	for (const auto& jl : limb_of) {
 		if (!r.valid(jl[0])) continue;
 		double best = 1e30;
@@ -1080,8 +1079,7 @@ size_t evaluate_characters(const std::string& dir, bool quiet) {
 	}
 	if (characters.empty()) return unreadable;
 
-	printf("\n== characters: artist-made game characters (%s), error in mm against the artist's joints\n",
-	       dir.c_str());
+	printf("\n== characters: artist-made game characters (%s), error in mm against the artist's joints\n", dir.c_str());
 	printf("(limbs = knees, ankles, shoulders, elbows, wrists that the rig maps; hips apart; checks = structural:\n"
 	       " every joint enclosed by the mesh, left joints left, skull base under the skull top, limb joints on\n"
 	       " their own limb; modes: %s / %s / %s)\n\n",
@@ -1117,8 +1115,7 @@ size_t evaluate_characters(const std::string& dir, bool quiet) {
 			                    : 0,
 			              skull)
 			           .c_str(),
-			       number(vc7 ? distance_mm(r.joints[SKELFIT_JOINT_VC7].position, ch.truth[SKELFIT_JOINT_VC7]) : 0,
-			              vc7)
+			       number(vc7 ? distance_mm(r.joints[SKELFIT_JOINT_VC7].position, ch.truth[SKELFIT_JOINT_VC7]) : 0, vc7)
 			           .c_str(),
 			       ch.failed_checks[m].empty() ? "ok" : ch.failed_checks[m].c_str());
 			if (ch.failed_checks[m].empty()) checked[m]++;
@@ -1179,7 +1176,8 @@ int main(int argc, char** argv) {
 				if (!is_directory(value)) return usage_error("--save-meshes: no folder '" + value + "'");
 				save_dir = value;
 			} else if (arg == "--section") {
-				if (value != "corpus" && value != "characters" && value != "pose" && value != "tessellation" && value != "all")
+				if (value != "corpus" && value != "characters" && value != "pose" && value != "tessellation" &&
+				    value != "all")
 					return usage_error("unknown section '" + value + "'");
 				section = value;
 			} else {

@@ -64,9 +64,9 @@ const float* joint(const skelfit_test::Fit& f, const char* name) {
 	return f.joints[skelfit_joint_from_name(name)].position;
 }
 
-const char* const kCharacters[] = {"am_male_casual", "aw_female_dress", "boqsc_male_base", "lhp_male_basemesh",
+const char* const kCharacters[] = {"am_male_casual", "aw_female_dress", "boqsc_male_base",  "lhp_male_basemesh",
                                    "ts_human",       "ts_knight",       "ual2_mannequin_f", "umm_adventurer",
-                                   "umm_spacesuit",  "umm_swat",        "umw_formal",      "umw_medieval",
+                                   "umm_spacesuit",  "umm_swat",        "umw_formal",       "umw_medieval",
                                    "umw_witch"};
 
 } // namespace
@@ -145,7 +145,7 @@ void add_hat(skelfit_synth::Human& h, double sink, double brim, double rise, dou
 		h.positions.push_back(float(y));
 		h.positions.push_back(float(z));
 	};
-	push(cx, y0, cz);                                    // base + 0: the brim's centre
+	push(cx, y0, cz);                                   // base + 0: the brim's centre
 	push(cx + lean * H, top + rise * H, cz - lean * H); // base + 1: the apex
 	for (int k = 0; k < sides; k++) {
 		double a = 2 * 3.14159265358979 * k / sides;
