@@ -4638,7 +4638,11 @@ static bool find_armpit(Arena& arena, const Mesh& m, const Frame& f, double late
 			if (!l.closed && (i < k + 1 || i + k + 1 >= n)) continue;
 			Vec2 p = q[i];
 			double lat = side * (p.x - lateral), h = p.y - f.h_min;
-			if (lat < 0.03 * H || lat > l_sh + 0.02 * H || h < h_sh - 0.2 * H || h > h_sh + 0.01 * H) continue;
+			// Within the shoulder's reach: the armpit lies at the chest wall under the arm, not in the middle half
+			// between the shoulder and the median plane (a segmented mannequin's waist gap is a sharp corner there).
+			if (lat < std::max(0.03 * H, 0.5 * l_sh) || lat > l_sh + 0.02 * H || h < h_sh - 0.2 * H ||
+			    h > h_sh + 0.01 * H)
+				continue;
 			double turn = turn_at(i);
 			if (-turn > best) {
 				best = -turn;
