@@ -5297,13 +5297,18 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 	Buf<uint32_t> retry_indices(arena);
 	st = fit_mesh(arena, indices, index_count, positions, vertex_count, stride, in, joints, joint_count, report,
 	              &retry_positions, &retry_indices);
-	if (st != kRetryWithoutHeld) return st;
-	reset_report(report, vertex_count, index_count);
-	if (report) report->stages_done |= 1u << SKELFIT_STAGE_VALIDATE;
-	st = fit_mesh(arena, retry_indices.data, retry_indices.size(), retry_positions.data, retry_positions.size() / 3,
-	              3 * sizeof(float), in, joints, joint_count, report, nullptr, nullptr);
-	// The report describes the caller's mesh; the parts that were dropped show as a warning.
-	if (st == SKELFIT_OK && report) report->warnings |= SKELFIT_WARNING_PARTS_DROPPED;
+	if (st == kRetryWithoutHeld) {
+		reset_report(report, vertex_count, index_count);
+		if (report) report->stages_done |= 1u << SKELFIT_STAGE_VALIDATE;
+		st = fit_mesh(arena, retry_indices.data, retry_indices.size(), retry_positions.data,
+		              retry_positions.size() / 3, 3 * sizeof(float), in, joints, joint_count, report, nullptr, nullptr);
+		// The report describes the caller's mesh; the parts that were dropped show as a warning.
+		if (st == SKELFIT_OK && report) report->warnings |= SKELFIT_WARNING_PARTS_DROPPED;
+	}
+	// A stage that ran out of memory may have reported its truncated data as a failure of its own: whatever the
+	// status, a failed allocation makes it SKELFIT_ERROR_OUT_OF_MEMORY (in the stage that said so).
+	if (st != SKELFIT_OK && st != SKELFIT_ERROR_OUT_OF_MEMORY && arena.failed)
+		st = fail(SKELFIT_ERROR_OUT_OF_MEMORY, report ? report->failed_stage : SKELFIT_STAGE_NONE, report, nullptr);
 	return st;
 }
 
@@ -5424,8 +5429,10 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 		report->stages_done |= 1u << SKELFIT_STAGE_FRAME;
 	}
 	SkullResult skull;
-	if (!fit_skull(arena, head, frame, skull))
+	if (!fit_skull(arena, head, frame, skull)) {
+		if (arena.failed) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_HEAD, report, nullptr);
 		return fail(SKELFIT_ERROR_STAGE_FAILED, SKELFIT_STAGE_HEAD, report, "skull base");
+	}
 	if (skull.nose_by_feature)
 		sk.set(SKELFIT_JOINT_SKULLBASE, skull.joint, SKELFIT_JOINT_FLAG_FEATURE, skull.circle_ok ? 0.9f : 0.5f);
 	else sk.set(SKELFIT_JOINT_SKULLBASE, skull.joint, SKELFIT_JOINT_FLAG_FALLBACK, 0.5f);

@@ -549,6 +549,94 @@ TEST_CASE("api: running out of memory is SKELFIT_ERROR_OUT_OF_MEMORY at every po
 	}
 }
 
+// Under ASan and UBSan a fit costs several times more: there the sweep below fails every 7th allocation only.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_UNDEFINED__)
+#define SKELFIT_TEST_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(undefined_behavior_sanitizer)
+#define SKELFIT_TEST_SANITIZED 1
+#endif
+#endif
+
+namespace {
+// Fails the allocation numbered `fail_at` (0-based) and only that one; counts what is live.
+struct FailOneAllocator {
+	size_t calls = 0, live = 0, fail_at = SIZE_MAX;
+	static void* allocate(void* user, size_t size) {
+		FailOneAllocator* a = static_cast<FailOneAllocator*>(user);
+		if (a->calls++ == a->fail_at) return nullptr;
+		void* p = std::malloc(size);
+		if (p) a->live++;
+		return p;
+	}
+	static void deallocate(void* user, void* p) {
+		static_cast<FailOneAllocator*>(user)->live--;
+		std::free(p);
+	}
+};
+} // namespace
+
+TEST_CASE("api: failing each allocation of a fit in turn gives SKELFIT_ERROR_OUT_OF_MEMORY, without leaks") {
+	// A small body: every allocation of its fit is counted, then each one fails in its own fit (on two threads).
+	skelfit_synth::Params params;
+	params.target_triangles = 3000;
+	const skelfit_synth::Human h = skelfit_synth::generate(params);
+	auto run = [&](FailOneAllocator& a, Fit& f) {
+		skelfit_options o = {};
+		o.allocator.allocate = FailOneAllocator::allocate;
+		o.allocator.deallocate = FailOneAllocator::deallocate;
+		o.allocator.user_data = &a;
+		f = skelfit_test::fit(h.positions, h.indices, &o);
+	};
+	FailOneAllocator counting;
+	Fit full;
+	run(counting, full);
+	REQUIRE(full.status == SKELFIT_OK);
+	REQUIRE(counting.live == 0);
+	const size_t n = counting.calls;
+	CHECK(n > 1000);
+#ifdef SKELFIT_TEST_SANITIZED
+	const size_t step = 7;
+#else
+	const size_t step = 1;
+#endif
+	struct Bad {
+		size_t k;
+		int32_t status, stage;
+		std::string message;
+	};
+	std::vector<Bad> bad[2];
+	size_t leaked[2] = {0, 0}, not_zeroed[2] = {0, 0}, tried[2] = {0, 0};
+	auto sweep = [&](int t) {
+		for (size_t k = size_t(t) * step; k < n; k += 2 * step) {
+			FailOneAllocator a;
+			a.fail_at = k;
+			Fit f;
+			run(a, f);
+			tried[t]++;
+			if (a.live != 0) leaked[t]++;
+			if (f.count != 0 || !all_zero(f.joints, sizeof(f.joints))) not_zeroed[t]++;
+			if (f.status != SKELFIT_ERROR_OUT_OF_MEMORY || f.report.status != SKELFIT_ERROR_OUT_OF_MEMORY)
+				bad[t].push_back({k, f.status, f.report.failed_stage, f.report.message});
+		}
+	};
+	std::thread other(sweep, 1);
+	sweep(0);
+	other.join();
+	MESSAGE(n << " allocations in one fit; " << tried[0] + tried[1] << " fits with one of them failed");
+	CHECK(tried[0] + tried[1] == (n + step - 1) / step);
+	for (int t = 0; t < 2; ++t) {
+		for (size_t i = 0; i < bad[t].size() && i < 5; ++i) {
+			const Bad& b = bad[t][i];
+			MESSAGE("allocation " << b.k << " failed: status " << b.status << ", stage " << b.stage << " ("
+			                      << b.message << ")");
+		}
+		CHECK(bad[t].size() == 0);
+		CHECK(leaked[t] == 0);
+		CHECK(not_zeroed[t] == 0);
+	}
+}
+
 TEST_CASE("api: a successful fit fills every joint and the report") {
 	const auto& h = default_human();
 	Fit f = skelfit_test::fit(h.positions, h.indices);
