@@ -13,6 +13,10 @@
  *     if (status != SKELFIT_OK)
  *         fprintf(stderr, "skelfit: %s\n", skelfit_status_string(status));
  *
+ * skelfit_impl.cpp refuses to compile under -ffast-math, -ffinite-math-only or MSVC /fp:fast (#error): its NaN
+ * checks and the fit's float ordering need IEEE semantics. In an engine built with -ffast-math, compile that one
+ * file with -fno-fast-math (/fp:precise); this header and the code that calls it are not affected.
+ *
  * Copyright (c) 2026 the skelfit authors. MIT License, see README.md.
  */
 #ifndef SKELFIT_HPP
@@ -352,6 +356,9 @@ SKELFIT_API int32_t skelfit_joint_from_name(const char* name);
  * with known roles (hips, knees, ankles, shoulders, elbows, wrists, head) guide the fit.
  * options can be NULL. report can be NULL; if given it is written on success and on failure, whatever it held.
  * Thread safety: no global state; concurrent calls are safe.
+ * Stack: a fit needs under 16 KB of the calling thread's stack (8 KB measured on x86-64 with gcc 12 -O2, the
+ * held-object retry included; no recursion), so it runs on 32 KB job or fiber stacks; everything else comes from
+ * the allocator. Sanitizer builds (ASan) need several times more.
  */
 SKELFIT_API int32_t skelfit_fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joint_count,
                                 const uint32_t* indices, size_t index_count, const float* vertex_positions,

@@ -20,6 +20,14 @@
 
 #include "skelfit.hpp"
 
+// IEEE float semantics are part of the method: the boundary's NaN/infinity checks and the fit's comparisons,
+// sorts and thresholds. -ffast-math (and -ffinite-math-only, MSVC /fp:fast) drop the NaN checks and reorder the
+// arithmetic: spine joints moved by up to 106 mm and a NaN coordinate came out as COORDINATE_RANGE. An engine
+// built with -ffast-math compiles this one file with -fno-fast-math (MSVC: /fp:precise).
+#if defined(__FAST_MATH__) || (defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__) || defined(_M_FP_FAST)
+#error "skelfit needs IEEE float semantics (NaN checks, float ordering): build this file with -fno-fast-math"
+#endif
+
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>
@@ -29,6 +37,7 @@
 
 #include <algorithm>
 #include <new>
+#include <type_traits>
 
 // [SECTION] config
 namespace skelfit {
@@ -217,6 +226,31 @@ struct Buf {
 	}
 	T& back() {
 		return data[count - 1];
+	}
+};
+
+// n value-initialised objects of T in the arena, released with the box: what would make a large stack frame (a
+// fit's stack stays under 16 KB, see skelfit.hpp) lives here. T needs no destructor. `ok` is false when the
+// arena failed.
+template <typename T>
+struct ArenaBox {
+	static_assert(std::is_trivially_destructible<T>::value, "ArenaBox runs no destructor");
+	Buf<T> buf;
+	bool ok = false;
+	explicit ArenaBox(Arena& a, size_t n = 1) : buf(a) {
+		if (!buf.reserve(n)) return;
+		for (size_t i = 0; i < n; ++i) new (buf.data + i) T();
+		buf.count = n;
+		ok = true;
+	}
+	T& operator*() {
+		return buf.data[0];
+	}
+	T& operator[](size_t i) {
+		return buf.data[i];
+	}
+	T* get() {
+		return buf.data;
 	}
 };
 
@@ -479,7 +513,7 @@ static bool solve3(double m[3][4], double x[3]) {
 // Returns false for a (numerically) singular matrix.
 static bool solve_banded(double* band, int n, int kl, int ku, double* b) {
 	const int W = 2 * kl + ku + 1;
-	auto at = [&](int i, int j) -> double& { return band[size_t(i) * W + (j - i + kl)]; };
+	auto at = [&](int i, int j) -> double& { return band[size_t(i) * size_t(W) + size_t(j - i + kl)]; };
 	double scale = 0;
 	for (int i = 0; i < n * W; ++i) scale = std::max(scale, fabs(band[i]));
 	if (!(scale > 0)) return false;
@@ -529,7 +563,7 @@ inline double& band_at(Buf<double>& band, int kl, int ku, int i, int j) {
 static bool solve_cyclic_tridiagonal(Arena& arena, const double* sub, const double* diag, const double* sup,
                                      double* rhs, int n) {
 	Buf<double> band(arena), u(arena);
-	if (!band_alloc(band, n, 1, 1) || !u.resize(n)) return false;
+	if (!band_alloc(band, n, 1, 1) || !u.resize(size_t(n))) return false;
 	// A = T + u v^T with u = (gamma, 0..0, sup[n-1]) and v = (1, 0..0, sub[0] / gamma).
 	double gamma = diag[0] != 0 ? -diag[0] : -1.0; // any nonzero gamma works; -diag[0] keeps T well scaled
 	for (int i = 0; i < n; ++i) {
@@ -541,16 +575,16 @@ static bool solve_cyclic_tridiagonal(Arena& arena, const double* sub, const doub
 		if (i < n - 1) band_at(band, 1, 1, i, i + 1) = sup[i];
 	}
 	u[0] = gamma;
-	u[n - 1] = sup[n - 1];
+	u[size_t(n - 1)] = sup[n - 1];
 	Buf<double> band2(arena);
 	if (!band2.resize(band.size())) return false;
 	memcpy(band2.data, band.data, band.size() * sizeof(double));
 	if (!solve_banded(band.data, n, 1, 1, rhs) || !solve_banded(band2.data, n, 1, 1, u.data)) return false;
 	double vy = rhs[0] + sub[0] / gamma * rhs[n - 1];
-	double vz = u[0] + sub[0] / gamma * u[n - 1];
+	double vz = u[0] + sub[0] / gamma * u[size_t(n - 1)];
 	if (fabs(1 + vz) < 1e-300) return false;
 	double f = vy / (1 + vz);
-	for (int i = 0; i < n; ++i) rhs[i] -= f * u[i];
+	for (int i = 0; i < n; ++i) rhs[i] -= f * u[size_t(i)];
 	return true;
 }
 
@@ -2120,9 +2154,10 @@ static uint32_t count_blobs(Arena& arena, const Mesh& m, Vec3 axis, double h, do
 	PlaneCut cut{axis, h};
 	if (!section_mesh(arena, m, nullptr, 0, cut, s)) return 0;
 	cluster_loops(arena, s, axis);
-	Blob blobs[32];
+	ArenaBox<Blob> blobs(arena, 32);
+	if (!blobs.ok) return 0;
 	uint32_t nb = std::min<uint32_t>(s.blob_count, 32);
-	blobs_of(s, blobs, nb);
+	blobs_of(s, blobs.get(), nb);
 	double a = 0, b = 0;
 	for (uint32_t i = 0; i < nb; ++i) {
 		double p = blobs[i].perimeter;
@@ -2281,15 +2316,16 @@ static bool resting_plane_up_once(Arena& arena, const Mesh& m, Vec3 com, Vec3& u
 	// point stopped 1.2 degrees short on a body with the feet 0.7 m apart).
 	const double box = 1.2 * limit, g = 0.5 * (sqrt(5.0) - 1);
 	auto golden = [&](auto value, double& arg) {
-		double x0 = -box, x1 = box, xa = x1 - g * (x1 - x0), xb = x0 + g * (x1 - x0), fa = value(xa), fb = value(xb);
+		double x_lo = -box, x_hi = box;
+		double xa = x_hi - g * (x_hi - x_lo), xb = x_lo + g * (x_hi - x_lo), fa = value(xa), fb = value(xb);
 		for (int it = 0; it < 36; ++it) {
 			if (fa < fb) {
-				x0 = xa, xa = xb, fa = fb, xb = x0 + g * (x1 - x0), fb = value(xb);
+				x_lo = xa, xa = xb, fa = fb, xb = x_lo + g * (x_hi - x_lo), fb = value(xb);
 			} else {
-				x1 = xb, xb = xa, fb = fa, xa = x1 - g * (x1 - x0), fa = value(xa);
+				x_hi = xb, xb = xa, fb = fa, xa = x_hi - g * (x_hi - x_lo), fa = value(xa);
 			}
 		}
-		arg = 0.5 * (x0 + x1);
+		arg = 0.5 * (x_lo + x_hi);
 		return value(arg);
 	};
 	double ba = 0, bb = 0;
@@ -2327,7 +2363,9 @@ struct Sweep {
 static bool run_sweep(Arena& arena, const Mesh& m, const AxisIndex& index, const Frame& f, Sweep& sweep) {
 	if (!sweep.levels.resize(kSweepLevels)) return false;
 	Section s(arena);
-	Blob tmp[64];
+	ArenaBox<Blob> box(arena, 64);
+	if (!box.ok) return false;
+	Blob* tmp = box.get();
 	for (int i = 0; i < kSweepLevels; ++i) {
 		Level& L = sweep.levels[size_t(i)];
 		L.h = (i + 0.5) / kSweepLevels * f.height;
@@ -2824,6 +2862,8 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 
 	// Arms: from the most lateral point on each side, traced towards the shoulder region.
 	Vec3 chest = reject(pc, f.up) + f.up * (f.h_min + 0.80 * H);
+	ArenaBox<ArmTrace> traces(arena, 2);
+	if (!traces.ok) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	for (int k = 0; k < 2; ++k) {
 		double sgn = k == 0 ? 1.0 : -1.0;
 		Vec3 tip;
@@ -2838,7 +2878,8 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 				tip = v;
 			}
 		}
-		ArmTrace tr;
+		ArmTrace& tr = traces[0];
+		tr.count = 0;
 		Vec3 toward = chest + f.left * (sgn * 0.10 * H);
 		bool traced = trace_arm(arena, m, f, tip, toward, tr);
 		auto trace_length = [](const ArmTrace& t) {
@@ -2855,7 +2896,8 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 			auto on_side = [&](Vec3 v) {
 				return dot(v, f.up) - f.h_min >= h_crotch && sgn * dot(v - pc, f.left) >= 0.1 * H;
 			};
-			ArmTrace tr2;
+			ArmTrace& tr2 = traces[1];
+			tr2.count = 0;
 			// The hand's trace must end where an arm meets the torso: at shoulder height (0.65..0.95 H), within
 			// 0.18 H of the median plane, and where the lateral point's trace ended if that one succeeded (the
 			// same shoulder reached along the whole arm); else it went astray (hands against the thighs, forearms
@@ -4256,8 +4298,8 @@ static bool march(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, 
 			int rim_n = 0;
 			if (!m.on_rim.empty())
 				for (size_t i = 0; i < cand.size(); ++i)
-					for (int k = 0; k < 3; ++k) {
-						uint32_t v = m.triangles[size_t(cand[i]) * 3 + size_t(k)];
+					for (size_t corner = 0; corner < 3; ++corner) {
+						uint32_t v = m.triangles[size_t(cand[i]) * 3 + corner];
 						Vec3 q = m.vertices[v];
 						if (m.on_rim[v] && distance(q, c) <= R_cut && dot(q - c, dir) > -0.5 * R_cut) {
 							rim_sum += q;
@@ -4338,7 +4380,9 @@ static bool march(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, 
 // every edge that spans it; the loop kept is the limb's (closed, of the neighbours' girth) nearest the axis.
 static bool fill_slice_gaps(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, Limb& limb) {
 	const double H = f.height;
-	LimbSlice out[kMaxSlices];
+	ArenaBox<LimbSlice> box(arena, kMaxSlices);
+	if (!box.ok) return false;
+	LimbSlice* out = box.get();
 	int n = 0;
 	Section s(arena);
 	Buf<uint32_t> cand(arena);
@@ -4376,7 +4420,9 @@ static bool fill_slice_gaps(Arena& arena, const Mesh& m, GridIndex& grid, const 
 static bool extract_limb(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, Vec3 root, Vec3 mid, Vec3 end,
                          Limb& limb) {
 	const double H = f.height;
-	LimbSlice down[kMaxSlices], up[kMaxSlices];
+	ArenaBox<LimbSlice> slices(arena, 2 * size_t(kMaxSlices));
+	if (!slices.ok) return false;
+	LimbSlice *down = slices.get(), *up = slices.get() + kMaxSlices;
 	int nd = 0, nu = 0;
 	bool end_d = false, end_u = false;
 	// The first slice: a plane across the limb at the middle seed; its loop gives the start and the tube radius.
@@ -4783,8 +4829,8 @@ static double fit_middle_joint(const Limb& limb, Vec3 root, Vec3 end, double rat
 		for (double u = best_u + margin; u <= u1 && nb < 48; u += du) pb[nb++] = limb.centroid.evaluate(u);
 		if (na >= 3 && nb >= 3) {
 			Line3 l1 = fit_line(pa, nullptr, size_t(na)), l2 = fit_line(pb, nullptr, size_t(nb));
-			Vec3 w = l1.point - l2.point;
-			double b = dot(l1.direction, l2.direction), d = dot(l1.direction, w), e = dot(l2.direction, w);
+			Vec3 gap = l1.point - l2.point;
+			double b = dot(l1.direction, l2.direction), d = dot(l1.direction, gap), e = dot(l2.direction, gap);
 			double den = 1 - b * b; // unit directions
 			if (den > 1e-6) {
 				double sc = (b * e - d) / den, tc = (e - b * d) / den;
@@ -4805,7 +4851,7 @@ static float middle_joint_confidence(double angle) {
 // Wrist (§3.3): among the local minima of the arm's thickness (the smaller principal diameter) the one nearest to
 // the global minimum of its width (the larger), on the centroid curve; searched between the elbow and the palm (the
 // widest slice before the hand splits into fingers, i.e. a slice under 40% of the previous one's perimeter).
-static bool fit_wrist(const Limb& limb, double u_elbow, Vec3& wrist) {
+static bool fit_wrist(Arena& arena, const Limb& limb, double u_elbow, Vec3& wrist) {
 	int last = limb.count - 1;
 	for (int i = int(ceil(u_elbow)) + 1; i < limb.count; ++i)
 		if (limb.s[i].perimeter < 0.4 * limb.s[i - 1].perimeter) {
@@ -4838,7 +4884,9 @@ static bool fit_wrist(const Limb& limb, double u_elbow, Vec3& wrist) {
 	// arms it moved the wrist by two slices (45 mm) between near-identical meshes; corpus wrists 4.4 -> 3.9 mm.
 	const double du = 0.05;
 	const int kMax = 2048;
-	double tk[kMax];
+	ArenaBox<double> box(arena, kMax);
+	if (!box.ok) return false;
+	double* tk = box.get();
 	int nt = 0;
 	for (double u = ua; u <= ub && nt < kMax; u += du) tk[nt++] = limb.measures.evaluate(u).z;
 	double best_u = -1, best_d = DBL_MAX;
@@ -5414,7 +5462,7 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 				sk.set(end, limb.rim, fb, 0.3f);
 				sk.wrist_at_rim[li - 2] = true;
 			} else if (reach_end < 0.03 * frame.height && beyond > 0.02 * frame.height &&
-			           limb.distal_plane_slices == 0 && fit_wrist(limb, nearest_u(limb, joint), wrist) &&
+			           limb.distal_plane_slices == 0 && fit_wrist(arena, limb, nearest_u(limb, joint), wrist) &&
 			           seed_or_hand(wrist))
 				sk.set(end, wrist, feat, 0.8f);
 			else fallback(end);
@@ -5497,7 +5545,10 @@ static bool limbs_leave_mesh_unexplained(Arena& arena, const Mesh& m, const Skel
 		Vec3 a, ab;
 		double len2;
 		bool limb, forearm;
-	} bones[SKELFIT_JOINT_COUNT];
+	};
+	ArenaBox<Bone> bone_box(arena, SKELFIT_JOINT_COUNT);
+	if (!bone_box.ok) return false;
+	Bone* bones = bone_box.get();
 	int nb = 0;
 	for (int j = 0; j < SKELFIT_JOINT_COUNT; ++j) {
 		int p = kJoints[j].parent;
@@ -5672,13 +5723,18 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 	Buf<uint32_t> retry_indices(arena);
 	st = fit_mesh(arena, indices, index_count, positions, vertex_count, stride, in, joints, joint_count, report,
 	              &retry_positions, &retry_indices);
-	if (st != kRetryWithoutHeld) return st;
-	reset_report(report, vertex_count, index_count);
-	if (report) report->stages_done |= 1u << SKELFIT_STAGE_VALIDATE;
-	st = fit_mesh(arena, retry_indices.data, retry_indices.size(), retry_positions.data, retry_positions.size() / 3,
-	              3 * sizeof(float), in, joints, joint_count, report, nullptr, nullptr);
-	// The report describes the caller's mesh; the parts that were dropped show as a warning.
-	if (st == SKELFIT_OK && report) report->warnings |= SKELFIT_WARNING_PARTS_DROPPED;
+	if (st == kRetryWithoutHeld) {
+		reset_report(report, vertex_count, index_count);
+		if (report) report->stages_done |= 1u << SKELFIT_STAGE_VALIDATE;
+		st = fit_mesh(arena, retry_indices.data, retry_indices.size(), retry_positions.data, retry_positions.size() / 3,
+		              3 * sizeof(float), in, joints, joint_count, report, nullptr, nullptr);
+		// The report describes the caller's mesh; the parts that were dropped show as a warning.
+		if (st == SKELFIT_OK && report) report->warnings |= SKELFIT_WARNING_PARTS_DROPPED;
+	}
+	// A stage that ran out of memory may have reported its truncated data as a failure of its own: whatever the
+	// status, a failed allocation makes it SKELFIT_ERROR_OUT_OF_MEMORY (in the stage that said so).
+	if (st != SKELFIT_OK && st != SKELFIT_ERROR_OUT_OF_MEMORY && arena.failed)
+		st = fail(SKELFIT_ERROR_OUT_OF_MEMORY, report ? report->failed_stage : SKELFIT_STAGE_NONE, report, nullptr);
 	return st;
 }
 
@@ -5740,7 +5796,12 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 		has_up = true;
 		up_from_skeleton = true;
 	}
-	Prealign pa;
+	ArenaBox<Prealign> pa_box(arena);
+	ArenaBox<Skeleton> sk_box(arena);
+	ArenaBox<SpineResult> spine_box(arena);
+	if (!pa_box.ok || !sk_box.ok || !spine_box.ok)
+		return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_PREALIGN, report, nullptr);
+	Prealign& pa = *pa_box;
 	char message[124] = {0};
 	st = prealign(arena, mesh, has_up ? &up_hint : nullptr, has_front ? &front_hint : nullptr, pa, message,
 	              sizeof(message));
@@ -5773,7 +5834,8 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 	}
 	if (up_from_skeleton) pa.frame.up_cue = SKELFIT_CUE_ROUGH_SKELETON;
 	warnings |= pa.warnings;
-	Skeleton sk = pa.seeds;
+	Skeleton& sk = *sk_box;
+	sk = pa.seeds;
 	// Joints with a role in the rough skeleton replace the pre-aligned seeds.
 	if (rough_count) {
 		uint32_t known = 0;
@@ -5850,8 +5912,10 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 		report->stages_done |= 1u << SKELFIT_STAGE_FRAME;
 	}
 	SkullResult skull;
-	if (!fit_skull(arena, head, frame, skull))
+	if (!fit_skull(arena, head, frame, skull)) {
+		if (arena.failed) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_HEAD, report, nullptr);
 		return fail(SKELFIT_ERROR_STAGE_FAILED, SKELFIT_STAGE_HEAD, report, "skull base");
+	}
 	if (skull.nose_by_feature)
 		sk.set(SKELFIT_JOINT_SKULLBASE, skull.joint, SKELFIT_JOINT_FLAG_FEATURE, skull.circle_ok ? 0.9f : 0.5f);
 	else sk.set(SKELFIT_JOINT_SKULLBASE, skull.joint, SKELFIT_JOINT_FLAG_FALLBACK, 0.5f);
@@ -5881,7 +5945,7 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 		lateral =
 		    fabs(a - b) <= 0.02 * frame.height ? 0.5 * (a + b) : std::max(std::min(a, b), std::min(std::max(a, b), c));
 	}
-	SpineResult spine;
+	SpineResult& spine = *spine_box;
 	if (fit_spine(arena, mesh, frame, lateral, sk.p[SKELFIT_JOINT_SKULLBASE], spine)) {
 		for (int i = 0; i < 25; ++i) {
 			int id = SKELFIT_JOINT_SACROILIAC + i;
