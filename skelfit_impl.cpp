@@ -2267,7 +2267,10 @@ static bool resting_plane_up(Arena& arena, const Mesh& m, Vec3 com, Vec3& up) {
 	Vec3 start = up;
 	for (int round = 0; round < 3; ++round) {
 		Vec3 tilted = up;
-		if (resting_plane_up_once(arena, m, com, up, tilted)) return true;
+		if (resting_plane_up_once(arena, m, com, up, tilted)) {
+			if (dot(up, start) > cos(9 * kPi / 180)) return true;
+			break;
+		}
 		if (arena.failed || !(dot(tilted, start) > cos(9 * kPi / 180))) break;
 		up = tilted;
 	}
@@ -2551,6 +2554,10 @@ static bool trace_arm(Arena& arena, const Mesh& m, const Frame& f, Vec3 tip, Vec
 		Vec3 c;
 		double per, largest;
 		if (!cut_at(pred, dir, c, per, largest)) return false;
+		// A section under 40% of the arm's recent ones is no arm's: the arm has left the mesh above the shoulder
+		// and the cut holds only what lies near (a strand of hair hanging over the shoulder, which the trace then
+		// followed up to the head). It counts as cutting nothing.
+		if (out.count >= 6 && per > 0 && per < 0.4 * recent_perimeter()) per = 0;
 		if (!(per > 0)) {
 			// The forearm ends behind a bent elbow (forearm forward at 90 degrees: the plane beyond the elbow
 			// cuts nothing), or a gap between separately modelled pieces (a hand in parts): step over it, up to
@@ -4858,17 +4865,28 @@ static bool fit_wrist(Arena& arena, const Limb& limb, double u_elbow, Vec3& wris
 			last = i - 1;
 			break;
 		}
-	// The palm: the widest slice of the distal half. Beyond it the hand narrows again to the finger tips (or a
-	// mitten's end), which must not count as the width minimum.
+	// The palm: the widest slice distal to the arm's narrowest (the wrist's narrowing), within the distal half.
+	// Beyond it the hand narrows again to the finger tips (or a mitten's end), which must not count as the width
+	// minimum. Proximal to the narrowest slice lies the forearm — with a flared cuff around it, wider than the
+	// palm (a witch's sleeves: taken for the palm, they put the wrist 120 mm up the forearm).
+	double ua = u_elbow + 0.2 * (last - u_elbow);
+	double u_narrow = ua, w_narrow = DBL_MAX;
+	for (double u = ua; u <= last; u += 0.05) {
+		double w = limb.measures.evaluate(u).y;
+		if (w < w_narrow) {
+			w_narrow = w;
+			u_narrow = u;
+		}
+	}
 	double u_palm = last, w_palm = -1;
-	for (double u = u_elbow + 0.5 * (last - u_elbow); u <= last; u += 0.05) {
+	for (double u = std::max(u_narrow, u_elbow + 0.5 * (last - u_elbow)); u <= last; u += 0.05) {
 		double w = limb.measures.evaluate(u).y;
 		if (w > w_palm) {
 			w_palm = w;
 			u_palm = u;
 		}
 	}
-	double ua = u_elbow + 0.2 * (last - u_elbow), ub = u_palm;
+	double ub = u_palm;
 	if (ub - ua < 1) return false;
 	double u_width = ua, w_min = DBL_MAX;
 	for (double u = ua; u <= ub; u += 0.05) {
@@ -5779,11 +5797,11 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 		double margin = 0.1 * length(mesh.bbox_max - mesh.bbox_min);
 		size_t inside = 0;
 		for (size_t i = 0; i < rough_count; ++i) {
-			bool in = true;
+			bool within = true;
 			for (int ax = 0; ax < 3; ++ax)
-				in = in && rough[i].position[ax] >= mesh.bbox_min[ax] - margin &&
-				     rough[i].position[ax] <= mesh.bbox_max[ax] + margin;
-			inside += in ? 1 : 0;
+				within = within && rough[i].position[ax] >= mesh.bbox_min[ax] - margin &&
+				         rough[i].position[ax] <= mesh.bbox_max[ax] + margin;
+			inside += within ? 1 : 0;
 		}
 		if (2 * inside < rough_count)
 			return fail(SKELFIT_ERROR_INVALID_SKELETON, SKELFIT_STAGE_PREPARE, report,

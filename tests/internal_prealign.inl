@@ -130,17 +130,29 @@ TEST_CASE("prealign: resting_plane_up finds the plane the soles stand on, from a
 	}
 }
 
-TEST_CASE("prealign: resting_plane_up finds no resting face 10 degrees from its start") {
-	// The body stands on its soles, tilted 10 degrees from the start's vertical: the face under the centre of mass
-	// lies past the 3-degree bound, so there is no resting face near the start; up stays as it was.
-	skelfit_synth::Params p = human_params();
-	p.leg_spread_deg = 10;
-	rotation_matrix(0, 0, 1, 10, p.rotation);
-	PreparedHuman h(p);
-	REQUIRE(h.status == SKELFIT_OK);
-	Vec3 up(0, 1, 0);
-	CHECK_FALSE(resting_plane_up(h.arena, h.mesh, surface_pca(h.arena, h.mesh).mean, up));
-	CHECK(up.y == 1.0);
+TEST_CASE("prealign: resting_plane_up reaches a resting face 6 degrees from its start, none 15 degrees off") {
+	// The body stands on its soles, tilted from the start's vertical. 6 degrees: past one search's 3-degree bound,
+	// the search starts again from the box's edge and finds the face (a backpack tilts the principal axes by 5).
+	// 15 degrees: beyond the 9 degrees the searches may go, so there is no resting face; up stays as it was.
+	for (double tilt : {6.0, 15.0}) {
+		CAPTURE(tilt);
+		skelfit_synth::Params p = human_params();
+		p.leg_spread_deg = 10;
+		rotation_matrix(0, 0, 1, tilt, p.rotation);
+		PreparedHuman h(p);
+		REQUIRE(h.status == SKELFIT_OK);
+		Vec3 up(0, 1, 0);
+		bool found = resting_plane_up(h.arena, h.mesh, surface_pca(h.arena, h.mesh).mean, up);
+		if (tilt < 9) {
+			REQUIRE(found);
+			// The body's vertical: the rotation's image of +Y (its second column).
+			Vec3 vertical(p.rotation[1], p.rotation[4], p.rotation[7]);
+			CHECK(acos(std::min(1.0, dot(up, vertical))) * 180 / kPi < 0.05);
+		} else {
+			CHECK_FALSE(found);
+			CHECK(up.y == 1.0);
+		}
+	}
 }
 
 TEST_CASE("prealign: the transverse sweep shows two legs low, one head high, and track_legs finds the crotch") {
