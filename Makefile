@@ -75,7 +75,7 @@ $(BUILD)/skelfit_tests: $(TEST_OBJ) $(SYNTH_OBJ) $(BUILD)/libskelfit.a $(BUILD)/
 	$(CXX) $(TEST_OBJ) $(SYNTH_OBJ) $(BUILD)/libskelfit.a $(LDFLAGS) -o $@
 
 # Unit tests of the library's internals: one translation unit that includes skelfit_impl.cpp.
-$(BUILD)/skelfit_internal_tests: tests/internal_tests.cpp skelfit_impl.cpp skelfit.hpp $(INTERNAL_INC) tests/synth.hpp $(SYNTH_OBJ)
+$(BUILD)/skelfit_internal_tests: tests/internal_tests.cpp skelfit_impl.cpp skelfit.hpp $(INTERNAL_INC) tests/synth.hpp tests/adversarial.hpp $(SYNTH_OBJ)
 	@mkdir -p $(BUILD)
 	$(CXX) $(CXXFLAGS) -I. $< $(SYNTH_OBJ) $(LDFLAGS) -o $@
 
@@ -112,17 +112,20 @@ eval: $(BUILD)/skelfit_eval
 bench: $(BUILD)/skelfit_bench
 	$(BUILD)/skelfit_bench
 
-# make fuzz [seconds=60] [seed=1] [max_len=140000]: seeds from tests/fuzz_seeds.cpp (real meshes when present).
+# make fuzz [seconds=60] [seed=1] [max_len=140000] [timeout=10]: seeds from tests/fuzz_seeds.cpp (real meshes
+# when present). A unit that runs longer than `timeout` seconds is a failure (a slow input is a defect), kept as
+# build/fuzz/timeout-*.
 seconds ?= 60
 seed ?= 1
 max_len ?= 140000
+timeout ?= 10
 fuzz: $(SYNTH_OBJ)
 	@mkdir -p build/fuzz/corpus build/fuzz/seeds
 	clang++ -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined -I. tests/fuzz_fit.cpp skelfit_impl.cpp -o build/fuzz/fuzz_fit
 	$(CXX) -std=c++17 -O1 -I. tests/fuzz_seeds.cpp $(SYNTH_OBJ) -o build/fuzz/fuzz_seeds
 	build/fuzz/fuzz_seeds build/fuzz/seeds
 	build/fuzz/fuzz_fit -artifact_prefix=build/fuzz/ -max_total_time=$(seconds) -seed=$(seed) -max_len=$(max_len) \
-	  -rss_limit_mb=4096 -print_final_stats=1 build/fuzz/corpus build/fuzz/seeds
+	  -timeout=$(timeout) -rss_limit_mb=4096 -print_final_stats=1 build/fuzz/corpus build/fuzz/seeds
 
 format:
 	clang-format -i skelfit.hpp skelfit_impl.cpp examples/*.cpp examples/*.hpp tests/*.cpp tests/*.hpp tests/*.c

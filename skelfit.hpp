@@ -282,8 +282,9 @@ typedef struct skelfit_report {
 	uint32_t input_vertices;
 	uint32_t input_triangles;
 	uint32_t welded_vertices;      /* distinct positions */
-	uint32_t degenerate_triangles; /* dropped: repeated or collinear corners, or the corners of an earlier
-	                                  triangle again (double-sided copies) */
+	uint32_t degenerate_triangles; /* dropped: repeated or collinear corners, the corners of an earlier
+	                                  triangle again (double-sided copies), or no edge shared with another
+	                                  triangle (a lone triangle bounds no surface) */
 	uint32_t component_count;      /* connected components after welding */
 	uint32_t body_component_count; /* components that make up the body */
 	uint32_t body_triangles;       /* triangles of those components */

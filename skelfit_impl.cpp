@@ -883,7 +883,7 @@ struct Mesh {
 
 struct PrepareStats {
 	uint32_t welded_vertices = 0, degenerate_triangles = 0, component_count = 0, body_component_count = 0;
-	uint32_t body_triangles = 0, open_edges = 0, filled_holes = 0;
+	uint32_t body_triangles = 0, open_edges = 0, filled_holes = 0, lone_triangles = 0;
 	size_t hole_search_work = 0; // open edges examined by the hole search (fill_small_holes), a measure of its cost
 	bool parts_dropped = false;
 };
@@ -1097,6 +1097,42 @@ static bool fill_small_holes(Arena& arena, Mesh& mesh, double diag, PrepareStats
 	return !arena.failed;
 }
 
+// Removes from `tris` (3 corners per triangle) the triangles none of whose edges another triangle shares
+// (sorted edge keys), counting them in stats.lone_triangles and degenerate_triangles. Order of the others kept.
+static bool drop_lone_triangles(Arena& arena, Buf<uint32_t>& tris, PrepareStats& stats) {
+	size_t n = tris.size() / 3;
+	Buf<uint64_t> keys(arena);
+	Buf<uint8_t> shared(arena);
+	if (!keys.resize(n * 3) || !shared.resize(n)) return false;
+	for (size_t t = 0; t < n; ++t)
+		for (size_t k = 0; k < 3; ++k) {
+			uint32_t a = tris[t * 3 + k], b = tris[t * 3 + (k + 1) % 3];
+			keys[t * 3 + k] = (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+		}
+	std::sort(keys.begin(), keys.end());
+	for (size_t t = 0; t < n; ++t) {
+		shared[t] = 0;
+		for (size_t k = 0; k < 3 && !shared[t]; ++k) {
+			uint32_t a = tris[t * 3 + k], b = tris[t * 3 + (k + 1) % 3];
+			uint64_t key = (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+			const uint64_t* hit = std::lower_bound(keys.begin(), keys.end(), key);
+			shared[t] = hit + 1 < keys.end() && hit[1] == key;
+		}
+	}
+	size_t w = 0;
+	for (size_t t = 0; t < n; ++t) {
+		if (!shared[t]) {
+			++stats.lone_triangles;
+			++stats.degenerate_triangles;
+			continue;
+		}
+		for (size_t k = 0; k < 3; ++k) tris[w * 3 + k] = tris[t * 3 + k];
+		++w;
+	}
+	tris.resize(w * 3);
+	return true;
+}
+
 static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_count, const float* positions,
                             size_t vertex_count, size_t stride, Mesh& mesh, PrepareStats& stats) {
 	// Weld: sort vertex ids by position (ties by id: deterministic), map each to its first equal.
@@ -1214,6 +1250,10 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 		}
 		tris.resize(w * 3);
 	}
+	// Lone triangles: a triangle that shares no edge with another bounds no surface, and every plane through it
+	// adds an isolated segment to the section. Many long ones (a fan of spikes on a vertex) made each of the
+	// hundreds of sections cost a pass over them. Dropped.
+	if (!drop_lone_triangles(arena, tris, stats)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	size_t tri_count = tris.size() / 3;
 	if (tri_count == 0) return SKELFIT_ERROR_EMPTY_MESH;
 
@@ -5773,6 +5813,9 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 	if (st == SKELFIT_ERROR_COORDINATE_RANGE)
 		return fail(st, SKELFIT_STAGE_PREPARE, report,
 		            "the body is too far from the origin for its size (float precision): move it near the origin");
+	if (st == SKELFIT_ERROR_EMPTY_MESH && ps.lone_triangles)
+		return fail(st, SKELFIT_STAGE_PREPARE, report,
+		            "no two triangles share an edge (a triangle soup: weld the vertices, or export with shared ones)");
 	if (st != SKELFIT_OK) return fail(st, SKELFIT_STAGE_PREPARE, report, nullptr);
 	uint32_t warnings = 0;
 	if (ps.parts_dropped) warnings |= SKELFIT_WARNING_PARTS_DROPPED;

@@ -251,7 +251,7 @@ void print_adversarial(const Mesh& m, const Result& r, double passes, bool over)
 int adversarial_rows(bool quick) {
 	namespace adv = skelfit_adversarial;
 	int repetitions = quick ? 3 : 0, over_count = 0;
-	printf("\nadversarial rows: at most %.0f plain passes over the mesh each (spike head: the spikes' extra cost)\n",
+	printf("\nadversarial rows: at most %.0f plain passes over the mesh each (spikes: their extra cost over the human)\n",
 	       kAdversarialLimit);
 	printf("%-26s %9s %9s %4s %10s %10s %9s %6s %-4s %s\n", "mesh", "triangles", "vertices", "R", "fit med", "pass",
 	       "passes", "limit", "", "status");
@@ -283,6 +283,16 @@ int adversarial_rows(bool quick) {
 	over_count += over ? 1 : 0;
 	print_adversarial(plain, rp, rp.pass_median > 0 ? rp.fit_median / rp.pass_median : 0, false);
 	print_adversarial(spiked, rs, extra, over);
+	// Spikes 0.3 m long on a hand (the fuzzer's slow unit): lone triangles (dropped), and pairs sharing an edge.
+	auto extra_row = [&](Mesh m) {
+		Result r = measure(m, repetitions, true);
+		double passes = r.pass_median > 0 ? (r.fit_median - rp.fit_median) / r.pass_median : 0;
+		bool row_over = passes > kAdversarialLimit;
+		over_count += row_over ? 1 : 0;
+		print_adversarial(m, r, passes, row_over);
+	};
+	extra_row(from_soup("human 30k + 20k long spikes", adv::long_spike_human(30000, 20000, 0.3, false)));
+	extra_row(from_soup("human 30k + 5k long pairs", adv::long_spike_human(30000, 5000, 0.3, true)));
 	return over_count;
 }
 

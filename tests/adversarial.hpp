@@ -64,6 +64,21 @@ inline void add_spike_fan(Soup& s, double cx, double cy, double cz, size_t n, do
 	}
 }
 
+// The same fan of `n` spikes, each a pair of triangles sharing its middle edge (centre to a corner half way
+// between the outer two): no triangle stands alone, and the centre still has 2 n open edges.
+inline void add_paired_spike_fan(Soup& s, double cx, double cy, double cz, size_t n, double length, uint32_t centre) {
+	size_t first = s.vertices(), fan_first = s.indices.size();
+	add_spike_fan(s, cx, cy, cz, n, length, centre);
+	for (size_t i = 0; i < n; ++i) {
+		uint32_t a = uint32_t(first + 2 * i), b = a + 1;
+		uint32_t m = s.vertex(0.5 * (s.positions[3 * a] + s.positions[3 * b]),
+		                      0.5 * (s.positions[3 * a + 1] + s.positions[3 * b + 1]),
+		                      0.5 * (s.positions[3 * a + 2] + s.positions[3 * b + 2]));
+		s.indices[fan_first + 3 * i + 2] = m; // (centre, a, m) and (centre, m, b)
+		s.triangle(centre, m, b);
+	}
+}
+
 // The fan alone: `n` triangles sharing one vertex, 1.7 m tall.
 inline Soup fan(size_t n) {
 	Soup s;
@@ -173,6 +188,22 @@ inline Soup spike_head_human(int triangles, size_t spikes) {
 	for (uint32_t v = 0; v < s.vertices(); ++v)
 		if (s.positions[3 * v + 1] > s.positions[3 * top + 1]) top = v;
 	add_spike_fan(s, s.positions[3 * top], s.positions[3 * top + 1], s.positions[3 * top + 2], spikes, 0.02, top);
+	return s;
+}
+
+// The synthetic human (A-pose, `triangles` triangles) with a fan of `spikes` spikes `length` m long on the
+// outermost vertex of its left side (a hand), welded to it; `paired`: each spike two triangles sharing an edge
+// (add_paired_spike_fan), else one triangle standing alone.
+inline Soup long_spike_human(int triangles, size_t spikes, double length, bool paired) {
+	skelfit_synth::Params p;
+	p.target_triangles = triangles;
+	Soup s = from_human(skelfit_synth::generate(p));
+	uint32_t side = 0;
+	for (uint32_t v = 0; v < s.vertices(); ++v)
+		if (s.positions[3 * v] > s.positions[3 * side]) side = v;
+	double x = s.positions[3 * side], y = s.positions[3 * side + 1], z = s.positions[3 * side + 2];
+	if (paired) add_paired_spike_fan(s, x, y, z, spikes, length, side);
+	else add_spike_fan(s, x, y, z, spikes, length, side);
 	return s;
 }
 

@@ -16,15 +16,53 @@ inline Soup soup_of(const skelfit_adversarial::Soup& a) {
 }
 
 TEST_CASE("prepare: the hole search does a constant work per open edge around a vertex of 20,000 triangles") {
-	const size_t n = 20000;
+	// Spikes of two triangles sharing an edge (lone triangles are dropped before the search): 4 open edges each,
+	// 2 of them at the centre.
+	const size_t n = 10000;
+	skelfit_adversarial::Soup fan;
+	uint32_t c = fan.vertex(0, 0, 0);
+	skelfit_adversarial::add_paired_spike_fan(fan, 0, 0, 0, n, 1.7, c);
+	REQUIRE(fan.triangles() == 2 * n);
 	Arena arena(nullptr);
 	Mesh m;
 	PrepareStats st;
-	REQUIRE(prepare(arena, soup_of(skelfit_adversarial::fan(n)), m, st) == SKELFIT_OK);
-	REQUIRE(st.open_edges == 3 * n);
-	CHECK(st.filled_holes == 0); // every "hole" is a triangle standing alone
+	REQUIRE(prepare(arena, soup_of(fan), m, st) == SKELFIT_OK);
+	REQUIRE(st.lone_triangles == 0);
+	REQUIRE(st.open_edges == 4 * n);
+	CHECK(st.filled_holes == 0); // no loop passes through the centre's 20,000 open edges
 	// Quadratic before: each search from an edge into the centre scanned the centre's 20,000 edges out.
 	CHECK(st.hole_search_work <= 16 * size_t(st.open_edges));
+}
+
+TEST_CASE("prepare: lone triangles (no edge shared) are dropped, a fan of them on a sphere leaves the sphere") {
+	Soup sphere = uv_sphere(1, 32, 16);
+	Arena a0(nullptr);
+	Mesh plain;
+	PrepareStats s0;
+	REQUIRE(prepare(a0, sphere, plain, s0) == SKELFIT_OK);
+	CHECK(s0.lone_triangles == 0);
+	skelfit_adversarial::Soup fan;
+	fan.positions = sphere.pos;
+	fan.indices = sphere.idx;
+	uint32_t top = 0;
+	for (uint32_t v = 0; v < sphere.vertex_count(); ++v)
+		if (sphere.vertex(v).z > sphere.vertex(top).z) top = v;
+	Vec3 p = sphere.vertex(top);
+	skelfit_adversarial::add_spike_fan(fan, p.x, p.y, p.z, 3000, 0.5, top); // lone
+	skelfit_adversarial::add_paired_spike_fan(fan, p.x, p.y, p.z, 10, 0.5, top); // kept
+	Arena arena(nullptr);
+	Mesh m;
+	PrepareStats st;
+	REQUIRE(prepare(arena, soup_of(fan), m, st) == SKELFIT_OK);
+	CHECK(st.lone_triangles == 3000);
+	CHECK(st.degenerate_triangles == s0.degenerate_triangles + 3000);
+	CHECK(m.triangle_count() == plain.triangle_count() + 20);
+	// Only lone triangles: nothing is left.
+	Arena a2(nullptr);
+	Mesh e;
+	PrepareStats s2;
+	CHECK(prepare(a2, soup_of(skelfit_adversarial::fan(500)), e, s2) == SKELFIT_ERROR_EMPTY_MESH);
+	CHECK(s2.lone_triangles == 500);
 }
 
 TEST_CASE("prepare: a spike fan on one vertex of a holed sphere leaves the sphere's small hole filled") {
@@ -37,14 +75,14 @@ TEST_CASE("prepare: a spike fan on one vertex of a holed sphere leaves the spher
 		REQUIRE(st.filled_holes == 1);
 	}
 	skelfit_adversarial::Soup fan;
-	// 5,000 spikes 2 cm long sharing the north pole (vertex 0 of uv_sphere is a pole: find the top one).
+	// 5,000 spikes 2 cm long (pairs of triangles: lone ones are dropped before the search) sharing the north pole (vertex 0 of uv_sphere is a pole: find the top one).
 	uint32_t top = 0;
 	for (uint32_t v = 0; v < holed.vertex_count(); ++v)
 		if (holed.vertex(v).z > holed.vertex(top).z) top = v;
 	fan.positions = holed.pos;
 	fan.indices = holed.idx;
 	Vec3 p = holed.vertex(top);
-	skelfit_adversarial::add_spike_fan(fan, p.x, p.y, p.z, 5000, 0.02, top);
+	skelfit_adversarial::add_paired_spike_fan(fan, p.x, p.y, p.z, 5000, 0.02, top);
 	Arena arena(nullptr);
 	Mesh m;
 	PrepareStats st;

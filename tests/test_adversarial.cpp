@@ -93,3 +93,30 @@ TEST_CASE("floor: a human on a floor slab 2.5..10 cm thick or a round plinth is 
 		}
 	}
 }
+
+TEST_CASE("spikes: a fan of 20,000 lone triangles 0.3 m long on a hand is dropped; the fit is the plain human's") {
+	// The fuzzer's slow unit (make fuzz): a spike fan on a body vertex, spikes a fifth of the height long, cost
+	// a pass over the spikes in each of the hundreds of sections (0.6 s for 17k triangles, refused).
+	namespace adv = skelfit_adversarial;
+	skelfit_synth::Params p;
+	p.target_triangles = 20000;
+	adv::Soup plain_soup = adv::from_human(skelfit_synth::generate(p));
+	adv::Soup spiked = adv::long_spike_human(20000, 20000, 0.3, false);
+	REQUIRE(spiked.triangles() == plain_soup.triangles() + 20000);
+	skelfit_test::Fit plain = skelfit_test::fit(plain_soup.positions, plain_soup.indices);
+	skelfit_test::Fit f = skelfit_test::fit(spiked.positions, spiked.indices);
+	REQUIRE(plain.status == SKELFIT_OK);
+	REQUIRE(f.status == SKELFIT_OK);
+	CHECK(f.report.body_triangles == plain.report.body_triangles);
+	CHECK(f.report.degenerate_triangles == plain.report.degenerate_triangles + 20000);
+	CHECK(f.report.frame.height == plain.report.frame.height);
+	for (int j = 0; j < SKELFIT_JOINT_COUNT; ++j) {
+		CAPTURE(j);
+		CHECK(memcmp(f.joints[j].position, plain.joints[j].position, sizeof(plain.joints[j].position)) == 0);
+	}
+	// Only lone triangles: refused as empty, with a message saying why.
+	adv::Soup fan = adv::fan(1000);
+	skelfit_test::Fit e = skelfit_test::fit(fan.positions, fan.indices);
+	CHECK(e.status == SKELFIT_ERROR_EMPTY_MESH);
+	CHECK(std::string(e.report.message).find("no two triangles share an edge") != std::string::npos);
+}
