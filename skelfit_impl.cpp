@@ -4204,6 +4204,60 @@ struct GridIndex {
 	}
 };
 
+// Whether the ray o + s d (s > 0) meets a triangle of `m` listed in `g`: the cells along the ray (3D DDA),
+// nearest first, until a hit or the ray leaves the grid. `o` must lie in the grid's box.
+static bool ray_hits(const Mesh& m, GridIndex& g, Vec3 o, Vec3 d) {
+	if (++g.epoch == 0) {
+		memset(g.stamp.data, 0, g.stamp.size() * sizeof(uint32_t));
+		g.epoch = 1;
+	}
+	int c[3], step[3];
+	double next[3], delta[3];
+	for (int k = 0; k < 3; ++k) {
+		c[k] = g.clampi(o[k], k);
+		step[k] = d[k] > 0 ? 1 : -1;
+		double edge = g.lo[k] + g.cell * (c[k] + (d[k] > 0 ? 1 : 0));
+		next[k] = d[k] != 0 ? (edge - o[k]) / d[k] : DBL_MAX;
+		delta[k] = d[k] != 0 ? g.cell / fabs(d[k]) : DBL_MAX;
+	}
+	for (;;) {
+		size_t id = (size_t(c[2]) * size_t(g.n[1]) + size_t(c[1])) * size_t(g.n[0]) + size_t(c[0]);
+		for (uint32_t k = g.start[id]; k < g.start[id + 1]; ++k) {
+			uint32_t t = g.items[k];
+			if (g.stamp[t] == g.epoch) continue;
+			g.stamp[t] = g.epoch;
+			Vec3 a = m.corner(t, 0), e1 = m.corner(t, 1) - a, e2 = m.corner(t, 2) - a, q = cross(d, e2);
+			double det = dot(e1, q);
+			if (fabs(det) < 1e-300) continue;
+			Vec3 sa = o - a, r = cross(sa, e1);
+			double u = dot(sa, q) / det, v = dot(d, r) / det;
+			if (u >= 0 && v >= 0 && u + v <= 1 && dot(e2, r) / det > 0) return true;
+		}
+		int k = next[0] < next[1] ? (next[0] < next[2] ? 0 : 2) : (next[1] < next[2] ? 1 : 2);
+		c[k] += step[k];
+		if (c[k] < 0 || c[k] >= g.n[k]) return false;
+		next[k] += delta[k];
+	}
+}
+
+// Distance from p to the nearest point of triangle (a, b, c): the plane's foot if it lies inside, else the
+// nearest point of the three edges.
+static double point_triangle_distance(Vec3 p, Vec3 a, Vec3 b, Vec3 c) {
+	Vec3 n = cross(b - a, c - a);
+	double nn = dot(n, n);
+	if (nn > 0) {
+		Vec3 f = p - n * (dot(p - a, n) / nn);
+		if (dot(cross(b - a, f - a), n) >= 0 && dot(cross(c - b, f - b), n) >= 0 && dot(cross(a - c, f - c), n) >= 0)
+			return distance(p, f);
+	}
+	auto seg = [&](Vec3 u, Vec3 v) {
+		Vec3 e = v - u;
+		double ee = dot(e, e), s = ee > 0 ? std::min(1.0, std::max(0.0, dot(p - u, e) / ee)) : 0;
+		return distance(p, u + e * s);
+	};
+	return std::min(seg(a, b), std::min(seg(b, c), seg(c, a)));
+}
+
 // One Plumber slice: a loop where a sphere around the limb's axis cuts the limb's surface.
 struct LimbSlice {
 	Vec3 centroid;
@@ -5798,6 +5852,44 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 
 // One fit of a validated mesh. With retry buffers, an object held in a hand is written there as the mesh without
 // it and kRetryWithoutHeld returned; without them (the second run) it stays.
+// The first joint (id in `out`, its ray count in `hits`; -1 if none) that lies clearly outside the body. Every
+// joint but the skull tip and the balls of the feet (on the surface by definition) must lie in it: rays in the
+// 26 directions of a cube's faces, edges and corners (body frame) meet the surface in at least 13, or the joint
+// lies within 0.1 H of the surface. The fits of the MakeHuman corpus, the poses and the characters (hinted and
+// not) meet it in 19..26 (19, 22, 24: hips and sacroiliac in an open skirt, whose opening the downward rays
+// leave by); rays leave by a hole too (a shoulder over a hole of 3% of the triangles: 8..11 of 26, inside at
+// 0.028..0.057 H from the surface). Cost: the cells of the grid along 26 rays per joint.
+static bool outside_joint(Arena& arena, const Mesh& mesh, GridIndex& grid, const Frame& frame, const Skeleton& sk,
+                          int& out, int& hits) {
+	Buf<uint32_t> near(arena);
+	out = -1;
+	for (int j = 0; j < SKELFIT_JOINT_COUNT; ++j) {
+		if (j == SKELFIT_JOINT_SKULL_TIP || j == SKELFIT_JOINT_L_METATARSOPHALANGEAL ||
+		    j == SKELFIT_JOINT_R_METATARSOPHALANGEAL || !sk.valid(j))
+			continue;
+		Vec3 p = sk.p[j];
+		bool in_box = true;
+		for (int k = 0; k < 3; ++k) in_box = in_box && p[k] >= mesh.bbox_min[k] && p[k] <= mesh.bbox_max[k];
+		hits = 0;
+		for (int d = 0; d < 27 && in_box; ++d) {
+			int dx = d % 3 - 1, dy = d / 3 % 3 - 1, dz = d / 9 - 1;
+			if (dx || dy || dz)
+				hits += ray_hits(mesh, grid, p, normalize(frame.left * dx + frame.up * dy + frame.front * dz)) ? 1 : 0;
+		}
+		if (hits >= 13) continue;
+		double tol = 0.1 * frame.height, nearest = DBL_MAX;
+		if (!grid.query(p, tol, near)) return false;
+		for (uint32_t t : near)
+			nearest =
+			    std::min(nearest, point_triangle_distance(p, mesh.corner(t, 0), mesh.corner(t, 1), mesh.corner(t, 2)));
+		if (nearest > tol) {
+			out = j;
+			return true;
+		}
+	}
+	return true;
+}
+
 static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_count, const float* positions,
                         size_t vertex_count, size_t stride, FitInput in, skelfit_joint* joints, uint32_t* joint_count,
                         skelfit_report* report, Buf<float>* retry_positions, Buf<uint32_t>* retry_indices) {
@@ -6171,7 +6263,19 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 		if (!(isfinite(p.x) && isfinite(p.y) && isfinite(p.z)))
 			return fail(SKELFIT_ERROR_STAGE_FAILED, SKELFIT_STAGE_JOINTS, report, "a joint position is not finite");
 	}
-	if (arena.failed) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_JOINTS, report, nullptr);
+	// Every joint lies in the body (outside_joint).
+	{
+		int ray_count = 0, outside = -1;
+		if (!outside_joint(arena, mesh, grid, frame, sk, outside, ray_count))
+			return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_JOINTS, report, nullptr);
+		if (outside >= 0) {
+			char outside_message[112];
+			snprintf(outside_message, sizeof(outside_message),
+			         "a joint outside the body (%s: %d of 26 directions meet the surface, over 0.1 H from it)",
+			         kJoints[outside].name, ray_count);
+			return fail(SKELFIT_ERROR_NOT_HUMAN, SKELFIT_STAGE_JOINTS, report, outside_message);
+		}
+	}
 	for (int j = 0; j < SKELFIT_JOINT_COUNT; ++j) {
 		skelfit_joint& o = joints[j];
 		o.id = j;

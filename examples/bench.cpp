@@ -251,8 +251,9 @@ void print_adversarial(const Mesh& m, const Result& r, double passes, bool over)
 int adversarial_rows(bool quick) {
 	namespace adv = skelfit_adversarial;
 	int repetitions = quick ? 3 : 0, over_count = 0;
-	printf("\nadversarial rows: at most %.0f plain passes over the mesh each (spikes: their extra cost over the human)\n",
-	       kAdversarialLimit);
+	printf(
+	    "\nadversarial rows: at most %.0f plain passes over the mesh each (spikes: their extra cost over the human)\n",
+	    kAdversarialLimit);
 	printf("%-26s %9s %9s %4s %10s %10s %9s %6s %-4s %s\n", "mesh", "triangles", "vertices", "R", "fit med", "pass",
 	       "passes", "limit", "", "status");
 	auto row = [&](Mesh m) {

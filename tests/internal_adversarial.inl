@@ -48,7 +48,7 @@ TEST_CASE("prepare: lone triangles (no edge shared) are dropped, a fan of them o
 	for (uint32_t v = 0; v < sphere.vertex_count(); ++v)
 		if (sphere.vertex(v).z > sphere.vertex(top).z) top = v;
 	Vec3 p = sphere.vertex(top);
-	skelfit_adversarial::add_spike_fan(fan, p.x, p.y, p.z, 3000, 0.5, top); // lone
+	skelfit_adversarial::add_spike_fan(fan, p.x, p.y, p.z, 3000, 0.5, top);      // lone
 	skelfit_adversarial::add_paired_spike_fan(fan, p.x, p.y, p.z, 10, 0.5, top); // kept
 	Arena arena(nullptr);
 	Mesh m;
@@ -75,18 +75,20 @@ TEST_CASE("prepare: a spike fan on one vertex of a holed sphere leaves the spher
 		REQUIRE(st.filled_holes == 1);
 	}
 	skelfit_adversarial::Soup fan;
-	// 5,000 spikes 2 cm long (pairs of triangles: lone ones are dropped before the search) sharing the north pole (vertex 0 of uv_sphere is a pole: find the top one).
+	// 5,000 spikes 2 cm long sharing the north pole (vertex 0 of uv_sphere is a pole: find the top one): lone
+	// triangles, dropped before the search.
 	uint32_t top = 0;
 	for (uint32_t v = 0; v < holed.vertex_count(); ++v)
 		if (holed.vertex(v).z > holed.vertex(top).z) top = v;
 	fan.positions = holed.pos;
 	fan.indices = holed.idx;
 	Vec3 p = holed.vertex(top);
-	skelfit_adversarial::add_paired_spike_fan(fan, p.x, p.y, p.z, 5000, 0.02, top);
+	skelfit_adversarial::add_spike_fan(fan, p.x, p.y, p.z, 5000, 0.02, top);
 	Arena arena(nullptr);
 	Mesh m;
 	PrepareStats st;
 	REQUIRE(prepare(arena, soup_of(fan), m, st) == SKELFIT_OK);
+	CHECK(st.lone_triangles == 5000);
 	CHECK(st.filled_holes == 1);
 	CHECK(st.hole_search_work <= 16 * size_t(st.open_edges + 3));
 }
@@ -194,6 +196,80 @@ TEST_CASE("sections: cluster_loops' blobs equal the all-pairs rule on random nes
 	// The trials hold both merged and separate loops.
 	CHECK(total_blobs > 300);
 	CHECK(total_blobs < total_loops / 2);
+}
+
+} // namespace skelfit_itest
+
+namespace skelfit_itest {
+
+TEST_CASE("joints: outside_joint finds a joint moved out of the body, not the true ones nor one in an open skirt") {
+	PreparedHuman h(human_params());
+	REQUIRE(h.status == SKELFIT_OK);
+	Frame f = frame_along(h.mesh, Vec3(0, 1, 0));
+	f.front = Vec3(0, 0, 1);
+	f.left = Vec3(1, 0, 0);
+	GridIndex grid(h.arena);
+	REQUIRE(grid.build(h.mesh));
+	Skeleton sk;
+	int placed = 0;
+	for (int j = 0; j < SKELFIT_JOINT_COUNT; ++j)
+		if (h.human.find(kJoints[j].name)) {
+			sk.set(j, h.joint(kJoints[j].name), 0, 1);
+			++placed;
+		}
+	REQUIRE(placed >= 40);
+	int out = -2, hits = -1;
+	REQUIRE(outside_joint(h.arena, h.mesh, grid, f, sk, out, hits));
+	CHECK(out == -1);
+	// The left elbow alone: 0.3 m further out to the left, beside the arm, it is outside; 0.12 m in front of
+	// the arm, seen from fewer than 13 directions too but within 0.1 H of its surface, it is not.
+	Vec3 elbow = sk.p[SKELFIT_JOINT_L_ELBOW];
+	Skeleton one;
+	one.set(SKELFIT_JOINT_L_ELBOW, elbow + Vec3(0.3, 0, 0), 0, 1);
+	REQUIRE(outside_joint(h.arena, h.mesh, grid, f, one, out, hits));
+	CHECK(out == SKELFIT_JOINT_L_ELBOW);
+	CHECK(hits < 13);
+	one.p[SKELFIT_JOINT_L_ELBOW] = elbow + Vec3(0, 0, 0.12);
+	REQUIRE(outside_joint(h.arena, h.mesh, grid, f, one, out, hits));
+	CHECK(out == -1);
+	CHECK(hits < 13);
+	one.p[SKELFIT_JOINT_L_ELBOW] = elbow;
+	REQUIRE(outside_joint(h.arena, h.mesh, grid, f, one, out, hits));
+	CHECK(hits == 26);
+	// A joint inside an open skirt (a closed box as the torso, an open tube of 0.2 m radius hanging from it, no
+	// legs), 5 cm above the hem: the downward rays leave by the opening, the others meet the surface.
+	skelfit_adversarial::Soup s;
+	skelfit_adversarial::add_box(s, -0.25, 1.0, -0.25, 0.25, 1.6, 0.25);
+	const int sides = 32;
+	uint32_t first = uint32_t(s.vertices());
+	for (int k = 0; k < 2; ++k)
+		for (int i = 0; i < sides; ++i) {
+			double a = 2 * kPi * i / sides;
+			s.vertex(0.2 * cos(a), k ? 0.99 : 0.6, 0.2 * sin(a));
+		}
+	for (int i = 0; i < sides; ++i) {
+		uint32_t a = first + uint32_t(i), b = first + uint32_t((i + 1) % sides);
+		s.triangle(a, b + sides, b);
+		s.triangle(a, a + sides, b + sides);
+	}
+	Soup soup;
+	soup.pos = s.positions;
+	soup.idx = s.indices;
+	Prepared p(soup);
+	REQUIRE(p.status == SKELFIT_OK);
+	Frame fs = frame_along(p.mesh, Vec3(0, 1, 0));
+	fs.front = Vec3(0, 0, 1);
+	fs.left = Vec3(1, 0, 0);
+	GridIndex g2(p.arena);
+	REQUIRE(g2.build(p.mesh));
+	Skeleton skirt;
+	skirt.set(SKELFIT_JOINT_L_HIP, Vec3(0.05, 0.65, 0.01), 0, 1);
+	REQUIRE(outside_joint(p.arena, p.mesh, g2, fs, skirt, out, hits));
+	CHECK(out == -1);
+	// 0.2 m below the hem (0.2 H) it is outside.
+	skirt.p[SKELFIT_JOINT_L_HIP] = Vec3(0.05, 0.4, 0.01);
+	REQUIRE(outside_joint(p.arena, p.mesh, g2, fs, skirt, out, hits));
+	CHECK(out == SKELFIT_JOINT_L_HIP);
 }
 
 } // namespace skelfit_itest

@@ -449,10 +449,14 @@ TEST_CASE("api: non-human shapes give SKELFIT_ERROR_NOT_HUMAN, not a skeleton") 
 	skelfit_options o = {};
 	o.up[1] = 1;
 	CHECK(call(p2, i2, 12, SKELFIT_JOINT_COUNT, &o) == SKELFIT_ERROR_NOT_HUMAN);
-	// A single triangle.
-	std::vector<float> p3 = {0, 0, 0, 1, 0, 0, 0, 1, 0};
-	std::vector<uint32_t> i3 = {0, 1, 2};
+	// A square of two triangles.
+	std::vector<float> p3 = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0};
+	std::vector<uint32_t> i3 = {0, 1, 2, 1, 3, 2};
 	CHECK(call(p3, i3) == SKELFIT_ERROR_NOT_HUMAN);
+	// A single triangle shares no edge: nothing is left of the mesh.
+	std::vector<uint32_t> i4 = {0, 1, 2};
+	CHECK(call(p3, i4, 12, SKELFIT_JOINT_COUNT, nullptr, nullptr, 0, &r) == SKELFIT_ERROR_EMPTY_MESH);
+	CHECK(std::string(r.message).find("no two triangles share an edge") != std::string::npos);
 }
 
 TEST_CASE("api: a table and an upside-down human are refused, not fitted") {

@@ -117,7 +117,8 @@ void check_failure(const Result& r, int status) {
 	CHECK(r.err.compare(0, 9, "skelfit: ") == 0);
 }
 
-const char* const triangle_obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+// A unit square of two triangles: no human (a single triangle is refused earlier, as sharing no edge).
+const char* const square_obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n";
 
 // A synthetic human of about 20000 triangles written to `path`, with `rotation` (row-major) applied.
 skelfit_synth::Human write_human(const std::string& path, const double* rotation = nullptr) {
@@ -241,7 +242,7 @@ TEST_CASE("cli: a malformed OBJ is an input error naming file and line") {
 TEST_CASE("cli: bad axis arguments and unknown options are usage errors with exit 2") {
 	TempDir dir;
 	REQUIRE(!dir.path.empty());
-	std::string mesh = dir.write("t.obj", triangle_obj);
+	std::string mesh = dir.write("t.obj", square_obj);
 	const char* bad[] = {"--up q",       "--up 0,0,0", "--front 1,2",     "--up",      "--up +y --front -y",
 	                     "--frobnicate", "",           "'x.obj' 'y.obj'", "--report=1"};
 	for (const char* arguments : bad) {
@@ -277,7 +278,7 @@ TEST_CASE("cli: --help prints the usage on stdout and exits 0; --version names t
 TEST_CASE("cli: .bvh files are refused as not supported yet, exit 2") {
 	TempDir dir;
 	REQUIRE(!dir.path.empty());
-	std::string mesh = dir.write("t.obj", triangle_obj);
+	std::string mesh = dir.write("t.obj", square_obj);
 	const char* arguments[] = {"-s rough.bvh", "-o out.bvh"};
 	for (const char* a : arguments) {
 		CAPTURE(a);
@@ -290,7 +291,7 @@ TEST_CASE("cli: .bvh files are refused as not supported yet, exit 2") {
 TEST_CASE("cli: --svg without a file name is a usage error with exit 2") {
 	TempDir dir;
 	REQUIRE(!dir.path.empty());
-	std::string mesh = dir.write("t.obj", triangle_obj);
+	std::string mesh = dir.write("t.obj", square_obj);
 	Result missing = run(dir, "'" + mesh + "' --svg");
 	check_failure(missing, 2);
 	CHECK(missing.err.find("--svg") != std::string::npos);
@@ -302,7 +303,7 @@ TEST_CASE("cli: --svg without a file name is a usage error with exit 2") {
 TEST_CASE("cli: a bad rough skeleton is an input error with exit 3") {
 	TempDir dir;
 	REQUIRE(!dir.path.empty());
-	std::string mesh = dir.write("t.obj", triangle_obj);
+	std::string mesh = dir.write("t.obj", square_obj);
 	std::string unknown_parent = dir.write("a.joints", "l_hip 0 0 0 pelvis\n");
 	Result a = run(dir, "'" + mesh + "' -s '" + unknown_parent + "'");
 	check_failure(a, 3);
@@ -318,7 +319,7 @@ TEST_CASE("cli: a bad rough skeleton is an input error with exit 3") {
 TEST_CASE("cli: a mesh that is no human fails the fit with exit 4 and the status text") {
 	TempDir dir;
 	REQUIRE(!dir.path.empty());
-	std::string mesh = dir.write("t.obj", triangle_obj);
+	std::string mesh = dir.write("t.obj", square_obj);
 	Result r = run(dir, "'" + mesh + "' --up +y --front +z");
 	check_failure(r, 4);
 	// The message carries the status string of whatever the library decided.
@@ -535,7 +536,7 @@ TEST_CASE("cli: --svg to an unwritable path exits 3 with one stderr line and not
 TEST_CASE("cli: a refused fit still writes --svg and -o .json with what was found, never -o .joints") {
 	TempDir dir;
 	REQUIRE(!dir.path.empty());
-	std::string mesh = dir.write("t.obj", triangle_obj);
+	std::string mesh = dir.write("t.obj", square_obj);
 	std::string svg = dir.file("fit.svg"), json = dir.file("fit.json"), joints = dir.file("fit.joints");
 	Result r = run(dir, "'" + mesh + "' --up +y --front +z --svg '" + svg + "' -o '" + json + "'");
 	check_failure(r, 4);
@@ -846,7 +847,7 @@ TEST_CASE("cli: a mesh or skeleton that is not a regular file (/dev/zero, a FIFO
 	REQUIRE(!dir.path.empty());
 	std::string fifo = dir.path + "/pipe.obj";
 	REQUIRE(mkfifo(fifo.c_str(), 0600) == 0);
-	std::string mesh = dir.write("t.obj", triangle_obj);
+	std::string mesh = dir.write("t.obj", square_obj);
 	// The old tool read /dev/zero until memory ran out and waited for a writer on the FIFO: `timeout` ends it.
 	const std::string inputs[] = {"/dev/zero", fifo};
 	for (const std::string& input : inputs) {
@@ -902,7 +903,7 @@ TEST_CASE("cli: running out of memory while reading the mesh is reported: 'out o
 TEST_CASE("cli: -o '' and an -o without .joints or .json are usage errors naming the extensions") {
 	TempDir dir;
 	REQUIRE(!dir.path.empty());
-	std::string mesh = dir.write("t.obj", triangle_obj);
+	std::string mesh = dir.write("t.obj", square_obj);
 	// The old tool wrote to stdout for -o "" and .joints text into any other name.
 	Result empty = run(dir, "'" + mesh + "' -o ''");
 	check_failure(empty, 2);
@@ -923,7 +924,7 @@ TEST_CASE("cli: -o '' and an -o without .joints or .json are usage errors naming
 TEST_CASE("cli: a hint too short to normalise and nearly parallel hints are usage errors, exit 2") {
 	TempDir dir;
 	REQUIRE(!dir.path.empty());
-	std::string mesh = dir.write("t.obj", triangle_obj);
+	std::string mesh = dir.write("t.obj", square_obj);
 	// The library refuses these (SKELFIT_ERROR_INVALID_OPTIONS); the old tool let them through to exit 4.
 	const char* hints[][2] = {{"--up 1e-30,0,0", "--up is too short"},
 	                          {"--front=0,0,-1e-25", "--front is too short"},
