@@ -2731,6 +2731,7 @@ struct Prealign {
 	Skeleton seeds;
 	uint32_t sweep_slices = 0;
 	uint32_t warnings = 0;
+	double crotch = 0; // along up (absolute): the sweep's level where the two legs' sections join
 };
 
 // Rough skeleton from the mesh alone (used when the caller gives none). Reads the transverse sweep from the
@@ -2789,6 +2790,7 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 	Vec3 pelvis = sw.levels[size_t(lt.crotch)].blobs[lt.blob[0][lt.crotch]].centroid;
 	int left_side = dot(leg_centroid(sw, lt, 0, lt.crotch - 1) - pelvis, f.left) > 0 ? 0 : 1;
 	double h_crotch = sw.levels[size_t(lt.crotch)].h;
+	out.crotch = f.h_min + h_crotch;
 	// Hip joints lie ~6% of H above the crotch (Winter: hip 0.530 H; crotch ~0.47 H), above the thigh tops.
 	double h_hip = std::max(h_crotch + 0.06 * H, 0.45 * H);
 	double leg_scale = h_hip / kHipHeight; // sole-to-hip height in units of the anthropometric 0.530 H
@@ -5241,7 +5243,7 @@ static bool up_from_rough(const skelfit_input_joint* rough, size_t count, Vec3& 
 // The §3.3 stage: hips from the torso's characteristic points, then per limb the Plumber slices from the seeds
 // and the joints on them. Each joint keeps its seed (flag FALLBACK) where its feature is not found.
 static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, GridIndex& grid, const Frame& frame,
-                      double lateral, const SpineResult& spine, Skeleton& sk, skelfit_report* report,
+                      double lateral, const SpineResult& spine, double legs_join, Skeleton& sk, skelfit_report* report,
                       uint32_t& warnings, const char*& refusal) {
 	const uint32_t feat = SKELFIT_JOINT_FLAG_FEATURE, fb = SKELFIT_JOINT_FLAG_FALLBACK;
 	auto fallback = [&](int id) {
@@ -5267,6 +5269,12 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 		// 0.53 H (3.5 sd) whatever the lowest point's height.
 		double h_crotch = spine.points.h[TorsoPoints::CROTCH];
 		bool crotch_ok = h_crotch > 0.40 * frame.height && spine.points.found[TorsoPoints::CROTCH];
+		// The silhouette's lowest point above the sweep's level where the two legs join (by more than the sweep's
+		// two levels of spacing: MakeHuman's lie 0.1..0.7% of H below it) is not the crotch: the median plane's
+		// outline is that of a part that ends there (a suit's torso over its legs, 0.07 H above them). The legs'
+		// join is then the crotch.
+		const double join = legs_join - frame.h_min, levels2 = 2.0 * frame.height / kSweepLevels;
+		if (crotch_ok && h_crotch > join + levels2 && join > 0.40 * frame.height) h_crotch = join;
 		// The report shows the crotch the hips were built on, or none.
 		auto report_crotch = [&](bool valid) {
 			if (!report) return;
@@ -5996,7 +6004,7 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 	GridIndex grid(arena);
 	if (!grid.build(mesh)) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_LIMBS, report, nullptr);
 	const char* refusal = nullptr;
-	fit_limbs(arena, mesh, index, grid, frame, lateral, spine, sk, report, warnings, refusal);
+	fit_limbs(arena, mesh, index, grid, frame, lateral, spine, pa.crotch, sk, report, warnings, refusal);
 	if (arena.failed) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_LIMBS, report, nullptr);
 	if (refusal) return fail(SKELFIT_ERROR_NOT_HUMAN, SKELFIT_STAGE_HIPS, report, refusal);
 

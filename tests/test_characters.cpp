@@ -194,13 +194,13 @@ void turn_z_up(std::vector<float>& p) {
 	}
 }
 
-TEST_CASE("characters: eleven characters fit hinted, unhinted and turned Z-up, limb joints within 80 mm") {
-	// The eleven that fit today (the spacesuit and the 646-triangle knight are still refused). 80 mm is
+TEST_CASE("characters: twelve characters fit hinted, unhinted and turned Z-up, limb joints within 80 mm") {
+	// The twelve that fit today (the 646-triangle knight is still refused). 80 mm is
 	// above today's worst limb joint (74.5 mm, boqsc_male_base's shoulders, which its rig puts on the shoulder's
 	// top); the bar is 60 mm.
 	const char* const fitting[] = {"am_male_casual", "aw_female_dress",  "boqsc_male_base", "lhp_male_basemesh",
-	                               "ts_human",       "ual2_mannequin_f", "umm_adventurer",  "umm_swat",
-	                               "umw_formal",     "umw_medieval",     "umw_witch"};
+	                               "ts_human",       "ual2_mannequin_f", "umm_adventurer",  "umm_spacesuit",
+	                               "umm_swat",       "umw_formal",       "umw_medieval",    "umw_witch"};
 	const char* const limbs[] = {"l_knee",     "r_knee",  "l_talocrural", "r_talocrural",  "l_shoulder",
 	                             "r_shoulder", "l_elbow", "r_elbow",      "l_radiocarpal", "r_radiocarpal"};
 	for (const char* name : fitting) {
