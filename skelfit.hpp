@@ -352,6 +352,9 @@ SKELFIT_API int32_t skelfit_joint_from_name(const char* name);
  * with known roles (hips, knees, ankles, shoulders, elbows, wrists, head) guide the fit.
  * options can be NULL. report can be NULL; if given it is written on success and on failure, whatever it held.
  * Thread safety: no global state; concurrent calls are safe.
+ * Stack: a fit needs under 16 KB of the calling thread's stack (8 KB measured on x86-64 with gcc 12 -O2, the
+ * held-object retry included; no recursion), so it runs on 32 KB job or fiber stacks; everything else comes from
+ * the allocator. Sanitizer builds (ASan) need several times more.
  */
 SKELFIT_API int32_t skelfit_fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joint_count,
                                 const uint32_t* indices, size_t index_count, const float* vertex_positions,

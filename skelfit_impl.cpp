@@ -29,6 +29,7 @@
 
 #include <algorithm>
 #include <new>
+#include <type_traits>
 
 // [SECTION] config
 namespace skelfit {
@@ -217,6 +218,31 @@ struct Buf {
 	}
 	T& back() {
 		return data[count - 1];
+	}
+};
+
+// n value-initialised objects of T in the arena, released with the box: what would make a large stack frame (a
+// fit's stack stays under 16 KB, see skelfit.hpp) lives here. T needs no destructor. `ok` is false when the
+// arena failed.
+template <typename T>
+struct ArenaBox {
+	static_assert(std::is_trivially_destructible<T>::value, "ArenaBox runs no destructor");
+	Buf<T> buf;
+	bool ok = false;
+	explicit ArenaBox(Arena& a, size_t n = 1) : buf(a) {
+		if (!buf.reserve(n)) return;
+		for (size_t i = 0; i < n; ++i) new (buf.data + i) T();
+		buf.count = n;
+		ok = true;
+	}
+	T& operator*() {
+		return buf.data[0];
+	}
+	T& operator[](size_t i) {
+		return buf.data[i];
+	}
+	T* get() {
+		return buf.data;
 	}
 };
 
@@ -1960,9 +1986,10 @@ static uint32_t count_blobs(Arena& arena, const Mesh& m, Vec3 axis, double h, do
 	PlaneCut cut{axis, h};
 	if (!section_mesh(arena, m, nullptr, 0, cut, s)) return 0;
 	cluster_loops(arena, s, axis);
-	Blob blobs[32];
+	ArenaBox<Blob> blobs(arena, 32);
+	if (!blobs.ok) return 0;
 	uint32_t nb = std::min<uint32_t>(s.blob_count, 32);
-	blobs_of(s, blobs, nb);
+	blobs_of(s, blobs.get(), nb);
 	double a = 0, b = 0;
 	for (uint32_t i = 0; i < nb; ++i) {
 		double p = blobs[i].perimeter;
@@ -2148,7 +2175,9 @@ struct Sweep {
 static bool run_sweep(Arena& arena, const Mesh& m, const AxisIndex& index, const Frame& f, Sweep& sweep) {
 	if (!sweep.levels.resize(kSweepLevels)) return false;
 	Section s(arena);
-	Blob tmp[64];
+	ArenaBox<Blob> box(arena, 64);
+	if (!box.ok) return false;
+	Blob* tmp = box.get();
 	for (int i = 0; i < kSweepLevels; ++i) {
 		Level& L = sweep.levels[size_t(i)];
 		L.h = (i + 0.5) / kSweepLevels * f.height;
@@ -2641,6 +2670,8 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 
 	// Arms: from the most lateral point on each side, traced towards the shoulder region.
 	Vec3 chest = reject(pc, f.up) + f.up * (f.h_min + 0.80 * H);
+	ArenaBox<ArmTrace> traces(arena, 2);
+	if (!traces.ok) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	for (int k = 0; k < 2; ++k) {
 		double sgn = k == 0 ? 1.0 : -1.0;
 		Vec3 tip;
@@ -2655,7 +2686,8 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 				tip = v;
 			}
 		}
-		ArmTrace tr;
+		ArmTrace& tr = traces[0];
+		tr.count = 0;
 		Vec3 toward = chest + f.left * (sgn * 0.10 * H);
 		bool traced = trace_arm(arena, m, f, tip, toward, tr);
 		auto trace_length = [](const ArmTrace& t) {
@@ -2672,7 +2704,8 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 			auto on_side = [&](Vec3 v) {
 				return dot(v, f.up) - f.h_min >= h_crotch && sgn * dot(v - pc, f.left) >= 0.1 * H;
 			};
-			ArmTrace tr2;
+			ArmTrace& tr2 = traces[1];
+			tr2.count = 0;
 			// The hand's trace must end where an arm meets the torso: at shoulder height (0.65..0.95 H), within
 			// 0.18 H of the median plane, and where the lateral point's trace ended if that one succeeded (the
 			// same shoulder reached along the whole arm); else it went astray (hands against the thighs, forearms
@@ -3968,7 +4001,9 @@ static bool march(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, 
 // every edge that spans it; the loop kept is the limb's (closed, of the neighbours' girth) nearest the axis.
 static bool fill_slice_gaps(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, Limb& limb) {
 	const double H = f.height;
-	LimbSlice out[kMaxSlices];
+	ArenaBox<LimbSlice> box(arena, kMaxSlices);
+	if (!box.ok) return false;
+	LimbSlice* out = box.get();
 	int n = 0;
 	Section s(arena);
 	Buf<uint32_t> cand(arena);
@@ -4006,7 +4041,9 @@ static bool fill_slice_gaps(Arena& arena, const Mesh& m, GridIndex& grid, const 
 static bool extract_limb(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, Vec3 root, Vec3 mid, Vec3 end,
                          Limb& limb) {
 	const double H = f.height;
-	LimbSlice down[kMaxSlices], up[kMaxSlices];
+	ArenaBox<LimbSlice> slices(arena, 2 * size_t(kMaxSlices));
+	if (!slices.ok) return false;
+	LimbSlice *down = slices.get(), *up = slices.get() + kMaxSlices;
 	int nd = 0, nu = 0;
 	bool end_d = false, end_u = false;
 	// The first slice: a plane across the limb at the middle seed; its loop gives the start and the tube radius.
@@ -4431,7 +4468,7 @@ static float middle_joint_confidence(double angle) {
 // Wrist (§3.3): among the local minima of the arm's thickness (the smaller principal diameter) the one nearest to
 // the global minimum of its width (the larger), on the centroid curve; searched between the elbow and the palm (the
 // widest slice before the hand splits into fingers, i.e. a slice under 40% of the previous one's perimeter).
-static bool fit_wrist(const Limb& limb, double u_elbow, Vec3& wrist) {
+static bool fit_wrist(Arena& arena, const Limb& limb, double u_elbow, Vec3& wrist) {
 	int last = limb.count - 1;
 	for (int i = int(ceil(u_elbow)) + 1; i < limb.count; ++i)
 		if (limb.s[i].perimeter < 0.4 * limb.s[i - 1].perimeter) {
@@ -4464,7 +4501,9 @@ static bool fit_wrist(const Limb& limb, double u_elbow, Vec3& wrist) {
 	// arms it moved the wrist by two slices (45 mm) between near-identical meshes; corpus wrists 4.4 -> 3.9 mm.
 	const double du = 0.05;
 	const int kMax = 2048;
-	double tk[kMax];
+	ArenaBox<double> box(arena, kMax);
+	if (!box.ok) return false;
+	double* tk = box.get();
 	int nt = 0;
 	for (double u = ua; u <= ub && nt < kMax; u += du) tk[nt++] = limb.measures.evaluate(u).z;
 	double best_u = -1, best_d = DBL_MAX;
@@ -5040,7 +5079,7 @@ static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, Gr
 				sk.set(end, limb.rim, fb, 0.3f);
 				sk.wrist_at_rim[li - 2] = true;
 			} else if (reach_end < 0.03 * frame.height && beyond > 0.02 * frame.height &&
-			           limb.distal_plane_slices == 0 && fit_wrist(limb, nearest_u(limb, joint), wrist) &&
+			           limb.distal_plane_slices == 0 && fit_wrist(arena, limb, nearest_u(limb, joint), wrist) &&
 			           seed_or_hand(wrist))
 				sk.set(end, wrist, feat, 0.8f);
 			else fallback(end);
@@ -5123,7 +5162,10 @@ static bool limbs_leave_mesh_unexplained(Arena& arena, const Mesh& m, const Skel
 		Vec3 a, ab;
 		double len2;
 		bool limb, forearm;
-	} bones[SKELFIT_JOINT_COUNT];
+	};
+	ArenaBox<Bone> bone_box(arena, SKELFIT_JOINT_COUNT);
+	if (!bone_box.ok) return false;
+	Bone* bones = bone_box.get();
 	int nb = 0;
 	for (int j = 0; j < SKELFIT_JOINT_COUNT; ++j) {
 		int p = kJoints[j].parent;
@@ -5255,7 +5297,8 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 	if (joint_capacity < SKELFIT_JOINT_COUNT) return fail(SKELFIT_ERROR_CAPACITY, V, report, nullptr);
 	skelfit_options options;
 	int32_t st = read_options(options_in, options);
-	if (st == SKELFIT_ERROR_STRUCT_SIZE) return fail(st, V, report, "options.struct_size is not a size this version knows");
+	if (st == SKELFIT_ERROR_STRUCT_SIZE)
+		return fail(st, V, report, "options.struct_size is not a size this version knows");
 	if (st != SKELFIT_OK)
 		return fail(st, V, report,
 		            options.flags ? "options.flags must be 0" : "options.allocator: set both callbacks or neither");
@@ -5300,8 +5343,8 @@ static int32_t fit(skelfit_joint* joints, uint32_t joint_capacity, uint32_t* joi
 	if (st == kRetryWithoutHeld) {
 		reset_report(report, vertex_count, index_count);
 		if (report) report->stages_done |= 1u << SKELFIT_STAGE_VALIDATE;
-		st = fit_mesh(arena, retry_indices.data, retry_indices.size(), retry_positions.data,
-		              retry_positions.size() / 3, 3 * sizeof(float), in, joints, joint_count, report, nullptr, nullptr);
+		st = fit_mesh(arena, retry_indices.data, retry_indices.size(), retry_positions.data, retry_positions.size() / 3,
+		              3 * sizeof(float), in, joints, joint_count, report, nullptr, nullptr);
 		// The report describes the caller's mesh; the parts that were dropped show as a warning.
 		if (st == SKELFIT_OK && report) report->warnings |= SKELFIT_WARNING_PARTS_DROPPED;
 	}
@@ -5352,14 +5395,20 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 		has_up = true;
 		up_from_skeleton = true;
 	}
-	Prealign pa;
+	ArenaBox<Prealign> pa_box(arena);
+	ArenaBox<Skeleton> sk_box(arena);
+	ArenaBox<SpineResult> spine_box(arena);
+	if (!pa_box.ok || !sk_box.ok || !spine_box.ok)
+		return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_PREALIGN, report, nullptr);
+	Prealign& pa = *pa_box;
 	char message[124] = {0};
 	st = prealign(arena, mesh, has_up ? &up_hint : nullptr, has_front ? &front_hint : nullptr, pa, message,
 	              sizeof(message));
 	if (st != SKELFIT_OK) return fail(st, SKELFIT_STAGE_PREALIGN, report, message);
 	if (up_from_skeleton) pa.frame.up_cue = SKELFIT_CUE_ROUGH_SKELETON;
 	warnings |= pa.warnings;
-	Skeleton sk = pa.seeds;
+	Skeleton& sk = *sk_box;
+	sk = pa.seeds;
 	// Joints with a role in the rough skeleton replace the pre-aligned seeds.
 	if (rough_count) {
 		uint32_t known = 0;
@@ -5462,7 +5511,7 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 		lateral =
 		    fabs(a - b) <= 0.02 * frame.height ? 0.5 * (a + b) : std::max(std::min(a, b), std::min(std::max(a, b), c));
 	}
-	SpineResult spine;
+	SpineResult& spine = *spine_box;
 	if (fit_spine(arena, mesh, frame, lateral, sk.p[SKELFIT_JOINT_SKULLBASE], spine)) {
 		for (int i = 0; i < 25; ++i) {
 			int id = SKELFIT_JOINT_SACROILIAC + i;

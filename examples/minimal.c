@@ -11,9 +11,8 @@ int print_skeleton(const uint32_t* indices, size_t index_count, const float* pos
 	skelfit_joint joints[SKELFIT_JOINT_COUNT];
 	uint32_t joint_count = 0;
 	skelfit_report report; /* an output only: need not be initialised */
-	int32_t status = skelfit_fit(joints, SKELFIT_JOINT_COUNT, &joint_count,
-	                             indices, index_count, positions, vertex_count, 3 * sizeof(float),
-	                             NULL, 0, NULL, &report);
+	int32_t status = skelfit_fit(joints, SKELFIT_JOINT_COUNT, &joint_count, indices, index_count, positions,
+	                             vertex_count, 3 * sizeof(float), NULL, 0, NULL, &report);
 	if (status != SKELFIT_OK) {
 		fprintf(stderr, "skelfit: %s (%s)\n", skelfit_status_string(status), report.message);
 		return 1;
@@ -51,7 +50,8 @@ static int read_obj(const char* path, float** positions, size_t* vertex_count, u
 	while (ok && fgets(line, sizeof line, f)) {
 		if (line[0] == 'v' && line[1] == ' ') {
 			float x, y, z;
-			ok = sscanf(line + 2, "%f %f %f", &x, &y, &z) == 3 && grow((void**)positions, &pcap, 3 * nv + 2, sizeof(float));
+			ok = sscanf(line + 2, "%f %f %f", &x, &y, &z) == 3 &&
+			     grow((void**)positions, &pcap, 3 * nv + 2, sizeof(float));
 			if (ok) {
 				(*positions)[3 * nv] = x;
 				(*positions)[3 * nv + 1] = y;

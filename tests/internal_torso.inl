@@ -172,7 +172,7 @@ TEST_CASE("limbs: a wrist is not taken in the spline's dip between slices of equ
 	Limb* limb = new Limb();
 	heavy_forearm(arena, *limb);
 	Vec3 wrist;
-	REQUIRE(fit_wrist(*limb, 5.0, wrist));
+	REQUIRE(fit_wrist(arena, *limb, 5.0, wrist));
 	// MakeHuman's wrist joint of that body: (0.4177, 0.1222, 0.1770); slice 11 is 7 mm from it. The ringing
 	// spline's dip lay 1.8 slices into the hand, 27 mm off.
 	CHECK(distance(wrist, Vec3(0.4177, 0.1222, 0.1770)) < 0.012);

@@ -3,6 +3,7 @@
 // representation (welding, degenerate triangles, unused vertices, interleaved buffers, transforms).
 #include <doctest/doctest.h>
 
+#include <pthread.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -10,6 +11,7 @@
 #include <cstddef>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <set>
 #include <string>
 #include <thread>
@@ -229,10 +231,10 @@ TEST_CASE("api: misaligned vertex_positions, indices or rough_joints give SKELFI
 		const skelfit_input_joint* r = reinterpret_cast<const skelfit_input_joint*>(rough + offset);
 		// Misaligned: refused. Aligned (offset 0), the tetrahedron gets past validation (and is refused as no human).
 		auto misaligned = [&](int32_t st) { return st == SKELFIT_ERROR_INVALID_ARGUMENT; };
-		CHECK(misaligned(skelfit_fit(joints, SKELFIT_JOINT_COUNT, &count, i, 12, reinterpret_cast<const float*>(pos),
+		CHECK(misaligned(skelfit_fit(joints, SKELFIT_JOINT_COUNT, &count, i, 12, reinterpret_cast<const float*>(pos), 4,
+		                             12, nullptr, 0, nullptr, nullptr)) == (offset != 0));
+		CHECK(misaligned(skelfit_fit(joints, SKELFIT_JOINT_COUNT, &count, reinterpret_cast<const uint32_t*>(idx), 12, p,
 		                             4, 12, nullptr, 0, nullptr, nullptr)) == (offset != 0));
-		CHECK(misaligned(skelfit_fit(joints, SKELFIT_JOINT_COUNT, &count, reinterpret_cast<const uint32_t*>(idx), 12,
-		                             p, 4, 12, nullptr, 0, nullptr, nullptr)) == (offset != 0));
 		std::memcpy(pos, t.pos.data(), sizeof(float) * 12);
 		std::memcpy(idx, t.idx.data(), sizeof(uint32_t) * 12);
 		CHECK(misaligned(skelfit_fit(joints, SKELFIT_JOINT_COUNT, &count, reinterpret_cast<const uint32_t*>(idx), 12,
@@ -247,12 +249,12 @@ TEST_CASE("api: a joint_capacity beyond SKELFIT_JOINT_COUNT is not trusted: noth
 	std::memset(joints.data(), 0xAB, joints.size() * sizeof(skelfit_joint));
 	uint32_t count = 5;
 	// A failing fit (no human) with capacity 100 zeroes 46 entries; a capacity of 2^32 - 1 gets no further.
-	CHECK(skelfit_fit(joints.data(), 100, &count, t.idx.data(), t.idx.size(), t.pos.data(), 4, 12, nullptr, 0,
-	                  nullptr, nullptr) != SKELFIT_OK);
+	CHECK(skelfit_fit(joints.data(), 100, &count, t.idx.data(), t.idx.size(), t.pos.data(), 4, 12, nullptr, 0, nullptr,
+	                  nullptr) != SKELFIT_OK);
 	CHECK(all_zero(joints.data(), SKELFIT_JOINT_COUNT * sizeof(skelfit_joint)));
 	for (size_t j = SKELFIT_JOINT_COUNT; j < joints.size(); ++j) CHECK(joints[j].id == int32_t(0xABABABAB));
-	CHECK(skelfit_fit(joints.data(), UINT32_MAX, &count, t.idx.data(), t.idx.size(), t.pos.data(), 4, 14, nullptr,
-	                  0, nullptr, nullptr) == SKELFIT_ERROR_INVALID_STRIDE);
+	CHECK(skelfit_fit(joints.data(), UINT32_MAX, &count, t.idx.data(), t.idx.size(), t.pos.data(), 4, 14, nullptr, 0,
+	                  nullptr, nullptr) == SKELFIT_ERROR_INVALID_STRIDE);
 	CHECK(joints[SKELFIT_JOINT_COUNT].id == int32_t(0xABABABAB));
 	// A successful fit likewise.
 	const auto& h = default_human();
@@ -628,8 +630,8 @@ TEST_CASE("api: failing each allocation of a fit in turn gives SKELFIT_ERROR_OUT
 	for (int t = 0; t < 2; ++t) {
 		for (size_t i = 0; i < bad[t].size() && i < 5; ++i) {
 			const Bad& b = bad[t][i];
-			MESSAGE("allocation " << b.k << " failed: status " << b.status << ", stage " << b.stage << " ("
-			                      << b.message << ")");
+			MESSAGE("allocation " << b.k << " failed: status " << b.status << ", stage " << b.stage << " (" << b.message
+			                      << ")");
 		}
 		CHECK(bad[t].size() == 0);
 		CHECK(leaked[t] == 0);
@@ -1038,10 +1040,102 @@ TEST_CASE("example: minimal (built with -ftrivial-auto-var-init=pattern) prints 
 TEST_CASE("build: make builds without -Werror unless werror=1 (a newer compiler's warning must not break it)") {
 	std::string plain, strict;
 	// make's own variables cleared: make test werror=1 (CI) must not leak into the default being checked.
-	const std::string make = "env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL -u werror -u config make -n -B --no-print-directory";
+	const std::string make =
+	    "env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL -u werror -u config make -n -B --no-print-directory";
 	REQUIRE(run_command(make + " build/skelfit_impl.o", plain) == 0);
 	REQUIRE(run_command(make + " werror=1 build/skelfit_impl.o", strict) == 0);
 	CHECK(plain.find("skelfit_impl.cpp") != std::string::npos);
 	CHECK(plain.find("-Werror") == std::string::npos);
 	CHECK(strict.find("-Werror") != std::string::npos);
 }
+
+// [SECTION] Stack: a fit runs on an engine's job or fiber stack.
+#ifndef SKELFIT_TEST_SANITIZED
+namespace {
+
+struct StackJob {
+	const skelfit_synth::Human* human = nullptr; // nullptr: an empty job (the thread's own overhead)
+	int32_t status = -1;
+	static void* run(void* arg) {
+		StackJob* job = static_cast<StackJob*>(arg);
+		if (!job->human) return nullptr;
+		// Outputs and report (8 KB) on the heap: the stack measured is the fit's own.
+		std::unique_ptr<Fit> f(new Fit);
+		const std::vector<float>& pos = job->human->positions;
+		const std::vector<uint32_t>& idx = job->human->indices;
+		job->status = skelfit_fit(f->joints, SKELFIT_JOINT_COUNT, &f->count, idx.data(), idx.size(), pos.data(),
+		                          pos.size() / 3, 12, nullptr, 0, nullptr, &f->report);
+		return nullptr;
+	}
+};
+
+// Runs the job on a thread whose stack (`size` bytes, painted first) is ours; the bytes of it that were touched.
+size_t stack_touched(size_t size, StackJob& job) {
+	void* stack = nullptr;
+	if (posix_memalign(&stack, 65536, size) != 0) return SIZE_MAX;
+	std::memset(stack, 0xA5, size);
+	pthread_attr_t attr;
+	pthread_t thread;
+	size_t used = SIZE_MAX;
+	if (pthread_attr_init(&attr) == 0 && pthread_attr_setstack(&attr, stack, size) == 0 &&
+	    pthread_create(&thread, &attr, StackJob::run, &job) == 0 && pthread_join(thread, nullptr) == 0) {
+		const unsigned char* b = static_cast<const unsigned char*>(stack);
+		size_t lowest = 0;
+		while (lowest < size && b[lowest] == 0xA5) ++lowest;
+		used = size - lowest;
+	}
+	pthread_attr_destroy(&attr);
+	std::free(stack);
+	return used;
+}
+
+// Runs the job on a thread with a stack of `size` bytes that the system allocates (with its guard page).
+bool run_on_small_stack(size_t size, StackJob& job) {
+	pthread_attr_t attr;
+	pthread_t thread;
+	bool ok = pthread_attr_init(&attr) == 0 && pthread_attr_setstacksize(&attr, size) == 0 &&
+	          pthread_create(&thread, &attr, StackJob::run, &job) == 0 && pthread_join(thread, nullptr) == 0;
+	pthread_attr_destroy(&attr);
+	return ok;
+}
+
+} // namespace
+
+TEST_CASE("stack: a fit uses under 16 KB of stack (the held-object retry included)") {
+	// High-water marks on a painted 1 MB stack, less the thread's own (TLS, start-up): the default human, and the
+	// 90-degree-arms body holding a box, whose fit runs twice.
+	StackJob empty;
+	const size_t base = stack_touched(1 << 20, empty);
+	REQUIRE(base < 65536);
+	skelfit_synth::Params p;
+	p.arm_abduction_deg = 90;
+	skelfit_synth::Human held = skelfit_synth::generate(p);
+	float tip[3] = {-1e30f, 0, 0};
+	for (size_t v = 0; v + 2 < held.positions.size(); v += 3)
+		if (held.positions[v] > tip[0])
+			tip[0] = held.positions[v], tip[1] = held.positions[v + 1], tip[2] = held.positions[v + 2];
+	const float lo[3] = {tip[0] + 0.01f, tip[1] - 0.06f, tip[2] - 0.06f};
+	const float hi[3] = {tip[0] + 0.13f, tip[1] + 0.06f, tip[2] + 0.06f};
+	skelfit_test::append_box(held.positions, held.indices, lo, hi);
+	for (const skelfit_synth::Human* h : {&default_human(), static_cast<const skelfit_synth::Human*>(&held)}) {
+		StackJob job;
+		job.human = h;
+		const size_t used = stack_touched(1 << 20, job);
+		REQUIRE(job.status == SKELFIT_OK);
+		MESSAGE("stack of a fit: " << used - base << " bytes (" << used << " with the thread's own " << base << ")");
+		CHECK(used - base < 16384);
+	}
+}
+
+TEST_CASE("stack: a full fit runs on a thread with a 32 KB stack") {
+	// PTHREAD_STACK_MIN is 16 KB on glibc x86-64; 32 KB is a fit's 16 KB with a margin (engine fibers: 64 KB).
+	StackJob job;
+	job.human = &default_human();
+	REQUIRE(run_on_small_stack(32768, job));
+	CHECK(job.status == SKELFIT_OK);
+}
+#else
+TEST_CASE("stack: skipped under sanitizers (ASan's redzones make every frame larger)") {
+	MESSAGE("the stack tests run in the release build only");
+}
+#endif
