@@ -68,7 +68,7 @@ $(BUILD)/skelfit_bench: examples/bench.cpp $(EXAMPLE_HDR) skelfit.hpp $(SYNTH_OB
 $(BUILD)/tests/%.o: tests/%.cpp tests/synth.hpp tests/test_util.hpp tests/test_data.hpp $(EXAMPLE_HDR) skelfit.hpp
 	@mkdir -p $(BUILD)/tests
 	$(CXX) $(CXXFLAGS) -I. -DSKELFIT_TOOL='"$(abspath $(BUILD)/skelfit)"' \
-	  -DSKELFIT_MINIMAL='"$(abspath $(BUILD)/minimal)"' -c $< -o $@
+	  -DSKELFIT_MINIMAL='"$(abspath $(BUILD)/minimal)"' -DSKELFIT_CXX='"$(CXX)"' -DSKELFIT_CC='"$(CC)"' -c $< -o $@
 
 $(BUILD)/skelfit_tests: $(TEST_OBJ) $(SYNTH_OBJ) $(BUILD)/libskelfit.a $(BUILD)/skelfit $(BUILD)/minimal
 	$(CXX) $(TEST_OBJ) $(SYNTH_OBJ) $(BUILD)/libskelfit.a $(LDFLAGS) -o $@
@@ -80,7 +80,7 @@ $(BUILD)/skelfit_internal_tests: tests/internal_tests.cpp skelfit_impl.cpp skelf
 
 $(BUILD)/c99_check.o: tests/c99_check.c skelfit.hpp
 	@mkdir -p $(BUILD)
-	$(CC) -std=c99 -pedantic -Wall -Wextra -Werror -I. -c $< -o $@
+	$(CC) -std=c99 -pedantic -Wall -Wextra -Wconversion -Wshadow -Werror -I. -c $< -o $@
 
 # The README's example in C, linked by the C driver with libm only; uninitialised locals filled with a pattern
 # (gcc >= 12, clang) as MSVC debug builds do, so that a fit that read an output struct would fail its test.

@@ -505,7 +505,7 @@ static bool solve3(double m[3][4], double x[3]) {
 // Returns false for a (numerically) singular matrix.
 static bool solve_banded(double* band, int n, int kl, int ku, double* b) {
 	const int W = 2 * kl + ku + 1;
-	auto at = [&](int i, int j) -> double& { return band[size_t(i) * W + (j - i + kl)]; };
+	auto at = [&](int i, int j) -> double& { return band[size_t(i) * size_t(W) + size_t(j - i + kl)]; };
 	double scale = 0;
 	for (int i = 0; i < n * W; ++i) scale = std::max(scale, fabs(band[i]));
 	if (!(scale > 0)) return false;
@@ -555,7 +555,7 @@ inline double& band_at(Buf<double>& band, int kl, int ku, int i, int j) {
 static bool solve_cyclic_tridiagonal(Arena& arena, const double* sub, const double* diag, const double* sup,
                                      double* rhs, int n) {
 	Buf<double> band(arena), u(arena);
-	if (!band_alloc(band, n, 1, 1) || !u.resize(n)) return false;
+	if (!band_alloc(band, n, 1, 1) || !u.resize(size_t(n))) return false;
 	// A = T + u v^T with u = (gamma, 0..0, sup[n-1]) and v = (1, 0..0, sub[0] / gamma).
 	double gamma = diag[0] != 0 ? -diag[0] : -1.0; // any nonzero gamma works; -diag[0] keeps T well scaled
 	for (int i = 0; i < n; ++i) {
@@ -567,16 +567,16 @@ static bool solve_cyclic_tridiagonal(Arena& arena, const double* sub, const doub
 		if (i < n - 1) band_at(band, 1, 1, i, i + 1) = sup[i];
 	}
 	u[0] = gamma;
-	u[n - 1] = sup[n - 1];
+	u[size_t(n - 1)] = sup[n - 1];
 	Buf<double> band2(arena);
 	if (!band2.resize(band.size())) return false;
 	memcpy(band2.data, band.data, band.size() * sizeof(double));
 	if (!solve_banded(band.data, n, 1, 1, rhs) || !solve_banded(band2.data, n, 1, 1, u.data)) return false;
 	double vy = rhs[0] + sub[0] / gamma * rhs[n - 1];
-	double vz = u[0] + sub[0] / gamma * u[n - 1];
+	double vz = u[0] + sub[0] / gamma * u[size_t(n - 1)];
 	if (fabs(1 + vz) < 1e-300) return false;
 	double f = vy / (1 + vz);
-	for (int i = 0; i < n; ++i) rhs[i] -= f * u[i];
+	for (int i = 0; i < n; ++i) rhs[i] -= f * u[size_t(i)];
 	return true;
 }
 
@@ -2132,15 +2132,16 @@ static bool resting_plane_up(Arena& arena, const Mesh& m, Vec3 com, Vec3& up) {
 	// point stopped 1.2 degrees short on a body with the feet 0.7 m apart).
 	const double box = 1.2 * limit, g = 0.5 * (sqrt(5.0) - 1);
 	auto golden = [&](auto value, double& arg) {
-		double x0 = -box, x1 = box, xa = x1 - g * (x1 - x0), xb = x0 + g * (x1 - x0), fa = value(xa), fb = value(xb);
+		double x_lo = -box, x_hi = box;
+		double xa = x_hi - g * (x_hi - x_lo), xb = x_lo + g * (x_hi - x_lo), fa = value(xa), fb = value(xb);
 		for (int it = 0; it < 36; ++it) {
 			if (fa < fb) {
-				x0 = xa, xa = xb, fa = fb, xb = x0 + g * (x1 - x0), fb = value(xb);
+				x_lo = xa, xa = xb, fa = fb, xb = x_lo + g * (x_hi - x_lo), fb = value(xb);
 			} else {
-				x1 = xb, xb = xa, fb = fa, xa = x1 - g * (x1 - x0), fa = value(xa);
+				x_hi = xb, xb = xa, fb = fa, xa = x_hi - g * (x_hi - x_lo), fa = value(xa);
 			}
 		}
-		arg = 0.5 * (x0 + x1);
+		arg = 0.5 * (x_lo + x_hi);
 		return value(arg);
 	};
 	double ba = 0, bb = 0;
@@ -3919,8 +3920,8 @@ static bool march(Arena& arena, const Mesh& m, GridIndex& grid, const Frame& f, 
 			int rim_n = 0;
 			if (!m.on_rim.empty())
 				for (size_t i = 0; i < cand.size(); ++i)
-					for (int k = 0; k < 3; ++k) {
-						uint32_t v = m.triangles[size_t(cand[i]) * 3 + size_t(k)];
+					for (size_t corner = 0; corner < 3; ++corner) {
+						uint32_t v = m.triangles[size_t(cand[i]) * 3 + corner];
 						Vec3 q = m.vertices[v];
 						if (m.on_rim[v] && distance(q, c) <= R_cut && dot(q - c, dir) > -0.5 * R_cut) {
 							rim_sum += q;
@@ -4446,8 +4447,8 @@ static double fit_middle_joint(const Limb& limb, Vec3 root, Vec3 end, double rat
 		for (double u = best_u + margin; u <= u1 && nb < 48; u += du) pb[nb++] = limb.centroid.evaluate(u);
 		if (na >= 3 && nb >= 3) {
 			Line3 l1 = fit_line(pa, nullptr, size_t(na)), l2 = fit_line(pb, nullptr, size_t(nb));
-			Vec3 w = l1.point - l2.point;
-			double b = dot(l1.direction, l2.direction), d = dot(l1.direction, w), e = dot(l2.direction, w);
+			Vec3 gap = l1.point - l2.point;
+			double b = dot(l1.direction, l2.direction), d = dot(l1.direction, gap), e = dot(l2.direction, gap);
 			double den = 1 - b * b; // unit directions
 			if (den > 1e-6) {
 				double sc = (b * e - d) / den, tc = (e - b * d) / den;

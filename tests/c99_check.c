@@ -209,7 +209,7 @@ int c99_check_use_every_type(void) {
 	(void)skelfit_joint_name(joint_id);
 	(void)skelfit_joint_parent(joint_id);
 	(void)skelfit_joint_from_name("l_hip");
-	return (int)(status + stage + cue + (skelfit_version() != SKELFIT_VERSION) + (joints[0].flags & flags) +
-	             (report.warnings & warnings) + (limit > 0.0f) + (limits != 0u) + point.valid + frame.up_cue +
-	             limb.slice_count + (uint32_t)joint_count);
+	return (int)((uint32_t)status + (uint32_t)stage + (uint32_t)cue + (uint32_t)(skelfit_version() != SKELFIT_VERSION) +
+	             (joints[0].flags & flags) + (report.warnings & warnings) + (uint32_t)(limit > 0.0f) +
+	             (uint32_t)(limits != 0u) + point.valid + frame.up_cue + limb.slice_count + joint_count);
 }

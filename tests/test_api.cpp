@@ -1139,3 +1139,25 @@ TEST_CASE("stack: skipped under sanitizers (ASan's redzones make every frame lar
 	MESSAGE("the stack tests run in the release build only");
 }
 #endif
+
+#if defined(SKELFIT_CXX) && defined(SKELFIT_CC)
+TEST_CASE("build: the library compiles without a warning under -Wconversion -Wshadow (gcc and clang, C and C++)") {
+	// An engine vendoring the two files with its strict warnings and -Werror must build them unchanged.
+	const std::string strict = " -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Werror -fsyntax-only";
+	struct Compiler {
+		std::string cxx, cc;
+	};
+	std::vector<Compiler> compilers = {{SKELFIT_CXX, SKELFIT_CC}};
+	std::string found;
+	if (run_command("command -v clang++ && command -v clang", found) == 0) compilers.push_back({"clang++", "clang"});
+	for (const Compiler& c : compilers) {
+		CAPTURE(c.cxx);
+		std::string out;
+		CHECK(run_command(c.cxx + " -std=c++17 -fno-exceptions -fno-rtti" + strict + " skelfit_impl.cpp", out) == 0);
+		CHECK(out == "");
+		CHECK(run_command(c.cc + " -std=c99 -x c" + strict + " skelfit.hpp", out) == 0);
+		CHECK(out == "");
+	}
+	MESSAGE(compilers.size() << " compiler pair(s) checked");
+}
+#endif
