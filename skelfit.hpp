@@ -13,6 +13,10 @@
  *     if (status != SKELFIT_OK)
  *         fprintf(stderr, "skelfit: %s\n", skelfit_status_string(status));
  *
+ * skelfit_impl.cpp refuses to compile under -ffast-math, -ffinite-math-only or MSVC /fp:fast (#error): its NaN
+ * checks and the fit's float ordering need IEEE semantics. In an engine built with -ffast-math, compile that one
+ * file with -fno-fast-math (/fp:precise); this header and the code that calls it are not affected.
+ *
  * Copyright (c) 2026 the skelfit authors. MIT License, see README.md.
  */
 #ifndef SKELFIT_HPP

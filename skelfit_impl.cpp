@@ -20,6 +20,14 @@
 
 #include "skelfit.hpp"
 
+// IEEE float semantics are part of the method: the boundary's NaN/infinity checks and the fit's comparisons,
+// sorts and thresholds. -ffast-math (and -ffinite-math-only, MSVC /fp:fast) drop the NaN checks and reorder the
+// arithmetic: spine joints moved by up to 106 mm and a NaN coordinate came out as COORDINATE_RANGE. An engine
+// built with -ffast-math compiles this one file with -fno-fast-math (MSVC: /fp:precise).
+#if defined(__FAST_MATH__) || (defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__) || defined(_M_FP_FAST)
+#error "skelfit needs IEEE float semantics (NaN checks, float ordering): build this file with -fno-fast-math"
+#endif
+
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>

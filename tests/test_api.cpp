@@ -1161,3 +1161,26 @@ TEST_CASE("build: the library compiles without a warning under -Wconversion -Wsh
 	MESSAGE(compilers.size() << " compiler pair(s) checked");
 }
 #endif
+
+#if defined(SKELFIT_CXX)
+TEST_CASE("build: -ffast-math is refused at compile time with a message that says why and what to do") {
+	// -ffast-math moved spine joints by up to 106 mm and turned NaN input into COORDINATE_RANGE: refused.
+	std::vector<std::string> compilers = {SKELFIT_CXX};
+	std::string found;
+	if (run_command("command -v clang++", found) == 0) compilers.push_back("clang++");
+	for (const std::string& cxx : compilers) {
+		CAPTURE(cxx);
+		const std::string compile = cxx + " -std=c++17 -fno-exceptions -fno-rtti -fsyntax-only";
+		std::string out;
+		for (const char* flag : {" -ffast-math", " -ffinite-math-only"}) {
+			CAPTURE(flag);
+			CHECK(run_command(compile + flag + " skelfit_impl.cpp", out) != 0);
+			CHECK(out.find("needs IEEE float semantics") != std::string::npos);
+			CHECK(out.find("-fno-fast-math") != std::string::npos);
+		}
+		// The advice works: -fno-fast-math for this file in a -ffast-math build; the header itself is unaffected.
+		CHECK(run_command(compile + " -ffast-math -fno-fast-math skelfit_impl.cpp", out) == 0);
+		CHECK(run_command(compile + " -ffast-math -x c++ skelfit.hpp", out) == 0);
+	}
+}
+#endif
