@@ -43,6 +43,11 @@ check_cxx_compiler_flag(-fno-rtti skelfit_has_fno_rtti)
 target_compile_options(skelfit PRIVATE $<$<BOOL:${skelfit_has_fno_exceptions}>:-fno-exceptions>
                                        $<$<BOOL:${skelfit_has_fno_rtti}>:-fno-rtti>)
 skelfit_warnings(skelfit)
+# The library needs the C runtime and libm only (no libstdc++: no exceptions, RTTI or operator new). A C++ link
+# adds libm by itself, a C consumer's does not: passed on with the target (static: in the export's link interface).
+if(UNIX)
+	target_link_libraries(skelfit PRIVATE m)
+endif()
 
 # [SECTION] Tools (the CLI is also needed by the CLI tests).
 if(SKELFIT_BUILD_TOOLS OR SKELFIT_BUILD_TESTS)

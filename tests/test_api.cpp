@@ -1184,3 +1184,26 @@ TEST_CASE("build: -ffast-math is refused at compile time with a message that say
 	}
 }
 #endif
+
+#ifndef SKELFIT_TEST_SANITIZED
+TEST_CASE("build: a C-only CMake project links skelfit::skelfit by add_subdirectory and by find_package") {
+	// tests/cmake_consumer builds examples/minimal.c (LANGUAGES C) both ways and runs it; skipped without cmake.
+	// Before, the C linker found no sqrt, floor, ...: libm was not passed on. (Release builds only: it is slow.)
+	std::string out;
+	if (run_command("command -v cmake", out) != 0) {
+		MESSAGE("skipped: no cmake on PATH");
+		return;
+	}
+	char dir[] = "/tmp/skelfit_consumer_XXXXXX";
+	REQUIRE(mkdtemp(dir) != nullptr);
+	const std::string mesh = std::string(dir) + "/human.obj";
+	REQUIRE(skelfit_synth::write_obj(default_human(), mesh.c_str()));
+	int status = run_command("sh tests/cmake_consumer/check.sh '" + mesh + "' '" + dir + "/work'", out);
+	std::string ignored;
+	run_command(std::string("rm -rf '") + dir + "'", ignored);
+	CAPTURE(out);
+	CHECK(status == 0);
+	CHECK(out.find("add_subdirectory: 46 joints") != std::string::npos);
+	CHECK(out.find("find_package: 46 joints") != std::string::npos);
+}
+#endif
