@@ -1050,6 +1050,7 @@ TEST_CASE("build: make builds without -Werror unless werror=1 (a newer compiler'
 }
 
 // [SECTION] Stack: a fit runs on an engine's job or fiber stack.
+#ifndef SKELFIT_TEST_SANITIZED
 namespace {
 
 struct StackJob {
@@ -1100,7 +1101,6 @@ bool run_on_small_stack(size_t size, StackJob& job) {
 
 } // namespace
 
-#ifndef SKELFIT_TEST_SANITIZED
 TEST_CASE("stack: a fit uses under 16 KB of stack (the held-object retry included)") {
 	// High-water marks on a painted 1 MB stack, less the thread's own (TLS, start-up): the default human, and the
 	// 90-degree-arms body holding a box, whose fit runs twice.
