@@ -1063,7 +1063,7 @@ static bool fill_small_holes(Arena& arena, Mesh& mesh, double diag, PrepareStats
 				// Back up.
 				if (depth == 0) break;
 				--depth;
-				loop.resize(loop.size() - 1);
+				if (loop.count) --loop.count; // pop: shrinking needs no resize (and gcc -O3 saw a wrapped size there)
 			}
 			if (best.empty()) {
 				used[e0] = 1; // no small loop through it: a large opening
