@@ -4965,33 +4965,23 @@ static bool fit_wrist(Arena& arena, const Limb& limb, double u_elbow, Vec3& wris
 	// Beyond it the hand narrows again to the finger tips (or a mitten's end), which must not count as the width
 	// minimum. Proximal to the narrowest slice lies the forearm — with a flared cuff around it, wider than the
 	// palm (a witch's sleeves: taken for the palm, they put the wrist 120 mm up the forearm).
+	// The parameter of the width's minimum (sign +1) or maximum (sign -1) over [u0, u1], sampled every 0.05.
+	auto width_extremum = [&](double u0, double u1, double sign, double fallback) {
+		double best_u = fallback, best_w = DBL_MAX;
+		for (double u = u0; u <= u1; u += 0.05) {
+			double w = sign * limb.measures.evaluate(u).y;
+			if (w < best_w) {
+				best_w = w;
+				best_u = u;
+			}
+		}
+		return best_u;
+	};
 	double ua = u_elbow + 0.2 * (last - u_elbow);
-	double u_narrow = ua, w_narrow = DBL_MAX;
-	for (double u = ua; u <= last; u += 0.05) {
-		double w = limb.measures.evaluate(u).y;
-		if (w < w_narrow) {
-			w_narrow = w;
-			u_narrow = u;
-		}
-	}
-	double u_palm = last, w_palm = -1;
-	for (double u = std::max(u_narrow, u_elbow + 0.5 * (last - u_elbow)); u <= last; u += 0.05) {
-		double w = limb.measures.evaluate(u).y;
-		if (w > w_palm) {
-			w_palm = w;
-			u_palm = u;
-		}
-	}
-	double ub = u_palm;
+	double u_narrow = width_extremum(ua, last, 1, ua);
+	double ub = width_extremum(std::max(u_narrow, u_elbow + 0.5 * (last - u_elbow)), last, -1, last);
 	if (ub - ua < 1) return false;
-	double u_width = ua, w_min = DBL_MAX;
-	for (double u = ua; u <= ub; u += 0.05) {
-		double w = limb.measures.evaluate(u).y;
-		if (w < w_min) {
-			w_min = w;
-			u_width = u;
-		}
-	}
+	double u_width = width_extremum(ua, ub, 1, ua);
 	// Thickness sampled along the window; a local minimum counts only with a prominence of at least 5% of its
 	// value on both sides (~2 mm at a wrist). The spline through sparse slices wiggles by a fraction of a
 	// millimetre on a flat run, and such a wiggle must not win by lying nearer the width minimum: on synthetic

@@ -21,6 +21,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <initializer_list>
 #include <map>
 #include <string>
 #include <unordered_map>
@@ -68,8 +69,8 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 	return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-// Sorted NAMEs of the NAME.obj files in dir that have a NAME.hanim.joints beside them.
-std::vector<std::string> meshes_with_truth(const std::string& dir) {
+// Sorted NAMEs of the NAME.obj files in dir that have a NAME + suffix file beside them for every suffix given.
+std::vector<std::string> obj_names_with(const std::string& dir, std::initializer_list<const char*> suffixes) {
 	std::vector<std::string> names;
 	DIR* d = opendir(dir.c_str());
 	if (!d) return names;
@@ -77,11 +78,18 @@ std::vector<std::string> meshes_with_truth(const std::string& dir) {
 		std::string file = entry->d_name;
 		if (!ends_with(file, ".obj")) continue;
 		std::string name = file.substr(0, file.size() - 4);
-		if (is_file(dir + "/" + name + ".hanim.joints")) names.push_back(name);
+		bool all = true;
+		for (const char* suffix : suffixes) all = all && is_file(dir + "/" + name + suffix);
+		if (all) names.push_back(name);
 	}
 	closedir(d);
 	std::sort(names.begin(), names.end());
 	return names;
+}
+
+// Sorted NAMEs of the NAME.obj files in dir that have a NAME.hanim.joints beside them.
+std::vector<std::string> meshes_with_truth(const std::string& dir) {
+	return obj_names_with(dir, {".hanim.joints"});
 }
 
 // One fit of one mesh.
@@ -1033,18 +1041,7 @@ bool read_character_truth(const std::string& dir, Character& ch, std::string& er
 
 // Sorted NAMEs of the NAME.obj files in dir that have NAME.joints and NAME.map beside them.
 std::vector<std::string> characters_in(const std::string& dir) {
-	std::vector<std::string> names;
-	DIR* d = opendir(dir.c_str());
-	if (!d) return names;
-	while (dirent* entry = readdir(d)) {
-		std::string file = entry->d_name;
-		if (!ends_with(file, ".obj")) continue;
-		std::string name = file.substr(0, file.size() - 4);
-		if (is_file(dir + "/" + name + ".joints") && is_file(dir + "/" + name + ".map")) names.push_back(name);
-	}
-	closedir(d);
-	std::sort(names.begin(), names.end());
-	return names;
+	return obj_names_with(dir, {".joints", ".map"});
 }
 
 // Fits every character in the three modes and prints the table; returns the number of unreadable files.
