@@ -918,6 +918,24 @@ struct UnionFind {
 	}
 };
 
+// The prepared mesh's connected parts: `uf` joins the corners of every triangle (a triangle's part is its first
+// corner's root), `size_of[root]` counts each part's triangles; `largest` is the root of the part with the most.
+static bool label_parts(const Mesh& m, UnionFind& uf, Buf<uint32_t>& size_of, uint32_t& largest) {
+	const size_t n = m.triangle_count(), nv = m.vertices.size();
+	if (!uf.init(nv) || !size_of.resize(nv)) return false;
+	for (size_t t = 0; t < n; ++t) {
+		uf.unite(m.triangles[3 * t], m.triangles[3 * t + 1]);
+		uf.unite(m.triangles[3 * t], m.triangles[3 * t + 2]);
+	}
+	memset(size_of.data, 0, nv * sizeof(uint32_t));
+	largest = 0;
+	for (size_t t = 0; t < n; ++t) {
+		uint32_t r = uf.find(m.triangles[3 * t]);
+		if (++size_of[r] > size_of[largest]) largest = r;
+	}
+	return true;
+}
+
 // Parity of crossings of the ray p + s d (s > 0) with the triangles of one component; d is one of
 // three fixed skew directions so that the ray avoids hitting vertices and edges of regular grids.
 static bool ray_inside(const Mesh& m, const Buf<uint32_t>& tris, Vec3 p, Vec3 d) {
@@ -3065,22 +3083,17 @@ static bool head_covers(Arena& arena, const Mesh& m, const Frame& f, Vec3 neck, 
 	UnionFind uf(arena);
 	Buf<uint32_t> size_of(arena), covering(arena), crossed(arena);
 	Buf<double> lowest(arena);
-	if (!uf.init(nv) || !drop.resize(n) || !size_of.resize(nv) || !covering.resize(nv) || !crossed.resize(nv) ||
+	uint32_t body = 0;
+	if (!label_parts(m, uf, size_of, body) || !drop.resize(n) || !covering.resize(nv) || !crossed.resize(nv) ||
 	    !lowest.resize(nv))
 		return false;
 	memset(drop.data, 0, n);
-	for (size_t t = 0; t < n; ++t) {
-		uf.unite(m.triangles[3 * t], m.triangles[3 * t + 1]);
-		uf.unite(m.triangles[3 * t], m.triangles[3 * t + 2]);
-	}
 	for (size_t v = 0; v < nv; ++v) {
-		size_of[v] = covering[v] = crossed[v] = 0;
+		covering[v] = crossed[v] = 0;
 		lowest[v] = DBL_MAX;
 	}
-	uint32_t body = n ? uf.find(m.triangles[0]) : 0;
 	for (size_t t = 0; t < n; ++t) {
 		uint32_t r = uf.find(m.triangles[3 * t]);
-		if (++size_of[r] > size_of[body]) body = r;
 		for (int k = 0; k < 3; ++k) lowest[r] = std::min(lowest[r], dot(m.corner(t, k), f.up));
 	}
 	const double reach = 0.02 * f.height, nu = dot(neck, f.left), nw = dot(neck, f.front);
@@ -5678,17 +5691,8 @@ static bool limbs_leave_mesh_unexplained(Arena& arena, const Mesh& m, const Skel
 	const size_t n = m.triangle_count(), nv = m.vertices.size(), stride = (n + 8191) / 8192;
 	UnionFind uf(arena);
 	Buf<uint32_t> id(arena); // per root vertex: triangle count, then the part's index
-	if (!uf.init(nv) || !id.resize(nv) || !held.resize(n)) return false;
-	for (size_t t = 0; t < n; ++t) {
-		uf.unite(m.triangles[3 * t], m.triangles[3 * t + 1]);
-		uf.unite(m.triangles[3 * t], m.triangles[3 * t + 2]);
-	}
-	memset(id.data, 0, nv * sizeof(uint32_t));
 	uint32_t body = 0;
-	for (size_t t = 0; t < n; ++t) {
-		uint32_t r = uf.find(m.triangles[3 * t]);
-		if (++id[r] > id[body]) body = r;
-	}
+	if (!label_parts(m, uf, id, body) || !held.resize(n)) return false;
 	uint32_t parts = 1; // the body is part 0
 	for (size_t v = 0; v < nv; ++v)
 		if (uf.parent[v] == v && id[v]) id[v] = v == body ? 0 : parts++;
