@@ -367,6 +367,133 @@ SKELFIT_API int32_t skelfit_fit(skelfit_joint* joints, uint32_t joint_capacity, 
                                 const skelfit_input_joint* rough_joints, size_t rough_joint_count,
                                 const skelfit_options* options, skelfit_report* report);
 
+/* [SECTION] Adaption of the caller's own skeleton (paper §1: "the adaption of a given kinematic skeleton").
+ *
+ * The caller gives a skeleton of any topology and naming (a Mixamo, Unreal, Unity, Godot, VRM, Rigify or
+ * MakeHuman rig, a CMU or Biovision mocap skeleton, H-Anim), in any frame and unit (a mocap skeleton at the
+ * origin in centimetres is fine). skelfit_adapt returns the same joints, in the same order, placed in the fitted
+ * mesh:
+ * - a joint with an anatomical role (from its name, the caller's table, or given) takes the fitted position of
+ *   that role. Roles are the skelfit_joint_id values; the pelvis/hips joint of a rig is humanoid_root, a head
+ *   joint the skull base, a neck joint C7/T1, a clavicle the sternoclavicular joint, a toe base the ball;
+ * - a joint of the spinal column whose level its name does not give (spine_01, Spine1, Chest, Ab, neck_02) is
+ *   placed on the fitted column (humanoid_root, vl5 ... vc1, skullbase) at the same fraction between the
+ *   nearest joints of known level above and below as it has in the given skeleton;
+ * - every other joint (fingers, toes, twist and helper bones, end sites, props, a root at the floor) moves
+ *   rigidly with the nearest placed joint above it in the hierarchy: it keeps its offset from that joint,
+ *   turned and scaled with the segment it hangs on (or, mid-segment, the segment it lies on). Without
+ *   parents the nearest placed joint in the given rest pose is used; above every placed joint, the whole
+ *   skeleton's similarity transform (rotation from the two skeletons' body frames, scale from the legs). */
+
+/* Roles of a user joint, besides the skelfit_joint_id values 0 .. SKELFIT_JOINT_COUNT - 1. */
+#define SKELFIT_ROLE_FROM_NAME (-2) /* decide from the name (and the hierarchy), the caller's table first */
+#define SKELFIT_ROLE_NONE (-1)      /* no role: moves rigidly with its nearest placed ancestor */
+#define SKELFIT_ROLE_SPINE 64       /* a joint of the spinal column or the neck, level unknown */
+#define SKELFIT_MAX_ADAPT_JOINTS 4096u
+
+/* Naming conventions skelfit_adapt recognises (skelfit_convention_name gives the text). */
+enum skelfit_convention {
+	SKELFIT_CONVENTION_NONE = 0,      /* no joint's role came from its name (roles given, or a table) */
+	SKELFIT_CONVENTION_GENERIC = 1,   /* names with anatomical words, no known convention's marks */
+	SKELFIT_CONVENTION_HANIM = 2,     /* H-Anim 2.0 (l_talocrural, vl5) and 200x (HumanoidRoot, l_ankle) */
+	SKELFIT_CONVENTION_CMU = 3,       /* CMU / cgspeed BVH: LHipJoint, LeftUpLeg, LowerBack, LeftShoulder = clavicle */
+	SKELFIT_CONVENTION_BIOVISION = 4, /* Biovision / MotionBuilder BVH: LeftCollar, LeftShoulder, LeftElbow */
+	SKELFIT_CONVENTION_MIXAMO = 5,    /* Mixamo (mixamorig:, mixamorig1: ...): LeftUpLeg, LeftArm, HeadTop_End */
+	SKELFIT_CONVENTION_UNREAL = 6,    /* Unreal UE4/UE5 and MakeHuman's game-engine rig: pelvis, thigh_l, calf_l */
+	SKELFIT_CONVENTION_UNITY = 7,     /* Unity Humanoid and Godot's humanoid profile: LeftUpperLeg, UpperChest */
+	SKELFIT_CONVENTION_VRM = 8,       /* VRM humanoid bones: leftUpperLeg, upperChest (lower camel case) */
+	SKELFIT_CONVENTION_MAKEHUMAN = 9, /* MakeHuman default rig: spine05, upperleg01.L, lowerarm01.L, wrist.L */
+	SKELFIT_CONVENTION_RIGIFY = 10,   /* Blender metarig / Rigify: spine.001, upper_arm.L, forearm.L, shin.L */
+	SKELFIT_CONVENTION_QUATERNIUS = 11, /* Quaternius: UpperArm.L, LowerArm.L, UpperLeg.L, Abdomen, Torso */
+	SKELFIT_CONVENTION_BIPED = 12,    /* 3ds Max Biped: Bip01 L Thigh, Bip01 L Calf, Bip01 L UpperArm */
+	SKELFIT_CONVENTION_COUNT = 13
+};
+
+/* One joint of the caller's skeleton. */
+typedef struct skelfit_user_joint {
+	const char* name;  /* UTF-8, NUL-terminated; may be NULL when role is not SKELFIT_ROLE_FROM_NAME */
+	int32_t role;      /* SKELFIT_ROLE_FROM_NAME, SKELFIT_ROLE_NONE, SKELFIT_ROLE_SPINE or a skelfit_joint_id */
+	int32_t parent;    /* index into the same array, -1 for a root; any order, no cycles. All -1: no hierarchy */
+	float position[3]; /* rest pose, in the skeleton's own frame and unit */
+} skelfit_user_joint;
+
+/* An entry of the caller's name -> role table (consulted before the built-in conventions; exact, case-sensitive
+ * match of the whole name). role: as skelfit_user_joint.role, not SKELFIT_ROLE_FROM_NAME. */
+typedef struct skelfit_name_role {
+	const char* name;
+	int32_t role;
+} skelfit_name_role;
+
+/* How an adapted joint was placed. */
+#define SKELFIT_ADAPT_FLAG_ROLE 1u   /* at the fitted position of its role */
+#define SKELFIT_ADAPT_FLAG_SPINE 2u  /* on the fitted spinal column, at its level */
+#define SKELFIT_ADAPT_FLAG_RIGID 4u  /* moved rigidly with the placed joint `anchor` */
+#define SKELFIT_ADAPT_FLAG_GLOBAL 8u /* no placed joint above it: the skeleton's similarity transform */
+
+typedef struct skelfit_adapted_joint {
+	float position[3]; /* in the mesh's frame and unit */
+	int32_t role;      /* the role it was given (a skelfit_joint_id, SKELFIT_ROLE_SPINE or SKELFIT_ROLE_NONE) */
+	float confidence;  /* the fitted joint's confidence for a role; that of the anchor (spine: of the neighbours) */
+	uint32_t flags;    /* SKELFIT_ADAPT_FLAG_* */
+	int32_t anchor;    /* index of the joint it moved with (RIGID), else -1 */
+	uint32_t reserved; /* zero */
+} skelfit_adapted_joint;
+
+#define SKELFIT_ADAPT_SEED_FIT 1u /* skelfit_fit_adapt: the skeleton is already placed roughly on the mesh (its frame and
+                                     unit): its joints with roles also seed the fit, as skelfit_fit's rough skeleton */
+
+/* A zeroed struct (or NULL) means defaults; struct_size as for skelfit_options. */
+typedef struct skelfit_adapt_options {
+	uint32_t struct_size;           /* sizeof(skelfit_adapt_options) or 0 */
+	uint32_t flags;                 /* SKELFIT_ADAPT_* */
+	const skelfit_name_role* names; /* the caller's name -> role table, or NULL */
+	size_t name_count;
+	skelfit_allocator allocator; /* as in skelfit_options */
+} skelfit_adapt_options;
+
+/* Written on success and on failure, whatever it held. */
+typedef struct skelfit_adapt_report {
+	uint32_t struct_size; /* written by the library: sizeof(skelfit_adapt_report) */
+	int32_t status;
+	int32_t convention;      /* skelfit_convention detected from the names */
+	uint32_t role_count;     /* joints placed at their role's fitted position */
+	uint32_t spine_count;    /* joints placed on the column by level */
+	uint32_t rigid_count;    /* joints moved with an anchor */
+	uint32_t global_count;   /* joints placed by the similarity transform */
+	float scale;             /* mesh units per skeleton unit (ratio of the leg lengths, else of the statures) */
+	float rotation[3][3];    /* skeleton frame -> mesh frame: mesh = rotation * skeleton (row-major) */
+	float translation[3];    /* the similarity transform: mesh = scale * rotation * skeleton + translation */
+	char message[124];       /* what failed, or which roles were missing */
+	uint32_t reserved[32];
+} skelfit_adapt_report;
+
+/* Text of a skelfit_convention ("CMU BVH"), "unknown" for values this version does not know. */
+SKELFIT_API const char* skelfit_convention_name(int32_t convention);
+
+/* The role a name gives on its own (no hierarchy: "LeftShoulder" is the shoulder here, the clavicle in a skeleton
+ * that also has a LeftArm), SKELFIT_ROLE_NONE for names without one, SKELFIT_ROLE_SPINE for spine joints. */
+SKELFIT_API int32_t skelfit_role_from_name(const char* name);
+
+/* Adapts the caller's skeleton (count joints) to a fitted skeleton (the skelfit_fit output: fitted_count ==
+ * SKELFIT_JOINT_COUNT joints in id order). out receives count joints. Needs roles for at least both hips or both
+ * shoulders (the skeleton's left) and one joint above and one below them (its up); else
+ * SKELFIT_ERROR_INVALID_SKELETON with the reason in report.message. Also SKELFIT_ERROR_INVALID_SKELETON: count 0 or
+ * over SKELFIT_MAX_ADAPT_JOINTS, a parent out of range or a cycle, a role out of range or given to two joints.
+ * SKELFIT_ERROR_NON_FINITE: a NaN or infinite position. */
+SKELFIT_API int32_t skelfit_adapt(skelfit_adapted_joint* out, const skelfit_user_joint* skeleton, size_t count,
+                                  const skelfit_joint* fitted, uint32_t fitted_count,
+                                  const skelfit_adapt_options* options, skelfit_adapt_report* report);
+
+/* skelfit_fit, then skelfit_adapt on its result: one call. fitted receives the anatomical skeleton
+ * (SKELFIT_JOINT_COUNT joints) as skelfit_fit's joints; fit_report and adapt_report can be NULL. With
+ * SKELFIT_ADAPT_SEED_FIT the skeleton's joints with roles seed the fit. */
+SKELFIT_API int32_t skelfit_fit_adapt(skelfit_adapted_joint* out, const skelfit_user_joint* skeleton, size_t count,
+                                      skelfit_joint* fitted, const uint32_t* indices, size_t index_count,
+                                      const float* vertex_positions, size_t vertex_count,
+                                      size_t vertex_positions_stride, const skelfit_options* options,
+                                      const skelfit_adapt_options* adapt_options, skelfit_report* fit_report,
+                                      skelfit_adapt_report* adapt_report);
+
 #ifdef __cplusplus
 } /* extern "C" */
 #endif

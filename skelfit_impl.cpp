@@ -17,6 +17,7 @@
 //   [SECTION] hips & limbs      §3.3: Plumber sphere slices, hips, shoulders, ankles, wrists, knees, elbows
 //   [SECTION] report            filling the public report
 //   [SECTION] public C API      validation and stage calls only
+//   [SECTION] adaption          the caller's own skeleton placed in the fitted mesh: roles from names, placement
 
 #include "skelfit.hpp"
 
@@ -6298,6 +6299,1219 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 
 } // namespace skelfit
 
+// [SECTION] adaption
+// The caller's own skeleton placed in the fitted mesh (skelfit.hpp, "Adaption"). Three steps, each on plain data:
+// roles from names and hierarchy (classify_name, assign_chain_roles), the two skeletons' frames and the similarity
+// between them (skeleton_frame), and the placement of every joint (place_spine_joint, place_rigid_joint).
+namespace skelfit {
+
+// ---- names -> roles ----
+
+// Roles inside this section: the skelfit_joint_id values, SKELFIT_ROLE_SPINE, SKELFIT_ROLE_NONE. A name gives
+// candidates with preferences; the hierarchy picks among them (assign_chain_roles).
+struct RoleCandidate {
+	int32_t role;
+	float preference;
+};
+struct NameClass {
+	RoleCandidate cand[3];
+	int count = 0;
+	int side = 0; // 0 none, 1 the person's left, 2 right
+	void add(int32_t role, float preference) {
+		if (count < 3) cand[count++] = RoleCandidate{role, preference};
+	}
+};
+
+static bool ascii_alpha(char c) {
+	return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z');
+}
+static bool ascii_digit(char c) {
+	return c >= '0' && c <= '9';
+}
+static bool ascii_upper(char c) {
+	return c >= 'A' && c <= 'Z';
+}
+static char ascii_lower(char c) {
+	return ascii_upper(c) ? char(c - 'A' + 'a') : c;
+}
+
+// A name's words: runs of letters (lower-cased) and of digits, split at separators, at a lower->upper case change
+// ("UpLeg"), before the last capital of a capital run followed by lower case ("LHip" -> L, Hip) and between letters
+// and digits. Everything up to the last ':' or '|' is a namespace (mixamorig:, Armature|) and dropped.
+struct NameWords {
+	static const int kMax = 12, kLen = 24;
+	char word[kMax][kLen];
+	bool number[kMax];
+	int count = 0;
+};
+
+static void split_name(const char* name, NameWords& w) {
+	w.count = 0;
+	const char* start = name;
+	for (const char* p = name; *p; ++p)
+		if (*p == ':' || *p == '|') start = p + 1;
+	int len = 0, kind = 0; // kind: 0 none, 1 letters, 2 digits
+	auto flush = [&]() {
+		if (len > 0 && w.count < NameWords::kMax) {
+			w.word[w.count][len] = 0;
+			w.number[w.count] = kind == 2;
+			++w.count;
+		}
+		len = 0;
+	};
+	for (const char* p = start;; ++p) {
+		char c = *p;
+		int k = ascii_alpha(c) ? 1 : (ascii_digit(c) ? 2 : 0);
+		bool boundary = k != kind;
+		if (k == 1 && kind == 1 && ascii_upper(c) && p > start) {
+			char prev = p[-1], next = p[1];
+			if (!ascii_upper(prev) || (next && ascii_alpha(next) && !ascii_upper(next))) boundary = true;
+		}
+		if (boundary) flush();
+		kind = k;
+		if (!c) break;
+		if (k != 0 && w.count < NameWords::kMax && len < NameWords::kLen - 1) w.word[w.count][len++] = ascii_lower(c);
+	}
+}
+
+static bool word_in(const char* word, const char* const* list) {
+	for (; *list; ++list)
+		if (strcmp(word, *list) == 0) return true;
+	return false;
+}
+
+// Words that make a joint roleless wherever they appear: controls, helpers, props, face, fingers, end bones.
+static const char* const kNoRoleWords[] = {
+    "ik", "fk", "pole", "polevector", "pt", "target", "ctrl", "ctl", "control", "controller", "twist", "roll",
+    "helper", "mch", "prop", "weapon", "sword", "shield", "casing", "gun", "eye", "eyes", "eyeball", "jaw", "tongue",
+    "teeth", "tooth", "breast", "nose", "ear", "lip", "lips", "brow", "eyebrow", "lid", "eyelid", "cheek", "heel",
+    "global", "master", "locator", "aim", "corrective", "attach", "socket", "hair", "cape", "skirt", "cloth",
+    "thumb", "index", "middle", "ring", "pinky", "pinkie", "little", "finger", "fingers", "metacarpal", "knuckle",
+    "phalanx", "end", "nub", "leaf", "tip", "site", "bigtoe", "smalltoe", nullptr};
+// Words that carry no meaning for the role: rig and exporter prefixes.
+static const char* const kFillerWords[] = {"bip", "def", "org", "bone", "jnt", "character", "armature", "rig",
+                                           "skeleton", "mixamorig", "b", "v", "vertebra", nullptr};
+
+struct WordRoles {
+	const char* word; // the name's meaning words, concatenated ("upleg", "forearm")
+	int32_t role[3];
+	float preference[3];
+};
+// Sided roles are written as the left joint; classify_name mirrors them for the right side. -3 ends a list.
+static const WordRoles kWordRoles[] = {
+    {"hips", {SKELFIT_JOINT_HUMANOID_ROOT, -3, -3}, {2, 0, 0}},
+    {"humanoidroot", {SKELFIT_JOINT_HUMANOID_ROOT, -3, -3}, {3, 0, 0}},
+    {"sacroiliac", {SKELFIT_JOINT_SACROILIAC, -3, -3}, {3, 0, 0}},
+    {"sacrum", {SKELFIT_JOINT_SACROILIAC, -3, -3}, {2, 0, 0}},
+    {"upleg", {SKELFIT_JOINT_L_HIP, -3, -3}, {2, 0, 0}},
+    {"upperleg", {SKELFIT_JOINT_L_HIP, -3, -3}, {2, 0, 0}},
+    {"thigh", {SKELFIT_JOINT_L_HIP, -3, -3}, {2, 0, 0}},
+    {"femur", {SKELFIT_JOINT_L_HIP, -3, -3}, {2, 0, 0}},
+    {"leg", {SKELFIT_JOINT_L_KNEE, SKELFIT_JOINT_L_HIP, -3}, {2, 1, 0}},
+    {"lowerleg", {SKELFIT_JOINT_L_KNEE, -3, -3}, {2, 0, 0}},
+    {"loleg", {SKELFIT_JOINT_L_KNEE, -3, -3}, {2, 0, 0}},
+    {"calf", {SKELFIT_JOINT_L_KNEE, -3, -3}, {2, 0, 0}},
+    {"shin", {SKELFIT_JOINT_L_KNEE, -3, -3}, {2, 0, 0}},
+    {"knee", {SKELFIT_JOINT_L_KNEE, -3, -3}, {2, 0, 0}},
+    {"tibia", {SKELFIT_JOINT_L_KNEE, -3, -3}, {2, 0, 0}},
+    {"foot", {SKELFIT_JOINT_L_TALOCRURAL, -3, -3}, {2, 0, 0}},
+    {"ankle", {SKELFIT_JOINT_L_TALOCRURAL, -3, -3}, {2, 0, 0}},
+    {"talocrural", {SKELFIT_JOINT_L_TALOCRURAL, -3, -3}, {3, 0, 0}},
+    {"toe", {SKELFIT_JOINT_L_METATARSOPHALANGEAL, -3, -3}, {2, 0, 0}},
+    {"toes", {SKELFIT_JOINT_L_METATARSOPHALANGEAL, -3, -3}, {2, 0, 0}},
+    {"toebase", {SKELFIT_JOINT_L_METATARSOPHALANGEAL, -3, -3}, {2, 0, 0}},
+    {"ball", {SKELFIT_JOINT_L_METATARSOPHALANGEAL, -3, -3}, {2, 0, 0}},
+    {"metatarsal", {SKELFIT_JOINT_L_METATARSOPHALANGEAL, -3, -3}, {2, 0, 0}},
+    {"metatarsophalangeal", {SKELFIT_JOINT_L_METATARSOPHALANGEAL, -3, -3}, {3, 0, 0}},
+    {"clavicle", {SKELFIT_JOINT_L_STERNOCLAVICULAR, -3, -3}, {2, 0, 0}},
+    {"collar", {SKELFIT_JOINT_L_STERNOCLAVICULAR, -3, -3}, {2, 0, 0}},
+    {"collarbone", {SKELFIT_JOINT_L_STERNOCLAVICULAR, -3, -3}, {2, 0, 0}},
+    {"clav", {SKELFIT_JOINT_L_STERNOCLAVICULAR, -3, -3}, {2, 0, 0}},
+    {"sternoclavicular", {SKELFIT_JOINT_L_STERNOCLAVICULAR, -3, -3}, {3, 0, 0}},
+    {"acromioclavicular", {SKELFIT_JOINT_L_ACROMIOCLAVICULAR, -3, -3}, {3, 0, 0}},
+    // "Shoulder": the glenohumeral joint on its own (Biovision), the clavicle above an arm joint (CMU, Unity),
+    // the acromioclavicular joint between a clavicle and an upper arm (MakeHuman's shoulder01).
+    {"shoulder",
+     {SKELFIT_JOINT_L_SHOULDER, SKELFIT_JOINT_L_STERNOCLAVICULAR, SKELFIT_JOINT_L_ACROMIOCLAVICULAR},
+     {2, 1.5f, 1}},
+    {"arm", {SKELFIT_JOINT_L_SHOULDER, -3, -3}, {2, 0, 0}},
+    {"upperarm", {SKELFIT_JOINT_L_SHOULDER, -3, -3}, {2, 0, 0}},
+    {"uparm", {SKELFIT_JOINT_L_SHOULDER, -3, -3}, {2, 0, 0}},
+    {"humerus", {SKELFIT_JOINT_L_SHOULDER, -3, -3}, {2, 0, 0}},
+    {"forearm", {SKELFIT_JOINT_L_ELBOW, -3, -3}, {2, 0, 0}},
+    {"lowerarm", {SKELFIT_JOINT_L_ELBOW, -3, -3}, {2, 0, 0}},
+    {"loarm", {SKELFIT_JOINT_L_ELBOW, -3, -3}, {2, 0, 0}},
+    {"elbow", {SKELFIT_JOINT_L_ELBOW, -3, -3}, {2, 0, 0}},
+    {"hand", {SKELFIT_JOINT_L_RADIOCARPAL, -3, -3}, {2, 0, 0}},
+    {"wrist", {SKELFIT_JOINT_L_RADIOCARPAL, -3, -3}, {2, 0, 0}},
+    {"radiocarpal", {SKELFIT_JOINT_L_RADIOCARPAL, -3, -3}, {3, 0, 0}},
+    {"palm", {SKELFIT_JOINT_L_RADIOCARPAL, -3, -3}, {1, 0, 0}},
+    {"neck", {SKELFIT_JOINT_VC7, SKELFIT_ROLE_SPINE, -3}, {2, 1, 0}},
+    {"head", {SKELFIT_JOINT_SKULLBASE, -3, -3}, {2, 0, 0}},
+    {"skull", {SKELFIT_JOINT_SKULLBASE, -3, -3}, {2, 0, 0}},
+    {"skullbase", {SKELFIT_JOINT_SKULLBASE, -3, -3}, {3, 0, 0}},
+};
+// Words that name a part of the spinal column without its level.
+static const char* const kSpineWords[] = {"spine", "chest", "upperchest", "abdomen", "ab", "abs", "torso",
+                                          "lowerback", "back", "upperback", "waist", "belly", "stomach", "lumbar",
+                                          "thorax", "thoracic", "ribcage", "ribs", nullptr};
+
+// H-Anim 200x names that differ from H-Anim 2.0's.
+struct NameAlias {
+	const char* name;
+	int32_t role;
+};
+static const NameAlias kHanimAliases[] = {
+    {"l_ankle", SKELFIT_JOINT_L_TALOCRURAL},       {"r_ankle", SKELFIT_JOINT_R_TALOCRURAL},
+    {"l_wrist", SKELFIT_JOINT_L_RADIOCARPAL},      {"r_wrist", SKELFIT_JOINT_R_RADIOCARPAL},
+    {"l_metatarsal", SKELFIT_JOINT_L_METATARSOPHALANGEAL}, {"r_metatarsal", SKELFIT_JOINT_R_METATARSOPHALANGEAL},
+    {"humanoidroot", SKELFIT_JOINT_HUMANOID_ROOT},
+};
+
+static int32_t mirror_role(int32_t role) {
+	if (role >= SKELFIT_JOINT_L_HIP && role <= SKELFIT_JOINT_L_METATARSOPHALANGEAL) return role + 4;
+	if (role >= SKELFIT_JOINT_L_STERNOCLAVICULAR && role <= SKELFIT_JOINT_L_RADIOCARPAL) return role + 5;
+	return role;
+}
+static bool left_role(int32_t role) {
+	return (role >= SKELFIT_JOINT_L_HIP && role <= SKELFIT_JOINT_L_METATARSOPHALANGEAL) ||
+	       (role >= SKELFIT_JOINT_L_STERNOCLAVICULAR && role <= SKELFIT_JOINT_L_RADIOCARPAL);
+}
+
+// The chains whose roles the hierarchy settles: per side the leg (hip < knee < ankle < ball) and the arm
+// (sternoclavicular < acromioclavicular < shoulder < elbow < wrist), proximal to distal.
+static int chain_rank(int32_t role) {
+	if (role >= SKELFIT_JOINT_L_HIP && role <= SKELFIT_JOINT_L_METATARSOPHALANGEAL) return role - SKELFIT_JOINT_L_HIP;
+	if (role >= SKELFIT_JOINT_R_HIP && role <= SKELFIT_JOINT_R_METATARSOPHALANGEAL) return role - SKELFIT_JOINT_R_HIP;
+	if (role >= SKELFIT_JOINT_L_STERNOCLAVICULAR && role <= SKELFIT_JOINT_L_RADIOCARPAL)
+		return role - SKELFIT_JOINT_L_STERNOCLAVICULAR;
+	if (role >= SKELFIT_JOINT_R_STERNOCLAVICULAR && role <= SKELFIT_JOINT_R_RADIOCARPAL)
+		return role - SKELFIT_JOINT_R_STERNOCLAVICULAR;
+	return -1;
+}
+static int chain_of(int32_t role) {
+	if (role >= SKELFIT_JOINT_L_HIP && role <= SKELFIT_JOINT_L_METATARSOPHALANGEAL) return 0;
+	if (role >= SKELFIT_JOINT_R_HIP && role <= SKELFIT_JOINT_R_METATARSOPHALANGEAL) return 1;
+	if (role >= SKELFIT_JOINT_L_STERNOCLAVICULAR && role <= SKELFIT_JOINT_L_RADIOCARPAL) return 2;
+	if (role >= SKELFIT_JOINT_R_STERNOCLAVICULAR && role <= SKELFIT_JOINT_R_RADIOCARPAL) return 3;
+	return -1;
+}
+// An exact H-Anim name (2.0 or 200x), case-insensitive: its role, else SKELFIT_ROLE_FROM_NAME.
+static int32_t hanim_role(const char* name) {
+	char lower[32];
+	size_t n = 0;
+	for (; name[n] && n + 1 < sizeof(lower); ++n) lower[n] = ascii_lower(name[n]);
+	if (name[n]) return SKELFIT_ROLE_FROM_NAME;
+	lower[n] = 0;
+	for (int32_t i = 0; i < SKELFIT_JOINT_COUNT; ++i)
+		if (strcmp(lower, kJoints[i].name) == 0) return i;
+	for (const NameAlias& a : kHanimAliases)
+		if (strcmp(lower, a.name) == 0) return a.role;
+	return SKELFIT_ROLE_FROM_NAME;
+}
+
+// The roles a name can have, with preferences, and its side. No candidate: roleless.
+static void classify_name(const char* name, NameClass& out) {
+	out = NameClass();
+	if (!name) return;
+	int32_t exact = hanim_role(name);
+	if (exact != SKELFIT_ROLE_FROM_NAME) {
+		out.add(exact, 3);
+		out.side = left_role(exact) ? 1 : (chain_of(exact) >= 0 ? 2 : 0);
+		return;
+	}
+	NameWords w;
+	split_name(name, w);
+	char meaning[64] = "";
+	size_t len = 0;
+	int alpha_words = 0, numbers_after_toe = 0;
+	bool after_toe = false, no_role = false;
+	for (int i = 0; i < w.count; ++i) {
+		const char* s = w.word[i];
+		if (w.number[i]) {
+			numbers_after_toe += after_toe;
+			continue;
+		}
+		if (strcmp(s, "l") == 0 || strcmp(s, "left") == 0) {
+			out.side = 1;
+			continue;
+		}
+		if (strcmp(s, "r") == 0 || strcmp(s, "right") == 0) {
+			out.side = 2;
+			continue;
+		}
+		if (word_in(s, kFillerWords)) continue;
+		no_role |= word_in(s, kNoRoleWords);
+		after_toe = strcmp(s, "toe") == 0;
+		size_t sl = strlen(s);
+		if (len + sl + 1 > sizeof(meaning)) return;
+		memcpy(meaning + len, s, sl + 1);
+		len += sl;
+		++alpha_words;
+	}
+	// A vertebra by its level: "C7", "T12", "L3" (the joint below it, as H-Anim names it).
+	if (alpha_words == 1 && len == 1 && out.side == 0) {
+		for (int i = 0; i + 1 < w.count; ++i) {
+			if (w.number[i] || !w.number[i + 1]) continue;
+			int level = atoi(w.word[i + 1]);
+			char c = w.word[i][0];
+			if (c == 'c' && level >= 1 && level <= 7) out.add(SKELFIT_JOINT_VC1 - (level - 1), 3);
+			if (c == 't' && level >= 1 && level <= 12) out.add(SKELFIT_JOINT_VT1 - (level - 1), 3);
+			if (c == 'l' && level >= 1 && level <= 5) out.add(SKELFIT_JOINT_VL1 - (level - 1), 3);
+			return;
+		}
+	}
+	// "l" was read as the side: "L3" alone is the lumbar level, handled above only without a side word.
+	if (len == 0) {
+		if (out.side != 0 && w.count == 2 && w.number[1]) {
+			int level = atoi(w.word[1]);
+			if (level >= 1 && level <= 5 && w.word[0][0] == 'l') {
+				out.side = 0;
+				out.add(SKELFIT_JOINT_VL1 - (level - 1), 3);
+			}
+		}
+		return;
+	}
+	// The top of the head is an end bone that has a role (Mixamo HeadTop_End, Biped HeadNub, Blender's head_end).
+	static const char* const head_tops[] = {"headtop", "headtopend", "headend", "headnub", "headtip", "skulltip",
+	                                        nullptr};
+	if (out.side == 0 && word_in(meaning, head_tops)) {
+		out.add(SKELFIT_JOINT_SKULL_TIP, 2);
+		return;
+	}
+	if (no_role) return;
+	if (strcmp(meaning, "toe") == 0 && numbers_after_toe >= 2) return; // one phalanx of one toe (MakeHuman toe3-1)
+	if (strcmp(meaning, "hipjoint") == 0) return;                      // CMU: the pelvis bone towards the hip
+	if ((strcmp(meaning, "pelvis") == 0 || strcmp(meaning, "hip") == 0)) {
+		if (out.side == 0) out.add(SKELFIT_JOINT_HUMANOID_ROOT, 2); // the pelvis of the rig
+		else if (strcmp(meaning, "hip") == 0) out.add(SKELFIT_JOINT_L_HIP, 2); // Biovision LeftHip
+		if (out.side == 2) out.cand[0].role = mirror_role(out.cand[0].role);
+		return;
+	}
+	for (const WordRoles& wr : kWordRoles) {
+		if (strcmp(meaning, wr.word) != 0) continue;
+		for (int k = 0; k < 3 && wr.role[k] != -3; ++k) {
+			int32_t role = wr.role[k];
+			bool sided = left_role(role);
+			if (sided && out.side == 0) continue; // a limb word without a side: no role
+			if (!sided && out.side != 0) continue; // a sided axial word (pelvis.L): no role
+			out.add(out.side == 2 ? mirror_role(role) : role, wr.preference[k]);
+		}
+		return;
+	}
+	// Spine words, alone or combined with each other ("UpperChest", "spine_upper").
+	if (out.side == 0) {
+		bool all_spine = true;
+		for (int i = 0; i < w.count && all_spine; ++i) {
+			const char* s = w.word[i];
+			if (w.number[i] || word_in(s, kFillerWords)) continue;
+			all_spine = word_in(s, kSpineWords) || strcmp(s, "upper") == 0 || strcmp(s, "lower") == 0 ||
+			            strcmp(s, "mid") == 0 || strcmp(s, "middle") == 0;
+		}
+		if (all_spine) out.add(SKELFIT_ROLE_SPINE, 2);
+	}
+}
+
+// ---- naming conventions ----
+
+static const char* const kConventionNames[SKELFIT_CONVENTION_COUNT] = {
+    "none", "generic", "H-Anim", "CMU BVH", "Biovision BVH", "Mixamo", "Unreal", "Unity/Godot humanoid", "VRM",
+    "MakeHuman", "Rigify", "Quaternius", "3ds Max Biped"};
+
+struct ConventionMark {
+	int32_t convention;
+	const char* name; // lower case, namespace dropped; a trailing '*' matches any continuation
+};
+static const ConventionMark kConventionMarks[] = {
+    {SKELFIT_CONVENTION_CMU, "lhipjoint"},        {SKELFIT_CONVENTION_CMU, "rhipjoint"},
+    {SKELFIT_CONVENTION_CMU, "lowerback"},        {SKELFIT_CONVENTION_CMU, "lthumb"},
+    {SKELFIT_CONVENTION_CMU, "leftfingerbase"},   {SKELFIT_CONVENTION_CMU, "neck1"},
+    {SKELFIT_CONVENTION_BIOVISION, "leftcollar"}, {SKELFIT_CONVENTION_BIOVISION, "leftelbow"},
+    {SKELFIT_CONVENTION_BIOVISION, "leftwrist"},  {SKELFIT_CONVENTION_BIOVISION, "leftknee"},
+    {SKELFIT_CONVENTION_BIOVISION, "leftankle"},  {SKELFIT_CONVENTION_BIOVISION, "lefthip"},
+    {SKELFIT_CONVENTION_MIXAMO, "headtop_end*"},  {SKELFIT_CONVENTION_MIXAMO, "lefthandindex1*"},
+    {SKELFIT_CONVENTION_MIXAMO, "spine2*"},       {SKELFIT_CONVENTION_UNREAL, "thigh_l"},
+    {SKELFIT_CONVENTION_UNREAL, "calf_l"},        {SKELFIT_CONVENTION_UNREAL, "upperarm_l"},
+    {SKELFIT_CONVENTION_UNREAL, "lowerarm_l"},    {SKELFIT_CONVENTION_UNREAL, "clavicle_l"},
+    {SKELFIT_CONVENTION_UNREAL, "spine_01"},      {SKELFIT_CONVENTION_UNREAL, "ball_l"},
+    {SKELFIT_CONVENTION_UNITY, "leftupperleg"},   {SKELFIT_CONVENTION_UNITY, "leftlowerleg"},
+    {SKELFIT_CONVENTION_UNITY, "leftupperarm"},   {SKELFIT_CONVENTION_UNITY, "leftlowerarm"},
+    {SKELFIT_CONVENTION_UNITY, "upperchest"},     {SKELFIT_CONVENTION_UNITY, "lefttoes"},
+    {SKELFIT_CONVENTION_MAKEHUMAN, "upperleg01.l"}, {SKELFIT_CONVENTION_MAKEHUMAN, "lowerarm01.l"},
+    {SKELFIT_CONVENTION_MAKEHUMAN, "spine05"},    {SKELFIT_CONVENTION_MAKEHUMAN, "clavicle.l"},
+    {SKELFIT_CONVENTION_MAKEHUMAN, "wrist.l"},    {SKELFIT_CONVENTION_RIGIFY, "upper_arm.l"},
+    {SKELFIT_CONVENTION_RIGIFY, "forearm.l"},     {SKELFIT_CONVENTION_RIGIFY, "shin.l"},
+    {SKELFIT_CONVENTION_RIGIFY, "spine.001"},     {SKELFIT_CONVENTION_RIGIFY, "thigh.l"},
+    {SKELFIT_CONVENTION_QUATERNIUS, "upperarm.l"}, {SKELFIT_CONVENTION_QUATERNIUS, "lowerarm.l"},
+    {SKELFIT_CONVENTION_QUATERNIUS, "upperleg.l"}, {SKELFIT_CONVENTION_QUATERNIUS, "lowerleg.l"},
+    {SKELFIT_CONVENTION_QUATERNIUS, "abdomen"},   {SKELFIT_CONVENTION_BIPED, "bip01*"},
+    {SKELFIT_CONVENTION_BIPED, "bip001*"},
+};
+
+static bool mark_matches(const char* lower, const char* mark) {
+	size_t n = strlen(mark);
+	if (n && mark[n - 1] == '*') return strncmp(lower, mark, n - 1) == 0;
+	return strcmp(lower, mark) == 0;
+}
+
+// The convention whose marks the names carry most; VRM is Unity's names in lower camel case, Mixamo also shows by
+// its namespace. GENERIC when names gave roles but no convention's marks, NONE when no name gave a role.
+static int32_t detect_convention(const skelfit_user_joint* joints, size_t count, size_t roles_from_names) {
+	if (roles_from_names == 0) return SKELFIT_CONVENTION_NONE;
+	int score[SKELFIT_CONVENTION_COUNT] = {};
+	int vrm_case = 0;
+	for (size_t i = 0; i < count; ++i) {
+		const char* name = joints[i].name;
+		if (!name || joints[i].role != SKELFIT_ROLE_FROM_NAME) continue;
+		if (strncmp(name, "mixamorig", 9) == 0) score[SKELFIT_CONVENTION_MIXAMO] += 2;
+		if (hanim_role(name) != SKELFIT_ROLE_FROM_NAME) score[SKELFIT_CONVENTION_HANIM] += 1;
+		const char* start = name;
+		for (const char* p = name; *p; ++p)
+			if (*p == ':' || *p == '|') start = p + 1;
+		char lower[64];
+		size_t n = 0;
+		for (; start[n] && n + 1 < sizeof(lower); ++n) lower[n] = ascii_lower(start[n]);
+		lower[n] = 0;
+		for (const ConventionMark& m : kConventionMarks) {
+			if (!mark_matches(lower, m.name)) continue;
+			score[m.convention] += 1;
+			if (m.convention == SKELFIT_CONVENTION_UNITY && start[0] >= 'a' && start[0] <= 'z') ++vrm_case;
+		}
+	}
+	int32_t best = SKELFIT_CONVENTION_GENERIC;
+	for (int32_t c = SKELFIT_CONVENTION_HANIM; c < SKELFIT_CONVENTION_COUNT; ++c)
+		if (score[c] > score[best] || (best == SKELFIT_CONVENTION_GENERIC && score[c] > 0 && score[c] >= 1))
+			if (score[c] > (best == SKELFIT_CONVENTION_GENERIC ? 0 : score[best])) best = c;
+	if (best == SKELFIT_CONVENTION_UNITY && vrm_case * 2 > score[SKELFIT_CONVENTION_UNITY])
+		best = SKELFIT_CONVENTION_VRM;
+	return best;
+}
+
+// ---- roles from the hierarchy ----
+
+// One joint as the adaption sees it.
+struct AdaptJoint {
+	Vec3 p;            // given rest position
+	int32_t parent;    // -1 root
+	int32_t depth;     // number of ancestors (0 without hierarchy)
+	int32_t role;      // resolved role
+	NameClass cls;     // candidates from the name (or the caller's role)
+	double order;      // proximal -> distal order key on its chain
+	Vec3 out;          // placed position
+	bool placed;
+	float confidence;
+	uint32_t flags;
+	int32_t anchor;
+};
+
+static const int32_t kChainFirst[4] = {SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_R_HIP, SKELFIT_JOINT_L_STERNOCLAVICULAR,
+                                       SKELFIT_JOINT_R_STERNOCLAVICULAR};
+static const int kChainLength[4] = {4, 4, 5, 5};
+
+// The joints of one chain in proximal -> distal order get strictly increasing roles, each one of its candidates
+// or none, with the largest sum of preferences (ties: the more proximal joint takes the role). This is what tells
+// CMU's LeftShoulder (above a LeftArm: the clavicle) from Biovision's (below a LeftCollar: the shoulder).
+static bool assign_chain_roles(Arena& arena, AdaptJoint* joints, size_t count, int chain, bool hierarchy) {
+	Buf<uint32_t> members(arena);
+	for (size_t i = 0; i < count; ++i) {
+		const NameClass& c = joints[i].cls;
+		for (int k = 0; k < c.count; ++k)
+			if (chain_of(c.cand[k].role) == chain) {
+				if (!members.push_back(uint32_t(i))) return false;
+				break;
+			}
+	}
+	size_t n = members.size();
+	if (n == 0) return true;
+	if (!hierarchy) {
+		// Without hierarchy: proximal is far from the chain's distal end (the joints that can be its most distal
+		// role: a hand, a foot), whatever the pose; a hand is as far from the spine as its shoulder can be.
+		int top = -1;
+		Vec3 end;
+		int ends = 0;
+		for (size_t m = 0; m < n; ++m) {
+			const NameClass& c = joints[members[m]].cls;
+			for (int k = 0; k < c.count; ++k) {
+				if (chain_of(c.cand[k].role) != chain) continue;
+				int rank = chain_rank(c.cand[k].role);
+				if (rank > top) top = rank, end = Vec3(), ends = 0;
+				if (rank == top) end += joints[members[m]].p, ++ends;
+			}
+		}
+		end = end * (1.0 / ends);
+		for (size_t m = 0; m < n; ++m) joints[members[m]].order = -distance(joints[members[m]].p, end);
+	}
+	std::sort(members.begin(), members.end(), [&](uint32_t a, uint32_t b) {
+		return joints[a].order < joints[b].order || (joints[a].order == joints[b].order && a < b);
+	});
+	const int R = kChainLength[chain];
+	// best[i][r]: best score of members[i..n) given that every role used there is > r - 1 (r = lowest allowed).
+	Buf<double> best(arena);
+	Buf<int8_t> pick(arena);
+	if (!best.resize((n + 1) * size_t(R + 1)) || !pick.resize(n * size_t(R + 1))) return false;
+	for (size_t i = n; i-- > 0;) {
+		const NameClass& c = joints[members[i]].cls;
+		for (int r = R; r >= 0; --r) {
+			double score = best[(i + 1) * size_t(R + 1) + size_t(r)]; // this joint gets no role
+			int8_t chosen = -1;
+			for (int k = 0; k < c.count; ++k) {
+				if (chain_of(c.cand[k].role) != chain) continue;
+				int rank = chain_rank(c.cand[k].role);
+				if (rank < r) continue;
+				// A small bonus for the proximal joint decides ties (upperarm01 before upperarm02).
+				double s = c.cand[k].preference + 1e-3 * double(n - i) + best[(i + 1) * size_t(R + 1) + size_t(rank + 1)];
+				if (s > score) {
+					score = s;
+					chosen = int8_t(rank);
+				}
+			}
+			best[i * size_t(R + 1) + size_t(r)] = score;
+			pick[i * size_t(R + 1) + size_t(r)] = chosen;
+		}
+	}
+	int r = 0;
+	for (size_t i = 0; i < n; ++i) {
+		int8_t chosen = pick[i * size_t(R + 1) + size_t(r)];
+		AdaptJoint& j = joints[members[i]];
+		if (chosen < 0) {
+			j.role = SKELFIT_ROLE_NONE;
+			continue;
+		}
+		j.role = kChainFirst[chain] + chosen;
+		r = chosen + 1;
+	}
+	return true;
+}
+
+// ---- frames ----
+
+// A skeleton's body frame from the roles both skeletons have: left from the hips and shoulders (else knees,
+// ankles, clavicles), up from the joints below the waist to those above it. columns: left, up, front.
+struct BodyFrame {
+	Vec3 left, up, front;
+	Vec3 centre;
+	bool ok = false;
+};
+
+static BodyFrame skeleton_frame(const Vec3* at, const bool* has) {
+	BodyFrame f;
+	static const int32_t pairs[][2] = {{SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_R_HIP},
+	                                   {SKELFIT_JOINT_L_SHOULDER, SKELFIT_JOINT_R_SHOULDER},
+	                                   {SKELFIT_JOINT_L_KNEE, SKELFIT_JOINT_R_KNEE},
+	                                   {SKELFIT_JOINT_L_TALOCRURAL, SKELFIT_JOINT_R_TALOCRURAL},
+	                                   {SKELFIT_JOINT_L_STERNOCLAVICULAR, SKELFIT_JOINT_R_STERNOCLAVICULAR},
+	                                   {SKELFIT_JOINT_L_ELBOW, SKELFIT_JOINT_R_ELBOW}};
+	Vec3 left;
+	int used = 0;
+	for (const auto& pr : pairs) {
+		if (!has[pr[0]] || !has[pr[1]]) continue;
+		if (used >= 2) break; // the two most reliable pairs available
+		left += normalize(at[pr[0]] - at[pr[1]]);
+		++used;
+	}
+	static const int32_t lower[] = {SKELFIT_JOINT_L_TALOCRURAL, SKELFIT_JOINT_R_TALOCRURAL, SKELFIT_JOINT_L_KNEE,
+	                                SKELFIT_JOINT_R_KNEE, SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_R_HIP,
+	                                SKELFIT_JOINT_HUMANOID_ROOT};
+	static const int32_t upper[] = {SKELFIT_JOINT_SKULL_TIP, SKELFIT_JOINT_SKULLBASE, SKELFIT_JOINT_VC7,
+	                                SKELFIT_JOINT_L_SHOULDER, SKELFIT_JOINT_R_SHOULDER, SKELFIT_JOINT_L_STERNOCLAVICULAR,
+	                                SKELFIT_JOINT_R_STERNOCLAVICULAR};
+	Vec3 lo, hi;
+	int nlo = 0, nhi = 0;
+	for (int32_t id : lower)
+		if (has[id]) lo += at[id], ++nlo;
+	for (int32_t id : upper)
+		if (has[id]) hi += at[id], ++nhi;
+	if (used == 0 || nlo == 0 || nhi == 0) return f;
+	lo = lo * (1.0 / nlo);
+	hi = hi * (1.0 / nhi);
+	Vec3 up = hi - lo;
+	left = normalize(left);
+	up = up - left * dot(up, left);
+	if (!(length(up) > 1e-12 * (length(hi) + length(lo) + 1e-30))) return f;
+	f.left = left;
+	f.up = normalize(up);
+	f.front = cross(f.left, f.up);
+	f.centre = (lo + hi) * 0.5;
+	f.ok = true;
+	return f;
+}
+
+struct Similarity {
+	Mat3 rotation; // source -> target
+	double scale = 1;
+	Vec3 translation;
+	Vec3 up_src, up_dst; // the two frames' up axes
+	Vec3 apply(Vec3 p) const {
+		return rotation * p * scale + translation;
+	}
+};
+
+static Mat3 mat_mul(const Mat3& a, const Mat3& b) {
+	Mat3 r;
+	for (int i = 0; i < 3; ++i)
+		for (int j = 0; j < 3; ++j) r.m[i][j] = a.m[i][0] * b.m[0][j] + a.m[i][1] * b.m[1][j] + a.m[i][2] * b.m[2][j];
+	return r;
+}
+static Mat3 mat_from_columns(Vec3 a, Vec3 b, Vec3 c) {
+	Mat3 r;
+	for (int i = 0; i < 3; ++i) {
+		r.m[i][0] = a[i];
+		r.m[i][1] = b[i];
+		r.m[i][2] = c[i];
+	}
+	return r;
+}
+static Mat3 mat_transpose(const Mat3& a) {
+	Mat3 r;
+	for (int i = 0; i < 3; ++i)
+		for (int j = 0; j < 3; ++j) r.m[i][j] = a.m[j][i];
+	return r;
+}
+// The smallest rotation taking unit vector a onto unit vector b (Rodrigues); opposite vectors turn about an
+// axis perpendicular to a.
+static Mat3 rotation_between(Vec3 a, Vec3 b) {
+	Vec3 v = cross(a, b);
+	double c = dot(a, b), s = length(v);
+	if (s < 1e-12) {
+		if (c > 0) return Mat3::identity();
+		Vec3 axis = normalize(cross(a, fabs(a.x) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0)));
+		Mat3 r; // 180 degrees about axis: 2 axis axis^T - I
+		for (int i = 0; i < 3; ++i)
+			for (int j = 0; j < 3; ++j) r.m[i][j] = 2 * axis[i] * axis[j] - (i == j ? 1 : 0);
+		return r;
+	}
+	Vec3 k = v * (1.0 / s);
+	double t = 1 - c;
+	Mat3 r;
+	r.m[0][0] = c + k.x * k.x * t;
+	r.m[0][1] = k.x * k.y * t - k.z * s;
+	r.m[0][2] = k.x * k.z * t + k.y * s;
+	r.m[1][0] = k.y * k.x * t + k.z * s;
+	r.m[1][1] = c + k.y * k.y * t;
+	r.m[1][2] = k.y * k.z * t - k.x * s;
+	r.m[2][0] = k.z * k.x * t - k.y * s;
+	r.m[2][1] = k.z * k.y * t + k.x * s;
+	r.m[2][2] = c + k.z * k.z * t;
+	return r;
+}
+
+// The length of a limb made of the role joints first, first+1, ... first+n-1, or 0 when one is missing.
+static double limb_length(const Vec3* at, const bool* has, int32_t first, int n) {
+	double total = 0;
+	for (int k = 0; k + 1 < n; ++k) {
+		if (!has[first + k] || !has[first + k + 1]) return 0;
+		total += distance(at[first + k], at[first + k + 1]);
+	}
+	return total;
+}
+
+// Source -> mesh: rotation between the body frames, scale from the legs (hip-knee-ankle) of the sides both
+// have, else the arms, else the frames' spans; translation matching the frames' centres.
+static bool skeleton_similarity(const Vec3* src, const bool* src_has, const Vec3* dst, Similarity& out) {
+	bool all[SKELFIT_JOINT_COUNT];
+	for (int i = 0; i < SKELFIT_JOINT_COUNT; ++i) all[i] = src_has[i];
+	BodyFrame a = skeleton_frame(src, src_has), b = skeleton_frame(dst, all);
+	if (!a.ok || !b.ok) return false;
+	out.rotation = mat_mul(mat_from_columns(b.left, b.up, b.front), mat_transpose(mat_from_columns(a.left, a.up, a.front)));
+	double ls = 0, ld = 0;
+	const int32_t firsts[4][2] = {{SKELFIT_JOINT_L_HIP, 3}, {SKELFIT_JOINT_R_HIP, 3}, {SKELFIT_JOINT_L_SHOULDER, 3},
+	                              {SKELFIT_JOINT_R_SHOULDER, 3}};
+	for (int pass = 0; pass < 2 && ls <= 0; ++pass)
+		for (int k = 2 * pass; k < 2 * pass + 2; ++k) {
+			double s = limb_length(src, src_has, firsts[k][0], firsts[k][1]);
+			if (s <= 0) continue;
+			ls += s;
+			ld += limb_length(dst, all, firsts[k][0], firsts[k][1]);
+		}
+	if (!(ls > 0)) {
+		ls = length(a.centre - src[0]) > 0 ? 0 : 0;
+		// The spans of the two frames' landmark sets, as used by skeleton_frame.
+		ls = 0;
+		ld = 0;
+		for (int i = 0; i < SKELFIT_JOINT_COUNT; ++i)
+			if (src_has[i]) ls += distance(src[i], a.centre), ld += distance(dst[i], b.centre);
+	}
+	if (!(ls > 0) || !(ld > 0)) return false;
+	out.scale = ld / ls;
+	out.up_src = a.up;
+	out.up_dst = b.up;
+	out.translation = b.centre - out.rotation * a.centre * out.scale;
+	return true;
+}
+
+// ---- placement ----
+
+// The fitted spinal column as a polyline from humanoid_root up through vl5 ... vc1 and skullbase to skull_tip,
+// with the arc length at each joint; level(id) is a joint's index on it, -1 when not on it.
+struct Column {
+	Vec3 p[SKELFIT_JOINT_COUNT];
+	double arc[SKELFIT_JOINT_COUNT];
+	int n = 0;
+	static int level(int32_t role) {
+		if (role == SKELFIT_JOINT_HUMANOID_ROOT) return 0;
+		if (role >= SKELFIT_JOINT_VL5 && role <= SKELFIT_JOINT_SKULL_TIP) return role - SKELFIT_JOINT_VL5 + 1;
+		return -1;
+	}
+	// The point at arc length s (clamped to the ends, extrapolated along the first or last segment beyond them).
+	Vec3 at_arc(double s) const {
+		if (s <= arc[0]) return p[0] + normalize(p[1] - p[0]) * (s - arc[0]);
+		for (int i = 1; i < n; ++i)
+			if (s <= arc[i]) {
+				double seg = arc[i] - arc[i - 1];
+				return lerp(p[i - 1], p[i], seg > 0 ? (s - arc[i - 1]) / seg : 0);
+			}
+		return p[n - 1] + normalize(p[n - 1] - p[n - 2]) * (s - arc[n - 1]);
+	}
+};
+
+static void build_column(const skelfit_joint* fitted, Column& c) {
+	c.n = 0;
+	for (int32_t id = 0; id < SKELFIT_JOINT_COUNT; ++id) {
+		int lv = Column::level(id);
+		if (lv < 0) continue;
+		const float* q = fitted[id].position;
+		c.p[lv] = Vec3(q[0], q[1], q[2]);
+		c.n = std::max(c.n, lv + 1);
+	}
+	c.arc[0] = 0;
+	for (int i = 1; i < c.n; ++i) c.arc[i] = c.arc[i - 1] + distance(c.p[i - 1], c.p[i]);
+}
+
+// A spine joint of unknown level: between the nearest joints of known level below (an ancestor) and above (a
+// descendant through spine joints), at the same fraction of the given chain's length on the fitted column. With
+// no known level above: at the same fraction of the hips-to-shoulders height, measured from the one below.
+static bool place_spine_joint(AdaptJoint* js, size_t count, size_t i, const Column& col, const Similarity& sim,
+                              const Vec3* src_role, const bool* src_has, const Vec3* dst_role, bool hierarchy) {
+	AdaptJoint& j = js[i];
+	// Below: the nearest ancestor of known level. Without hierarchy neither exists: the height rule below.
+	int32_t below = -1, above = -1;
+	double s_below = 0, s_above = 0; // chain arc lengths from j
+	if (hierarchy) {
+		double s = 0;
+		for (int32_t k = j.parent, prev = int32_t(i); k >= 0; prev = k, k = js[k].parent) {
+			s += distance(js[prev].p, js[k].p);
+			if (Column::level(js[k].role) >= 0) {
+				below = k;
+				s_below = s;
+				break;
+			}
+		}
+		// Above: the first descendant of known level reached through spine joints only (breadth first).
+		double best = 1e300;
+		for (size_t k = 0; k < count; ++k) {
+			if (Column::level(js[k].role) < 0) continue;
+			double len = 0;
+			bool through = false;
+			for (int32_t a = int32_t(k), steps = 0; a >= 0 && steps < int32_t(count); a = js[a].parent, ++steps) {
+				int32_t pa = js[a].parent;
+				if (pa < 0) break;
+				len += distance(js[a].p, js[pa].p);
+				if (size_t(pa) == i) {
+					through = true;
+					break;
+				}
+				if (js[pa].role != SKELFIT_ROLE_SPINE) break;
+			}
+			if (through && len < best && (below < 0 || Column::level(js[k].role) > Column::level(js[below].role))) {
+				best = len;
+				above = int32_t(k);
+				s_above = len;
+			}
+		}
+	}
+	if (!hierarchy) {
+		// The nearest joints of known level below and above along the skeleton's up; the fraction of height.
+		double h = dot(j.p, sim.up_src), hb = -1e300, ha = 1e300;
+		for (size_t k = 0; k < count; ++k) {
+			if (Column::level(js[k].role) < 0) continue;
+			double hk = dot(js[k].p, sim.up_src);
+			if (hk <= h && hk > hb) hb = hk, below = int32_t(k);
+			if (hk >= h && hk < ha) ha = hk, above = int32_t(k);
+		}
+		if (below >= 0 && above >= 0 && ha > hb) {
+			s_below = h - hb;
+			s_above = ha - h;
+		} else {
+			below = above = -1;
+		}
+	}
+	if (below >= 0 && above >= 0 && Column::level(js[above].role) > Column::level(js[below].role)) {
+		int lb = Column::level(js[below].role), la = Column::level(js[above].role);
+		double t = s_below / (s_below + s_above);
+		j.out = col.at_arc(col.arc[lb] + t * (col.arc[la] - col.arc[lb]));
+		j.confidence = 0.5f * (js[below].confidence + js[above].confidence);
+		j.flags = SKELFIT_ADAPT_FLAG_SPINE;
+		j.placed = true;
+		return true;
+	}
+	// Height fractions between the hips and the shoulders, both skeletons.
+	bool hips = src_has[SKELFIT_JOINT_L_HIP] && src_has[SKELFIT_JOINT_R_HIP];
+	bool shoulders = src_has[SKELFIT_JOINT_L_SHOULDER] && src_has[SKELFIT_JOINT_R_SHOULDER];
+	if (!hips || !shoulders) return false;
+	Vec3 up_dst = sim.up_dst, up_src = sim.up_src;
+	double h0 = dot(src_role[SKELFIT_JOINT_L_HIP] + src_role[SKELFIT_JOINT_R_HIP], up_src) * 0.5;
+	double h1 = dot(src_role[SKELFIT_JOINT_L_SHOULDER] + src_role[SKELFIT_JOINT_R_SHOULDER], up_src) * 0.5;
+	double d0 = dot(dst_role[SKELFIT_JOINT_L_HIP] + dst_role[SKELFIT_JOINT_R_HIP], up_dst) * 0.5;
+	double d1 = dot(dst_role[SKELFIT_JOINT_L_SHOULDER] + dst_role[SKELFIT_JOINT_R_SHOULDER], up_dst) * 0.5;
+	if (!(fabs(h1 - h0) > 0) || !(fabs(d1 - d0) > 0)) return false;
+	double u = (dot(j.p, up_src) - h0) / (h1 - h0);
+	double target = d0 + u * (d1 - d0);
+	// The column point at that height (the column rises monotonically in a standing body; first crossing).
+	Vec3 q;
+	if (target <= dot(col.p[0], up_dst)) {
+		q = col.p[0] + up_dst * (target - dot(col.p[0], up_dst));
+	} else {
+		q = col.p[col.n - 1] + up_dst * (target - dot(col.p[col.n - 1], up_dst));
+		for (int k = 1; k < col.n; ++k) {
+			double a = dot(col.p[k - 1], up_dst), b = dot(col.p[k], up_dst);
+			if (target >= a && target <= b && b > a) {
+				q = lerp(col.p[k - 1], col.p[k], (target - a) / (b - a));
+				break;
+			}
+		}
+	}
+	j.out = q;
+	j.confidence = 0.4f;
+	j.flags = SKELFIT_ADAPT_FLAG_SPINE;
+	j.placed = true;
+	return true;
+}
+
+// A joint without a role: rigid with its anchor A (the nearest placed ancestor; without hierarchy the nearest
+// placed joint), turned and scaled with a segment of A: the one from A to a placed descendant when the joint lies
+// on the way to it (a twist joint mid-bone), else the one into A from its placed parent (fingers under the wrist),
+// else the skeleton's similarity.
+static void place_rigid_joint(AdaptJoint* js, size_t count, size_t i, const Similarity& sim, bool hierarchy,
+                              const int32_t* role_index) {
+	AdaptJoint& j = js[i];
+	int32_t anchor = -1;
+	if (hierarchy) {
+		for (int32_t k = j.parent; k >= 0; k = js[k].parent)
+			if (js[k].placed && !(js[k].flags & SKELFIT_ADAPT_FLAG_RIGID) && !(js[k].flags & SKELFIT_ADAPT_FLAG_GLOBAL)) {
+				anchor = k;
+				break;
+			}
+	} else {
+		double best = 1e300;
+		for (size_t k = 0; k < count; ++k)
+			if (k != i && js[k].placed && (js[k].flags & (SKELFIT_ADAPT_FLAG_ROLE | SKELFIT_ADAPT_FLAG_SPINE))) {
+				double d = distance(js[k].p, j.p);
+				if (d < best) best = d, anchor = int32_t(k);
+			}
+	}
+	j.placed = true;
+	if (anchor < 0) {
+		j.out = sim.apply(j.p);
+		j.flags = SKELFIT_ADAPT_FLAG_GLOBAL;
+		j.confidence = 0.3f;
+		return;
+	}
+	const AdaptJoint& a = js[anchor];
+	int32_t other = -1; // the other end of the segment
+	bool outgoing = false;
+	if (hierarchy) {
+		// A placed descendant of j (nearest in the chain below it): j lies on the segment anchor -> it.
+		double best = 1e300;
+		for (size_t k = 0; k < count; ++k) {
+			if (!js[k].placed || !(js[k].flags & (SKELFIT_ADAPT_FLAG_ROLE | SKELFIT_ADAPT_FLAG_SPINE))) continue;
+			int steps = 0;
+			int32_t b = js[k].parent;
+			for (; b >= 0 && size_t(b) != i && steps < int(count); b = js[b].parent, ++steps)
+				if (js[b].flags & (SKELFIT_ADAPT_FLAG_ROLE | SKELFIT_ADAPT_FLAG_SPINE)) break;
+			if (b < 0 || size_t(b) != i) continue;
+			double d = distance(js[k].p, j.p);
+			if (d < best) best = d, other = int32_t(k), outgoing = true;
+		}
+		if (other < 0)
+			for (int32_t k = a.parent; k >= 0; k = js[k].parent)
+				if (js[k].flags & (SKELFIT_ADAPT_FLAG_ROLE | SKELFIT_ADAPT_FLAG_SPINE)) {
+					other = k;
+					break;
+				}
+	} else if (a.role >= 0 && a.role < SKELFIT_JOINT_COUNT) {
+		// The anatomical segments at the anchor's role that the skeleton has (into it from the nearest ancestor role,
+		// out of it to a child role): the one whose direction is closest to the joint's (a twist joint of the thigh
+		// goes with hip -> knee, a finger with elbow -> wrist).
+		double best = -2;
+		Vec3 dir = normalize(j.p - a.p);
+		for (int32_t r = kJoints[a.role].parent; r >= 0; r = kJoints[r].parent)
+			if (role_index[r] >= 0) {
+				best = dot(normalize(a.p - js[role_index[r]].p), dir);
+				other = role_index[r];
+				break;
+			}
+		for (int32_t r = 0; r < SKELFIT_JOINT_COUNT; ++r) {
+			if (kJoints[r].parent != a.role || role_index[r] < 0) continue;
+			double c = dot(normalize(js[role_index[r]].p - a.p), dir);
+			if (c > best) best = c, other = role_index[r], outgoing = true;
+		}
+	}
+	Mat3 rot = sim.rotation;
+	double scale = sim.scale;
+	if (other >= 0) {
+		const AdaptJoint& o = js[other];
+		Vec3 ds = outgoing ? o.p - a.p : a.p - o.p, dd = outgoing ? o.out - a.out : a.out - o.out;
+		double ls = length(ds), ld = length(dd);
+		if (ls > 1e-9 * (length(a.p) + 1e-30) && ld > 0) {
+			Vec3 turned = normalize(sim.rotation * ds);
+			rot = mat_mul(rotation_between(turned, normalize(dd)), sim.rotation);
+			scale = ld / ls;
+		}
+	}
+	j.out = a.out + rot * (j.p - a.p) * scale;
+	j.anchor = anchor;
+	j.flags = SKELFIT_ADAPT_FLAG_RIGID;
+	j.confidence = a.confidence;
+}
+
+// The parents as given: in range and without cycles. Depth of every joint.
+static bool hierarchy_depths(AdaptJoint* js, size_t count, bool& any_parent) {
+	any_parent = false;
+	for (size_t i = 0; i < count; ++i) {
+		if (js[i].parent < -1 || js[i].parent >= int64_t(count) || js[i].parent == int32_t(i)) return false;
+		any_parent |= js[i].parent >= 0;
+	}
+	for (size_t i = 0; i < count; ++i) {
+		int32_t d = 0;
+		for (int32_t k = js[i].parent; k >= 0; k = js[k].parent)
+			if (++d > int32_t(count)) return false; // a cycle
+		js[i].depth = d;
+	}
+	return true;
+}
+
+static int32_t adapt_fail(skelfit_adapt_report* report, int32_t status, const char* message) {
+	if (report) {
+		report->status = status;
+		snprintf(report->message, sizeof(report->message), "%s", message ? message : skelfit_status_string(status));
+	}
+	return status;
+}
+
+static int32_t read_adapt_options(const skelfit_adapt_options* in, skelfit_adapt_options& out) {
+	memset(&out, 0, sizeof(out));
+	if (!in) return SKELFIT_OK;
+	const size_t known[] = {offsetof(skelfit_adapt_options, names), offsetof(skelfit_adapt_options, allocator),
+	                        sizeof(skelfit_adapt_options)};
+	size_t size = in->struct_size ? in->struct_size : sizeof(skelfit_adapt_options);
+	if (size > sizeof(skelfit_adapt_options)) {
+		if (size > kMaxOptionsSize || size % alignof(skelfit_adapt_options) != 0) return SKELFIT_ERROR_STRUCT_SIZE;
+		const unsigned char* extra = reinterpret_cast<const unsigned char*>(in) + sizeof(skelfit_adapt_options);
+		for (size_t i = 0; i < size - sizeof(skelfit_adapt_options); ++i)
+			if (extra[i]) return SKELFIT_ERROR_STRUCT_SIZE;
+		size = sizeof(skelfit_adapt_options);
+	} else if (std::find(known, known + 3, size) == known + 3) {
+		return SKELFIT_ERROR_STRUCT_SIZE;
+	}
+	memcpy(&out, in, size);
+	if (out.flags & ~uint32_t(SKELFIT_ADAPT_SEED_FIT)) return SKELFIT_ERROR_INVALID_OPTIONS;
+	if ((out.allocator.allocate == nullptr) != (out.allocator.deallocate == nullptr))
+		return SKELFIT_ERROR_INVALID_OPTIONS;
+	if (out.name_count && !out.names) return SKELFIT_ERROR_NULL_ARGUMENT;
+	return SKELFIT_OK;
+}
+
+static bool valid_role(int32_t role) {
+	return role == SKELFIT_ROLE_NONE || role == SKELFIT_ROLE_SPINE || (role >= 0 && role < SKELFIT_JOINT_COUNT);
+}
+
+// Roles of every joint: the caller's, else the caller's table, else the name's candidates settled on each chain by
+// the hierarchy; one joint per role. Returns the number of roles that came from names.
+static int32_t resolve_roles(Arena& arena, AdaptJoint* js, const skelfit_user_joint* in, size_t count,
+                             const skelfit_adapt_options& opt, bool hierarchy, size_t& from_names, char* message,
+                             size_t message_size) {
+	from_names = 0;
+	for (size_t i = 0; i < count; ++i) {
+		AdaptJoint& j = js[i];
+		int32_t role = in[i].role;
+		const char* name = in[i].name;
+		if (role == SKELFIT_ROLE_FROM_NAME && name) {
+			for (size_t k = 0; k < opt.name_count; ++k)
+				if (opt.names[k].name && strcmp(opt.names[k].name, name) == 0) {
+					role = opt.names[k].role;
+					if (!valid_role(role)) {
+						snprintf(message, message_size, "the name table gives '%.60s' an unknown role %d", name, role);
+						return SKELFIT_ERROR_INVALID_SKELETON;
+					}
+					break;
+				}
+		}
+		if (role == SKELFIT_ROLE_FROM_NAME) {
+			classify_name(name, j.cls);
+			j.role = SKELFIT_ROLE_NONE;
+			for (int k = 0; k < j.cls.count; ++k)
+				if (chain_of(j.cls.cand[k].role) < 0 && (k == 0 || j.cls.cand[k].preference > j.cls.cand[0].preference))
+					j.role = j.cls.cand[k].role; // axial roles: settled below
+			if (j.cls.count) ++from_names;
+		} else {
+			if (!valid_role(role)) {
+				snprintf(message, message_size, "joint %zu has an unknown role %d", i, role);
+				return SKELFIT_ERROR_INVALID_SKELETON;
+			}
+			j.role = role;
+			j.cls = NameClass();
+			if (chain_of(role) >= 0) j.cls.add(role, 100); // a given limb role stays on its chain
+		}
+	}
+	// Proximal -> distal order on a chain: depth in the hierarchy; without one, distance from the nearest joint of
+	// the body's axis (pelvis, spine, neck, head by name): a hand is farther out than its elbow in any standing pose.
+	Vec3 centroid;
+	for (size_t i = 0; i < count; ++i) centroid += js[i].p * (1.0 / double(count));
+	for (size_t i = 0; i < count; ++i) {
+		if (hierarchy) {
+			js[i].order = double(js[i].depth);
+			continue;
+		}
+		double best = -1;
+		for (size_t k = 0; k < count; ++k) {
+			int32_t r = js[k].role;
+			bool axial = r == SKELFIT_ROLE_SPINE || Column::level(r) >= 0 || r == SKELFIT_JOINT_SACROILIAC;
+			if (!axial || k == i) continue;
+			double d = distance(js[i].p, js[k].p);
+			if (best < 0 || d < best) best = d;
+		}
+		js[i].order = best >= 0 ? best : distance(js[i].p, centroid);
+	}
+	for (int chain = 0; chain < 4; ++chain)
+		if (!assign_chain_roles(arena, js, count, chain, hierarchy)) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	// Axial roles from names: one joint each, the most proximal wins (in the hierarchy; without one the lowest along
+	// the up the legs and arms give); a second neck is a spine joint (CMU Neck1, UE5 neck_02), other repeats lose
+	// their role.
+	if (!hierarchy) {
+		Vec3 lower, upper;
+		int nl = 0, nu = 0;
+		for (size_t i = 0; i < count; ++i) {
+			int c = chain_of(js[i].role);
+			if (c == 0 || c == 1) lower += js[i].p, ++nl;
+			if ((c == 2 || c == 3) && chain_rank(js[i].role) <= 2) upper += js[i].p, ++nu;
+		}
+		Vec3 up = nl && nu ? normalize(upper * (1.0 / nu) - lower * (1.0 / nl)) : Vec3();
+		for (size_t i = 0; i < count; ++i)
+			if (chain_of(js[i].role) < 0) js[i].order = dot(js[i].p, up);
+	}
+	int32_t owner[SKELFIT_JOINT_COUNT];
+	for (int32_t& o : owner) o = -1;
+	for (size_t i = 0; i < count; ++i) {
+		int32_t r = js[i].role;
+		if (r < 0 || r >= SKELFIT_JOINT_COUNT) continue;
+		bool given = in[i].role != SKELFIT_ROLE_FROM_NAME;
+		int32_t o = owner[r];
+		if (o < 0) {
+			owner[r] = int32_t(i);
+			continue;
+		}
+		bool o_given = in[o].role != SKELFIT_ROLE_FROM_NAME;
+		if (given && o_given) {
+			snprintf(message, message_size, "joints %d and %zu are both given the role %s", o, i, kJoints[r].name);
+			return SKELFIT_ERROR_INVALID_SKELETON;
+		}
+		bool keep_old = o_given || (!given && (js[o].order < js[i].order || (js[o].order == js[i].order)));
+		size_t loser = keep_old ? i : size_t(o);
+		if (!keep_old) owner[r] = int32_t(i);
+		js[loser].role = r == SKELFIT_JOINT_VC7 ? SKELFIT_ROLE_SPINE : SKELFIT_ROLE_NONE;
+	}
+	// No pelvis by name (Rigify's "spine", MakeHuman's spine05): the spine joint nearest the middle of the hips
+	// stands for it (without both hips: the most proximal spine joint).
+	if (owner[SKELFIT_JOINT_HUMANOID_ROOT] < 0) {
+		int32_t lh = -1, rh = -1, best = -1;
+		for (size_t i = 0; i < count; ++i) {
+			if (js[i].role == SKELFIT_JOINT_L_HIP) lh = int32_t(i);
+			if (js[i].role == SKELFIT_JOINT_R_HIP) rh = int32_t(i);
+		}
+		Vec3 mid = lh >= 0 && rh >= 0 ? (js[lh].p + js[rh].p) * 0.5 : Vec3();
+		double best_key = 0;
+		for (size_t i = 0; i < count; ++i) {
+			if (js[i].role != SKELFIT_ROLE_SPINE || in[i].role != SKELFIT_ROLE_FROM_NAME) continue;
+			double key = lh >= 0 && rh >= 0 ? distance(js[i].p, mid) : js[i].order;
+			if (best < 0 || key < best_key) best = int32_t(i), best_key = key;
+		}
+		if (best >= 0) js[best].role = SKELFIT_JOINT_HUMANOID_ROOT;
+	}
+	return SKELFIT_OK;
+}
+
+static int32_t adapt(skelfit_adapted_joint* out, const skelfit_user_joint* in, size_t count,
+                     const skelfit_joint* fitted, uint32_t fitted_count, const skelfit_adapt_options* options_in,
+                     skelfit_adapt_report* report) {
+	if (report) {
+		memset(report, 0, sizeof(*report));
+		report->struct_size = sizeof(skelfit_adapt_report);
+	}
+	if (!out || !in || !fitted) return adapt_fail(report, SKELFIT_ERROR_NULL_ARGUMENT, nullptr);
+	if (count == 0 || count > SKELFIT_MAX_ADAPT_JOINTS)
+		return adapt_fail(report, SKELFIT_ERROR_INVALID_SKELETON, "the skeleton has no joints or more than 4096");
+	memset(out, 0, count * sizeof(*out));
+	if (fitted_count < SKELFIT_JOINT_COUNT)
+		return adapt_fail(report, SKELFIT_ERROR_CAPACITY, "fitted_count is smaller than SKELFIT_JOINT_COUNT");
+	for (int32_t i = 0; i < SKELFIT_JOINT_COUNT; ++i)
+		if (fitted[i].id != i || !(fitted[i].flags & SKELFIT_JOINT_FLAG_VALID) || !finite3(fitted[i].position))
+			return adapt_fail(report, SKELFIT_ERROR_INVALID_ARGUMENT,
+			                  "fitted is not a skelfit_fit result (joint i must have id i, be valid and finite)");
+	skelfit_adapt_options opt;
+	int32_t st = read_adapt_options(options_in, opt);
+	if (st != SKELFIT_OK) return adapt_fail(report, st, nullptr);
+	for (size_t i = 0; i < count; ++i) {
+		if (!finite3(in[i].position)) return adapt_fail(report, SKELFIT_ERROR_NON_FINITE, "a joint position is NaN or infinite");
+		if (!in_range3(in[i].position))
+			return adapt_fail(report, SKELFIT_ERROR_COORDINATE_RANGE, "a joint coordinate exceeds 1e7");
+		if (in[i].role == SKELFIT_ROLE_FROM_NAME && !in[i].name)
+			return adapt_fail(report, SKELFIT_ERROR_NULL_ARGUMENT, "a joint whose role comes from its name has no name");
+	}
+	Arena arena(&opt.allocator);
+	Buf<AdaptJoint> buf(arena);
+	if (!buf.resize(count)) return adapt_fail(report, SKELFIT_ERROR_OUT_OF_MEMORY, nullptr);
+	AdaptJoint* js = buf.data;
+	for (size_t i = 0; i < count; ++i) {
+		js[i].p = Vec3(in[i].position[0], in[i].position[1], in[i].position[2]);
+		js[i].parent = in[i].parent;
+		js[i].anchor = -1;
+		js[i].role = SKELFIT_ROLE_NONE;
+	}
+	bool hierarchy = false;
+	if (!hierarchy_depths(js, count, hierarchy))
+		return adapt_fail(report, SKELFIT_ERROR_INVALID_SKELETON, "a parent index is out of range or the parents form a cycle");
+	char message[124] = "";
+	size_t from_names = 0;
+	st = resolve_roles(arena, js, in, count, opt, hierarchy, from_names, message, sizeof(message));
+	if (st != SKELFIT_OK) return adapt_fail(report, st, message[0] ? message : nullptr);
+	// Without hierarchy, spine order is height; the frame is needed for it, so the spine chain uses the
+	// height-fraction rule (place_spine_joint) in that case.
+	Vec3 src_role[SKELFIT_JOINT_COUNT], dst_role[SKELFIT_JOINT_COUNT];
+	bool src_has[SKELFIT_JOINT_COUNT] = {};
+	int32_t role_index[SKELFIT_JOINT_COUNT];
+	for (int32_t& r : role_index) r = -1;
+	for (int32_t id = 0; id < SKELFIT_JOINT_COUNT; ++id)
+		dst_role[id] = Vec3(fitted[id].position[0], fitted[id].position[1], fitted[id].position[2]);
+	for (size_t i = 0; i < count; ++i) {
+		int32_t r = js[i].role;
+		if (r < 0 || r >= SKELFIT_JOINT_COUNT) continue;
+		src_role[r] = js[i].p;
+		src_has[r] = true;
+		role_index[r] = int32_t(i);
+	}
+	Similarity sim;
+	if (!skeleton_similarity(src_role, src_has, dst_role, sim))
+		return adapt_fail(report, SKELFIT_ERROR_INVALID_SKELETON,
+		                  "the skeleton needs roles for both hips or both shoulders, and a joint above and one below them");
+	Column col;
+	build_column(fitted, col);
+	uint32_t counts[4] = {};
+	for (size_t i = 0; i < count; ++i) {
+		int32_t r = js[i].role;
+		if (r < 0 || r >= SKELFIT_JOINT_COUNT) continue;
+		js[i].out = dst_role[r];
+		js[i].placed = true;
+		js[i].flags = SKELFIT_ADAPT_FLAG_ROLE;
+		js[i].confidence = fitted[r].confidence;
+		++counts[0];
+	}
+	for (size_t i = 0; i < count; ++i)
+		if (js[i].role == SKELFIT_ROLE_SPINE) {
+			if (place_spine_joint(js, count, i, col, sim, src_role, src_has, dst_role, hierarchy)) ++counts[1];
+			else js[i].role = SKELFIT_ROLE_NONE; // no level to go by: it moves rigidly
+		}
+	// Rigid joints in order of depth, so an anchor is placed before what hangs on it.
+	Buf<uint32_t> order(arena);
+	if (!order.resize(count)) return adapt_fail(report, SKELFIT_ERROR_OUT_OF_MEMORY, nullptr);
+	for (size_t i = 0; i < count; ++i) order[i] = uint32_t(i);
+	std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return js[a].depth < js[b].depth; });
+	for (size_t k = 0; k < count; ++k) {
+		size_t i = order[k];
+		if (js[i].placed) continue;
+		place_rigid_joint(js, count, i, sim, hierarchy, role_index);
+		++counts[(js[i].flags & SKELFIT_ADAPT_FLAG_GLOBAL) ? 3 : 2];
+	}
+	for (size_t i = 0; i < count; ++i) {
+		skelfit_adapted_joint& o = out[i];
+		o.position[0] = float(js[i].out.x);
+		o.position[1] = float(js[i].out.y);
+		o.position[2] = float(js[i].out.z);
+		o.role = js[i].role;
+		o.confidence = js[i].confidence;
+		o.flags = js[i].flags;
+		o.anchor = js[i].anchor;
+	}
+	if (report) {
+		report->status = SKELFIT_OK;
+		report->convention = detect_convention(in, count, from_names);
+		report->role_count = counts[0];
+		report->spine_count = counts[1];
+		report->rigid_count = counts[2];
+		report->global_count = counts[3];
+		report->scale = float(sim.scale);
+		for (int a = 0; a < 3; ++a) {
+			for (int b = 0; b < 3; ++b) report->rotation[a][b] = float(sim.rotation.m[a][b]);
+			report->translation[a] = float(sim.translation[a]);
+		}
+		// The roles a full fit has that the skeleton lacks, named (at most a few).
+		static const int32_t major[] = {SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_R_HIP, SKELFIT_JOINT_L_KNEE,
+		                                SKELFIT_JOINT_R_KNEE, SKELFIT_JOINT_L_TALOCRURAL, SKELFIT_JOINT_R_TALOCRURAL,
+		                                SKELFIT_JOINT_L_SHOULDER, SKELFIT_JOINT_R_SHOULDER, SKELFIT_JOINT_L_ELBOW,
+		                                SKELFIT_JOINT_R_ELBOW, SKELFIT_JOINT_L_RADIOCARPAL, SKELFIT_JOINT_R_RADIOCARPAL};
+		size_t len = 0;
+		for (int32_t id : major)
+			if (!src_has[id] && len + 24 < sizeof(report->message))
+				len += size_t(snprintf(report->message + len, sizeof(report->message) - len, "%s%s",
+				                       len ? ", " : "no joint for ", kJoints[id].name));
+	}
+	return SKELFIT_OK;
+}
+
+static int32_t fit_adapt(skelfit_adapted_joint* out, const skelfit_user_joint* in, size_t count,
+                         skelfit_joint* fitted, const uint32_t* indices, size_t index_count, const float* positions,
+                         size_t vertex_count, size_t stride, const skelfit_options* options,
+                         const skelfit_adapt_options* adapt_options, skelfit_report* fit_report,
+                         skelfit_adapt_report* adapt_report) {
+	if (adapt_report) {
+		memset(adapt_report, 0, sizeof(*adapt_report));
+		adapt_report->struct_size = sizeof(skelfit_adapt_report);
+	}
+	if (!out || !in || !fitted) return adapt_fail(adapt_report, SKELFIT_ERROR_NULL_ARGUMENT, nullptr);
+	skelfit_adapt_options opt;
+	int32_t st = read_adapt_options(adapt_options, opt);
+	if (st != SKELFIT_OK) return adapt_fail(adapt_report, st, nullptr);
+	if (count == 0 || count > SKELFIT_MAX_ADAPT_JOINTS)
+		return adapt_fail(adapt_report, SKELFIT_ERROR_INVALID_SKELETON, "the skeleton has no joints or more than 4096");
+	// Seeds: the joints with anatomical roles, as a rough skeleton of unconnected joints.
+	skelfit_input_joint seeds[SKELFIT_JOINT_COUNT];
+	size_t seed_count = 0;
+	if (opt.flags & SKELFIT_ADAPT_SEED_FIT) {
+		Arena arena(&opt.allocator);
+		Buf<AdaptJoint> buf(arena);
+		if (!buf.resize(count)) return adapt_fail(adapt_report, SKELFIT_ERROR_OUT_OF_MEMORY, nullptr);
+		bool hierarchy = false;
+		for (size_t i = 0; i < count; ++i) {
+			buf[i].parent = in[i].parent;
+			buf[i].p = Vec3(in[i].position[0], in[i].position[1], in[i].position[2]);
+		}
+		if (!hierarchy_depths(buf.data, count, hierarchy))
+			return adapt_fail(adapt_report, SKELFIT_ERROR_INVALID_SKELETON,
+			                  "a parent index is out of range or the parents form a cycle");
+		char message[124] = "";
+		size_t from_names = 0;
+		st = resolve_roles(arena, buf.data, in, count, opt, hierarchy, from_names, message, sizeof(message));
+		if (st != SKELFIT_OK) return adapt_fail(adapt_report, st, message[0] ? message : nullptr);
+		for (size_t i = 0; i < count && seed_count < SKELFIT_JOINT_COUNT; ++i) {
+			int32_t r = buf[i].role;
+			if (r < 0 || r >= SKELFIT_JOINT_COUNT) continue;
+			skelfit_input_joint& s = seeds[seed_count++];
+			s.id = r;
+			s.parent = -1;
+			memcpy(s.position, in[i].position, sizeof(s.position));
+		}
+	}
+	uint32_t fitted_count = 0;
+	st = fit(fitted, SKELFIT_JOINT_COUNT, &fitted_count, indices, index_count, positions, vertex_count, stride,
+	         seed_count ? seeds : nullptr, seed_count, options, fit_report);
+	if (st != SKELFIT_OK) {
+		memset(out, 0, count * sizeof(*out));
+		return adapt_fail(adapt_report, st, "the fit failed (see the fit report)");
+	}
+	return adapt(out, in, count, fitted, fitted_count, adapt_options, adapt_report);
+}
+
+} // namespace skelfit
+
 // Public struct layout is part of the ABI (mirrored by tests/c99_check.c and the ctypes test).
 static_assert(sizeof(skelfit_joint) == 32, "skelfit_joint layout");
 static_assert(sizeof(skelfit_input_joint) == 20, "skelfit_input_joint layout");
@@ -6377,6 +7591,37 @@ SKELFIT_API int32_t skelfit_fit(skelfit_joint* joints, uint32_t joint_capacity, 
                                 const skelfit_options* options, skelfit_report* report) {
 	return skelfit::fit(joints, joint_capacity, joint_count, indices, index_count, vertex_positions, vertex_count,
 	                    vertex_positions_stride, rough_joints, rough_joint_count, options, report);
+}
+
+SKELFIT_API const char* skelfit_convention_name(int32_t convention) {
+	if (convention < 0 || convention >= SKELFIT_CONVENTION_COUNT) return "unknown";
+	return skelfit::kConventionNames[convention];
+}
+
+SKELFIT_API int32_t skelfit_role_from_name(const char* name) {
+	skelfit::NameClass c;
+	skelfit::classify_name(name, c);
+	int32_t best = SKELFIT_ROLE_NONE;
+	float preference = 0;
+	for (int k = 0; k < c.count; ++k)
+		if (c.cand[k].preference > preference) best = c.cand[k].role, preference = c.cand[k].preference;
+	return best;
+}
+
+SKELFIT_API int32_t skelfit_adapt(skelfit_adapted_joint* out, const skelfit_user_joint* skeleton, size_t count,
+                                  const skelfit_joint* fitted, uint32_t fitted_count,
+                                  const skelfit_adapt_options* options, skelfit_adapt_report* report) {
+	return skelfit::adapt(out, skeleton, count, fitted, fitted_count, options, report);
+}
+
+SKELFIT_API int32_t skelfit_fit_adapt(skelfit_adapted_joint* out, const skelfit_user_joint* skeleton, size_t count,
+                                      skelfit_joint* fitted, const uint32_t* indices, size_t index_count,
+                                      const float* vertex_positions, size_t vertex_count,
+                                      size_t vertex_positions_stride, const skelfit_options* options,
+                                      const skelfit_adapt_options* adapt_options, skelfit_report* fit_report,
+                                      skelfit_adapt_report* adapt_report) {
+	return skelfit::fit_adapt(out, skeleton, count, fitted, indices, index_count, vertex_positions, vertex_count,
+	                          vertex_positions_stride, options, adapt_options, fit_report, adapt_report);
 }
 
 } // extern "C"
