@@ -7414,7 +7414,9 @@ static int32_t adapt(skelfit_adapted_joint* out, const skelfit_user_joint* in, s
 	Buf<uint32_t> order(arena);
 	if (!order.resize(count)) return adapt_fail(report, SKELFIT_ERROR_OUT_OF_MEMORY, nullptr);
 	for (size_t i = 0; i < count; ++i) order[i] = uint32_t(i);
-	std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return js[a].depth < js[b].depth; });
+	std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+		return js[a].depth < js[b].depth || (js[a].depth == js[b].depth && a < b);
+	});
 	for (size_t k = 0; k < count; ++k) {
 		size_t i = order[k];
 		if (js[i].placed) continue;

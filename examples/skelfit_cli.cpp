@@ -35,14 +35,19 @@ const int exit_usage = 2, exit_io = 3, exit_fit = 4;
 const double min_hint_length = 1e-9, min_hint_sine = 0.0174524;
 
 const char* const usage_text =
-    "usage: skelfit MESH.obj [-s ROUGH.joints] [-o OUT.(joints|json)] [--svg OUT.svg] [--up A] [--front A]\n"
-    "               [--report]\n"
+    "usage: skelfit MESH.obj [-s SKELETON.joints] [--names TABLE] [-o OUT.(joints|json)] [--svg OUT.svg]\n"
+    "               [--up A] [--front A] [--report]\n"
     "       skelfit -h | --help | --version\n"
     "\n"
     "Fits an anatomical H-Anim skeleton (46 joints) to the triangle mesh of a standing human and writes\n"
     "it as .joints text (\"name x y z parent\" per line) on stdout, or to the file given with -o.\n"
     "\n"
-    "  -s FILE.joints  rough skeleton near the mesh (\"name x y z [parent]\"; H-Anim names give roles)\n"
+    "  -s FILE.joints  your own skeleton (\"name x y z [parent]\", any names, unit and placement): the output is\n"
+    "                  that skeleton adapted to the mesh, its joints, names and order in the mesh's frame; roles\n"
+    "                  come from the names (Mixamo, Unreal, Unity, Godot, VRM, CMU, Biovision, MakeHuman, Rigify,\n"
+    "                  H-Anim, ...). A skeleton already placed on the mesh also guides the fit\n"
+    "  --names FILE    your own name -> role table for -s: \"name role\" per line, role an H-Anim joint name\n"
+    "                  (l_hip, vc7, skullbase ...), spine (a spine joint of unknown level) or none\n"
     "  -o FILE.joints  write the result to FILE instead of stdout (a device or FIFO such as /dev/stdout\n"
     "                  gets .joints text; a file is replaced only when complete, a symbolic link followed)\n"
     "  -o FILE.json    write it as JSON: the joints with their parents, confidences and how each was placed,\n"
@@ -89,7 +94,7 @@ bool ends_with(const std::string& s, const char* suffix) {
 }
 
 struct Arguments {
-	std::string mesh, rough, output, svg;
+	std::string mesh, rough, names, output, svg;
 	float up[3] = {0, 0, 0}, front[3] = {0, 0, 0};
 	bool report = false, help = false, version = false;
 };
@@ -140,6 +145,8 @@ bool parse_arguments(int argc, char** argv, Arguments& args, std::string& error)
 			args.report = true;
 		} else if (arg == "-s" || arg == "--skeleton") {
 			if (!value(args.rough)) return false;
+		} else if (arg == "--names") {
+			if (!value(args.names)) return false;
 		} else if (arg == "-o" || arg == "--output") {
 			if (!value(args.output)) return false;
 			if (args.output.empty()) {
@@ -178,6 +185,10 @@ bool parse_arguments(int argc, char** argv, Arguments& args, std::string& error)
 	}
 	if (args.mesh.empty()) {
 		error = "no mesh given (usage: skelfit MESH.obj [options], see --help)";
+		return false;
+	}
+	if (!args.names.empty() && args.rough.empty()) {
+		error = "--names needs a skeleton (-s FILE)";
 		return false;
 	}
 	// A hint is a direction: long enough to normalise (the library refuses a length up to 1e-20), and up and
@@ -236,6 +247,91 @@ bool to_input_joints(const std::vector<skelfit_io::NamedJoint>& named, const std
 		}
 	}
 	return true;
+}
+
+// The caller's skeleton for skelfit_adapt: names (pointing into `named`), parents by name, roles from the names.
+void to_user_joints(const std::vector<skelfit_io::NamedJoint>& named, std::vector<skelfit_user_joint>& out) {
+	std::map<std::string, int32_t> index_of;
+	for (size_t i = 0; i < named.size(); i++) index_of[named[i].name] = int32_t(i);
+	out.assign(named.size(), skelfit_user_joint());
+	for (size_t i = 0; i < named.size(); i++) {
+		skelfit_user_joint& j = out[i];
+		j.name = named[i].name.c_str();
+		j.role = SKELFIT_ROLE_FROM_NAME;
+		j.parent = named[i].parent.empty() ? -1 : index_of[named[i].parent];
+		for (int c = 0; c < 3; c++) j.position[c] = float(named[i].position[c]);
+	}
+}
+
+// The role words of a --names table: H-Anim joint names, "spine", "none".
+bool role_from_word(const std::string& word, int32_t& role) {
+	if (word == "spine") role = SKELFIT_ROLE_SPINE;
+	else if (word == "none") role = SKELFIT_ROLE_NONE;
+	else role = skelfit_joint_from_name(word.c_str());
+	return role != SKELFIT_JOINT_UNKNOWN || word == "none";
+}
+
+// A --names table: "name role" per line, '#' comments. The names are kept in `names` (the table points into it).
+bool read_names_table(const std::string& path, std::vector<std::string>& names, std::vector<int32_t>& roles,
+                      std::string& error) {
+	std::vector<skelfit_io::NamedJoint> unused;
+	names.clear();
+	roles.clear();
+	std::map<std::string, size_t> line_of;
+	auto line = [&](size_t number, const char* begin, const char* end) {
+		std::vector<std::string> fields;
+		for (const char* p = begin; p < end;) {
+			while (p < end && (*p == ' ' || *p == '\t' || *p == '\r')) p++;
+			const char* start = p;
+			while (p < end && *p != ' ' && *p != '\t' && *p != '\r') p++;
+			if (p > start) fields.emplace_back(start, p);
+		}
+		if (fields.empty() || fields[0][0] == '#') return true;
+		std::string where = path + ":" + std::to_string(number) + ": ";
+		if (fields.size() != 2) {
+			error = where + "expected 'name role', found " + std::to_string(fields.size()) + " fields";
+			return false;
+		}
+		int32_t role = 0;
+		if (!role_from_word(fields[1], role)) {
+			error = where + "unknown role '" + fields[1] + "' (an H-Anim joint name such as l_hip, spine or none)";
+			return false;
+		}
+		if (!line_of.emplace(fields[0], number).second) {
+			error = where + "name '" + fields[0] + "' repeated (first on line " + std::to_string(line_of[fields[0]]) + ")";
+			return false;
+		}
+		names.push_back(fields[0]);
+		roles.push_back(role);
+		return true;
+	};
+	try {
+		return skelfit_io::detail::read_lines(path.c_str(), skelfit_io::max_joints_file_bytes, line, error);
+	} catch (const std::bad_alloc&) {
+		error = "out of memory reading " + path;
+		return false;
+	}
+}
+
+// Whether a skeleton already stands on the mesh (its frame and unit): its joints inside the mesh's bounding box
+// grown by a tenth of its diagonal, and spanning at least a quarter of that diagonal. Such a skeleton also guides
+// the fit (SKELFIT_ADAPT_SEED_FIT), as the rough skeleton of the paper's §3.
+bool skeleton_on_mesh(const std::vector<skelfit_user_joint>& skeleton, const std::vector<float>& positions) {
+	float lo[3] = {positions[0], positions[1], positions[2]}, hi[3] = {lo[0], lo[1], lo[2]};
+	for (size_t i = 0; i + 2 < positions.size(); i += 3)
+		for (int c = 0; c < 3; c++) lo[c] = std::min(lo[c], positions[i + c]), hi[c] = std::max(hi[c], positions[i + c]);
+	double diagonal = std::sqrt(double(hi[0] - lo[0]) * (hi[0] - lo[0]) + double(hi[1] - lo[1]) * (hi[1] - lo[1]) +
+	                            double(hi[2] - lo[2]) * (hi[2] - lo[2]));
+	double slo[3] = {1e300, 1e300, 1e300}, shi[3] = {-1e300, -1e300, -1e300};
+	for (const skelfit_user_joint& j : skeleton)
+		for (int c = 0; c < 3; c++) {
+			double v = j.position[c];
+			if (v < lo[c] - 0.1 * diagonal || v > hi[c] + 0.1 * diagonal) return false;
+			slo[c] = std::min(slo[c], v), shi[c] = std::max(shi[c], v);
+		}
+	double span = std::sqrt((shi[0] - slo[0]) * (shi[0] - slo[0]) + (shi[1] - slo[1]) * (shi[1] - slo[1]) +
+	                        (shi[2] - slo[2]) * (shi[2] - slo[2]));
+	return span >= 0.25 * diagonal;
 }
 
 // [SECTION] Output files
@@ -637,6 +733,66 @@ std::string format_json(const std::string& mesh, const char* version, const skel
 	return j + "  ]\n}\n";
 }
 
+// The caller's skeleton adapted (-s): what the tool writes instead of the 46 H-Anim joints.
+struct Adapted {
+	const std::vector<skelfit_io::NamedJoint>* skeleton = nullptr;
+	std::vector<skelfit_adapted_joint> joints;
+	skelfit_adapt_report report = {};
+	std::string path;
+};
+
+const char* role_text(int32_t role) {
+	if (role == SKELFIT_ROLE_SPINE) return "spine";
+	const char* name = skelfit_joint_name(role);
+	return name ? name : "none";
+}
+
+const char* adapt_placed(uint32_t flags) {
+	if (flags & SKELFIT_ADAPT_FLAG_ROLE) return "role";
+	if (flags & SKELFIT_ADAPT_FLAG_SPINE) return "spine";
+	if (flags & SKELFIT_ADAPT_FLAG_RIGID) return "rigid";
+	return "global";
+}
+
+// `.joints` text of the adapted skeleton: the caller's names and parents, 9 significant digits.
+std::string format_adapted_joints(const Adapted& a) {
+	std::string text;
+	const std::vector<skelfit_io::NamedJoint>& named = *a.skeleton;
+	for (size_t i = 0; i < named.size(); i++) {
+		text += named[i].name;
+		for (int k = 0; k < 3; k++) text += " " + skelfit_io::number_text(double(a.joints[i].position[k]), 9);
+		if (!named[i].parent.empty()) text += " " + named[i].parent;
+		text += "\n";
+	}
+	return text;
+}
+
+std::string format_adapted_json(const std::string& mesh, const char* version, const Adapted& a,
+                                const skelfit_joint* anatomy, uint32_t anatomy_count) {
+	const skelfit_adapt_report& r = a.report;
+	std::string j = "{\n  \"generator\": " + json_string(std::string("skelfit ") + version) +
+	                ",\n  \"mesh\": " + json_string(mesh) + ",\n  \"skeleton\": " + json_string(a.path) +
+	                ",\n  \"units\": \"mesh\",\n  \"status\": \"ok\",\n  \"convention\": " +
+	                json_string(skelfit_convention_name(r.convention)) + ",\n  \"scale\": " + json_number(r.scale) +
+	                ",\n  \"joints\": [\n";
+	const std::vector<skelfit_io::NamedJoint>& named = *a.skeleton;
+	for (size_t i = 0; i < named.size(); i++) {
+		const skelfit_adapted_joint& q = a.joints[i];
+		j += "    {\"name\": " + json_string(named[i].name) + ", \"parent\": " +
+		     (named[i].parent.empty() ? std::string("null") : json_string(named[i].parent)) +
+		     ", \"role\": " + json_string(role_text(q.role)) + ", \"position\": " + json_vector(q.position) +
+		     ", \"confidence\": " + json_number(std::round(double(q.confidence) * 1000) / 1000) +
+		     ", \"placed\": " + json_string(adapt_placed(q.flags)) + "}" + (i + 1 < named.size() ? ",\n" : "\n");
+	}
+	j += "  ],\n  \"anatomy\": [\n";
+	for (uint32_t i = 0; i < anatomy_count; i++)
+		j += "    {\"name\": " + json_string(skelfit_joint_name(anatomy[i].id)) +
+		     ", \"position\": " + json_vector(anatomy[i].position) +
+		     ", \"confidence\": " + json_number(std::round(double(anatomy[i].confidence) * 1000) / 1000) + "}" +
+		     (i + 1 < anatomy_count ? ",\n" : "\n");
+	return j + "  ]\n}\n";
+}
+
 // The second heading line of the --svg picture: mesh size and how the body frame was found.
 std::string svg_subtitle(const skelfit_report& r) {
 	char text[320];
@@ -658,7 +814,7 @@ namespace {
 // (`refused`) only the picture and a JSON file are written, nothing to stdout.
 bool write_outputs(Output outputs[2], const Arguments& args, const skelfit_io::ObjMesh& mesh,
                    const skelfit_report& report, const skelfit_joint* joints, uint32_t joint_count, bool json,
-                   bool refused, std::string& error) {
+                   bool refused, std::string& error, const Adapted* adapted = nullptr) {
 	std::string svg_text;
 	if (!outputs[0].path.empty()) {
 		skelfit_svg::Input picture;
@@ -681,7 +837,12 @@ bool write_outputs(Output outputs[2], const Arguments& args, const skelfit_io::O
 	char version[32];
 	snprintf(version, sizeof(version), "%d.%d.%d", SKELFIT_VERSION_MAJOR, SKELFIT_VERSION_MINOR, SKELFIT_VERSION_PATCH);
 	std::string text;
-	if (json) text = format_json(args.mesh, version, joints, joint_count, report);
+	if (adapted && !refused)
+		text = json ? format_adapted_json(args.mesh, version, *adapted, joints, joint_count)
+		            : std::string("# skelfit ") + version + ": " + printable(adapted->path) + " (" +
+		                  skelfit_convention_name(adapted->report.convention) + " names) adapted to " +
+		                  printable(args.mesh) + "\n# name x y z parent (mesh units)\n" + format_adapted_joints(*adapted);
+	else if (json) text = format_json(args.mesh, version, joints, joint_count, report);
 	else if (!refused)
 		text = std::string("# skelfit ") + version + ": H-Anim joints fitted to " + printable(args.mesh) +
 		       "\n# name x y z parent (mesh units)\n" + skelfit_io::format_joints(joints, joint_count);
@@ -771,12 +932,22 @@ int run(int argc, char** argv, Output outputs[2]) {
 	skelfit_io::ObjMesh mesh;
 	if (!skelfit_io::read_obj_file(args.mesh.c_str(), mesh, error)) return fail(exit_io, error);
 	if (mesh.indices.empty()) return fail(exit_io, args.mesh + ": no faces");
-	std::vector<skelfit_input_joint> rough;
+	// The caller's skeleton: adapted to the mesh after the fit; placed on the mesh already, it also guides the fit.
+	std::vector<skelfit_io::NamedJoint> named;
+	std::vector<skelfit_user_joint> user;
+	std::vector<std::string> table_names;
+	std::vector<int32_t> table_roles;
+	std::vector<skelfit_name_role> table;
 	if (!args.rough.empty()) {
-		std::vector<skelfit_io::NamedJoint> named;
 		if (!skelfit_io::read_joints_file(args.rough.c_str(), named, error)) return fail(exit_io, error);
 		if (named.empty()) return fail(exit_io, args.rough + ": no joints");
-		if (!to_input_joints(named, args.rough, rough, error)) return fail(exit_io, error);
+		std::vector<skelfit_input_joint> order_check;
+		if (!to_input_joints(named, args.rough, order_check, error)) return fail(exit_io, error);
+		to_user_joints(named, user);
+	}
+	if (!args.names.empty()) {
+		if (!read_names_table(args.names, table_names, table_roles, error)) return fail(exit_io, error);
+		for (size_t i = 0; i < table_names.size(); i++) table.push_back({table_names[i].c_str(), table_roles[i]});
 	}
 
 	// The fit.
@@ -789,10 +960,28 @@ int run(int argc, char** argv, Output outputs[2]) {
 	std::vector<skelfit_joint> joints(SKELFIT_JOINT_COUNT);
 	uint32_t joint_count = 0;
 	auto start = std::chrono::steady_clock::now();
-	int32_t status =
-	    skelfit_fit(joints.data(), uint32_t(joints.size()), &joint_count, mesh.indices.data(), mesh.indices.size(),
-	                mesh.positions.data(), mesh.positions.size() / 3, 3 * sizeof(float),
-	                rough.empty() ? nullptr : rough.data(), rough.size(), &options, &report);
+	Adapted adapted;
+	int32_t status = SKELFIT_OK, adapt_status = SKELFIT_OK;
+	if (user.empty()) {
+		status = skelfit_fit(joints.data(), uint32_t(joints.size()), &joint_count, mesh.indices.data(),
+		                     mesh.indices.size(), mesh.positions.data(), mesh.positions.size() / 3, 3 * sizeof(float),
+		                     nullptr, 0, &options, &report);
+	} else {
+		skelfit_adapt_options adapt_options = {};
+		adapt_options.struct_size = sizeof(adapt_options);
+		adapt_options.flags = skeleton_on_mesh(user, mesh.positions) ? SKELFIT_ADAPT_SEED_FIT : 0u;
+		adapt_options.names = table.empty() ? nullptr : table.data();
+		adapt_options.name_count = table.size();
+		adapted.skeleton = &named;
+		adapted.path = args.rough;
+		adapted.joints.resize(user.size());
+		adapt_status = skelfit_fit_adapt(adapted.joints.data(), user.data(), user.size(), joints.data(),
+		                                 mesh.indices.data(), mesh.indices.size(), mesh.positions.data(),
+		                                 mesh.positions.size() / 3, 3 * sizeof(float), &options, &adapt_options,
+		                                 &report, &adapted.report);
+		status = report.status;
+		joint_count = status == SKELFIT_OK ? uint32_t(SKELFIT_JOINT_COUNT) : 0u;
+	}
 	double milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 	if (args.report) print_report(stderr, report, joints.data(), status == SKELFIT_OK ? joint_count : 0, milliseconds);
 	if (status != SKELFIT_OK) {
@@ -816,8 +1005,14 @@ int run(int argc, char** argv, Output outputs[2]) {
 		return fail(exit_fit, message);
 	}
 
+	if (adapt_status != SKELFIT_OK) {
+		std::string detail(adapted.report.message, strnlen(adapted.report.message, sizeof(adapted.report.message)));
+		return fail(exit_io, args.rough + ": cannot adapt this skeleton: " + detail);
+	}
+
 	// Output, written only now that everything has succeeded.
-	if (!write_outputs(outputs, args, mesh, report, joints.data(), joint_count, json, false, error))
+	if (!write_outputs(outputs, args, mesh, report, joints.data(), joint_count, json, false, error,
+	                   user.empty() ? nullptr : &adapted))
 		return fail(exit_io, error);
 	return 0;
 }
