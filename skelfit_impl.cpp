@@ -6606,7 +6606,7 @@ static void classify_name(const char* name, NameClass& out) {
 			const char* s = w.word[i];
 			if (w.number[i] || word_in(s, kFillerWords)) continue;
 			all_spine = word_in(s, kSpineWords) || strcmp(s, "upper") == 0 || strcmp(s, "lower") == 0 ||
-			            strcmp(s, "mid") == 0 || strcmp(s, "middle") == 0;
+			            strcmp(s, "mid") == 0 || strcmp(s, "middle") == 0 || s[1] == 0; // spine_a, Spine_B
 		}
 		if (all_spine) out.add(SKELFIT_ROLE_SPINE, 2);
 	}
@@ -6697,6 +6697,7 @@ struct AdaptJoint {
 	int32_t role;      // resolved role
 	NameClass cls;     // candidates from the name (or the caller's role)
 	double order;      // proximal -> distal order key on its chain
+	double height;     // without hierarchy: along the up the limbs give
 	Vec3 out;          // placed position
 	bool placed;
 	float confidence;
@@ -7251,6 +7252,12 @@ static int32_t resolve_roles(Arena& arena, AdaptJoint* js, const skelfit_user_jo
 			j.role = role;
 			j.cls = NameClass();
 			if (chain_of(role) >= 0) j.cls.add(role, 100); // a given limb role stays on its chain
+			for (size_t k = 0; k < i && role >= 0 && role < SKELFIT_JOINT_COUNT; ++k)
+				if (in[k].role == role) {
+					snprintf(message, message_size, "joints %zu and %zu are both given the role %s", k, i,
+					         kJoints[role].name);
+					return SKELFIT_ERROR_INVALID_SKELETON;
+				}
 		}
 	}
 	// Proximal -> distal order on a chain: depth in the hierarchy; without one, distance from the nearest joint of
@@ -7286,8 +7293,10 @@ static int32_t resolve_roles(Arena& arena, AdaptJoint* js, const skelfit_user_jo
 			if ((c == 2 || c == 3) && chain_rank(js[i].role) <= 2) upper += js[i].p, ++nu;
 		}
 		Vec3 up = nl && nu ? normalize(upper * (1.0 / nu) - lower * (1.0 / nl)) : Vec3();
-		for (size_t i = 0; i < count; ++i)
-			if (chain_of(js[i].role) < 0) js[i].order = dot(js[i].p, up);
+		for (size_t i = 0; i < count; ++i) {
+			js[i].height = dot(js[i].p, up);
+			if (chain_of(js[i].role) < 0) js[i].order = js[i].height;
+		}
 	}
 	int32_t owner[SKELFIT_JOINT_COUNT];
 	for (int32_t& o : owner) o = -1;
@@ -7309,6 +7318,43 @@ static int32_t resolve_roles(Arena& arena, AdaptJoint* js, const skelfit_user_jo
 		size_t loser = keep_old ? i : size_t(o);
 		if (!keep_old) owner[r] = int32_t(i);
 		js[loser].role = r == SKELFIT_JOINT_VC7 ? SKELFIT_ROLE_SPINE : SKELFIT_ROLE_NONE;
+	}
+	// No neck by name (Rigify's spine.004): the first spine joint above where the arms branch off (the clavicles'
+	// parent; without hierarchy, the lowest spine joint above the clavicles, else the shoulders). No head either
+	// (a metarig's last spine.005): the top of the spine chain above that neck.
+	if (owner[SKELFIT_JOINT_VC7] < 0) {
+		int32_t neck = -1;
+		int32_t arm_roots[2] = {owner[SKELFIT_JOINT_L_STERNOCLAVICULAR], owner[SKELFIT_JOINT_R_STERNOCLAVICULAR]};
+		if (arm_roots[0] < 0) arm_roots[0] = owner[SKELFIT_JOINT_L_SHOULDER];
+		if (arm_roots[1] < 0) arm_roots[1] = owner[SKELFIT_JOINT_R_SHOULDER];
+		for (size_t i = 0; i < count && neck < 0; ++i) {
+			if (js[i].role != SKELFIT_ROLE_SPINE) continue;
+			for (int32_t root : arm_roots) {
+				if (root < 0) continue;
+				bool above = hierarchy ? (js[i].parent >= 0 && js[i].parent == js[root].parent)
+				                       : js[i].height > js[root].height;
+				if (above && (neck < 0 || js[i].order < js[neck].order)) neck = int32_t(i);
+			}
+		}
+		if (neck >= 0) {
+			js[neck].role = SKELFIT_JOINT_VC7;
+			owner[SKELFIT_JOINT_VC7] = neck;
+			if (owner[SKELFIT_JOINT_SKULLBASE] < 0) {
+				// The top of the chain: the spine joint above the neck with the greatest order (depth or height).
+				int32_t top = -1;
+				for (size_t i = 0; i < count; ++i) {
+					if (js[i].role != SKELFIT_ROLE_SPINE || js[i].order <= js[neck].order) continue;
+					bool descends = !hierarchy;
+					for (int32_t k = js[i].parent; k >= 0 && hierarchy; k = js[k].parent)
+						if (k == neck) descends = true;
+					if (descends && (top < 0 || js[i].order > js[top].order)) top = int32_t(i);
+				}
+				if (top >= 0) {
+					js[top].role = SKELFIT_JOINT_SKULLBASE;
+					owner[SKELFIT_JOINT_SKULLBASE] = top;
+				}
+			}
+		}
 	}
 	// No pelvis by name (Rigify's "spine", MakeHuman's spine05): the spine joint nearest the middle of the hips
 	// stands for it (without both hips: the most proximal spine joint).
