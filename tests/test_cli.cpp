@@ -1004,3 +1004,98 @@ TEST_CASE("run_tests.sh: cases that skip themselves count as skipped, not passed
 	CHECK(text.substr(before + 1, last - before) ==
 	      "2 skipped (no ../shared/data), 1 skipped otherwise (see their 'skipped:' messages)\n");
 }
+
+TEST_CASE("cli: -s SKELETON.joints writes that skeleton adapted: its names, order and parents, the library's positions") {
+	TempDir dir;
+	REQUIRE(!dir.path.empty());
+	std::string mesh = dir.file("human.obj");
+	skelfit_synth::Params params;
+	params.target_triangles = 12000;
+	skelfit_synth::Human human = skelfit_synth::generate(params);
+	(void)skelfit_synth::write_obj(human, mesh.c_str());
+	// A Mixamo-named rig in centimetres at the origin, parents after children in the file, from the body's joints.
+	auto cm = [&](const char* name) {
+		const skelfit_synth::Joint* j = human.find(name);
+		REQUIRE(j != nullptr);
+		char text[96];
+		snprintf(text, sizeof(text), "%.4f %.4f %.4f", j->position[0] * 100, j->position[1] * 100 + 50,
+		         j->position[2] * 100);
+		return std::string(text);
+	};
+	std::string rig = "# a rig\n"
+	                  "mixamorig:LeftHand " + cm("l_radiocarpal") + " mixamorig:LeftForeArm\n"
+	                  "mixamorig:Hips " + cm("humanoid_root") + "\n"
+	                  "mixamorig:Spine " + cm("vl2") + " mixamorig:Hips\n"
+	                  "mixamorig:Neck " + cm("vc7") + " mixamorig:Spine\n"
+	                  "mixamorig:Head " + cm("skullbase") + " mixamorig:Neck\n"
+	                  "mixamorig:LeftShoulder " + cm("l_sternoclavicular") + " mixamorig:Spine\n"
+	                  "mixamorig:LeftArm " + cm("l_shoulder") + " mixamorig:LeftShoulder\n"
+	                  "mixamorig:LeftForeArm " + cm("l_elbow") + " mixamorig:LeftArm\n"
+	                  "mixamorig:RightShoulder " + cm("r_sternoclavicular") + " mixamorig:Spine\n"
+	                  "mixamorig:RightArm " + cm("r_shoulder") + " mixamorig:RightShoulder\n"
+	                  "mixamorig:LeftUpLeg " + cm("l_hip") + " mixamorig:Hips\n"
+	                  "mixamorig:LeftLeg " + cm("l_knee") + " mixamorig:LeftUpLeg\n"
+	                  "mixamorig:RightUpLeg " + cm("r_hip") + " mixamorig:Hips\n"
+	                  "mixamorig:RightLeg " + cm("r_knee") + " mixamorig:RightUpLeg\n"
+	                  "prop " + cm("l_radiocarpal") + " mixamorig:LeftHand\n";
+	std::string skeleton = dir.write("rig.joints", rig);
+	Result r = run(dir, "'" + mesh + "' -s '" + skeleton + "'");
+	REQUIRE(r.status == 0);
+	std::vector<skelfit_io::NamedJoint> out, in;
+	std::string error;
+	REQUIRE(skelfit_io::parse_joints(r.out.data(), r.out.size(), "stdout", out, error));
+	REQUIRE(skelfit_io::parse_joints(rig.data(), rig.size(), "rig", in, error));
+	REQUIRE(out.size() == in.size());
+	skelfit_io::ObjMesh obj;
+	REQUIRE(skelfit_io::read_obj_file(mesh.c_str(), obj, error));
+	skelfit_test::Fit direct = skelfit_test::fit(obj.positions, obj.indices);
+	REQUIRE(direct.status == SKELFIT_OK);
+	std::map<std::string, int32_t> role = {{"mixamorig:LeftHand", SKELFIT_JOINT_L_RADIOCARPAL},
+	                                       {"mixamorig:Hips", SKELFIT_JOINT_HUMANOID_ROOT},
+	                                       {"mixamorig:Neck", SKELFIT_JOINT_VC7},
+	                                       {"mixamorig:Head", SKELFIT_JOINT_SKULLBASE},
+	                                       {"mixamorig:LeftShoulder", SKELFIT_JOINT_L_STERNOCLAVICULAR},
+	                                       {"mixamorig:LeftArm", SKELFIT_JOINT_L_SHOULDER},
+	                                       {"mixamorig:LeftForeArm", SKELFIT_JOINT_L_ELBOW},
+	                                       {"mixamorig:RightArm", SKELFIT_JOINT_R_SHOULDER},
+	                                       {"mixamorig:LeftLeg", SKELFIT_JOINT_L_KNEE}};
+	for (size_t i = 0; i < in.size(); i++) {
+		CAPTURE(in[i].name);
+		CHECK(out[i].name == in[i].name);
+		CHECK(out[i].parent == in[i].parent);
+		auto it = role.find(in[i].name);
+		if (it != role.end())
+			for (int k = 0; k < 3; k++) CHECK(float(out[i].position[k]) == direct.joints[it->second].position[k]);
+	}
+	// The held prop moves with the hand: at the fitted wrist, as it was at the given one.
+	for (int k = 0; k < 3; k++)
+		CHECK(out.back().position[k] == doctest::Approx(direct.joints[SKELFIT_JOINT_L_RADIOCARPAL].position[k]).epsilon(1e-5));
+	CHECK(r.out.find("(Mixamo names)") != std::string::npos);
+	// JSON: the convention, and per joint the role and how it was placed.
+	std::string json_path = dir.file("rig.json");
+	Result j = run(dir, "'" + mesh + "' -s '" + skeleton + "' -o '" + json_path + "'");
+	REQUIRE(j.status == 0);
+	std::string json = read_text(json_path);
+	CHECK(json.find("\"convention\": \"Mixamo\"") != std::string::npos);
+	CHECK(json.find("{\"name\": \"mixamorig:LeftArm\", \"parent\": \"mixamorig:LeftShoulder\", \"role\": \"l_shoulder\"") !=
+	      std::string::npos);
+	CHECK(json.find("{\"name\": \"prop\", \"parent\": \"mixamorig:LeftHand\", \"role\": \"none\"") != std::string::npos);
+	CHECK(json.find("\"placed\": \"rigid\"") != std::string::npos);
+	// --names: the caller's table comes first; its errors name the line.
+	std::string table = dir.write("names.txt", "# mine\nprop l_radiocarpal\nmixamorig:LeftHand none\n");
+	Result t = run(dir, "'" + mesh + "' -s '" + skeleton + "' --names '" + table + "' -o '" + json_path + "'");
+	REQUIRE(t.status == 0);
+	CHECK(read_text(json_path).find("{\"name\": \"prop\", \"parent\": \"mixamorig:LeftHand\", \"role\": \"l_radiocarpal\"") !=
+	      std::string::npos);
+	std::string bad = dir.write("bad.txt", "prop l_hand\n");
+	Result b = run(dir, "'" + mesh + "' -s '" + skeleton + "' --names '" + bad + "'");
+	check_failure(b, 3);
+	CHECK(b.err == "skelfit: " + bad + ":1: unknown role 'l_hand' (an H-Anim joint name such as l_hip, spine or none)\n");
+	Result alone = run(dir, "'" + mesh + "' --names '" + table + "'");
+	check_failure(alone, 2);
+	// A skeleton with no joint that has a role cannot be adapted: an input error, with the reason.
+	std::string nothing = dir.write("nothing.joints", "a 0 0 0\nb 0 1 0 a\n");
+	Result n = run(dir, "'" + mesh + "' -s '" + nothing + "'");
+	check_failure(n, 3);
+	CHECK(n.err.find("cannot adapt this skeleton") != std::string::npos);
+}
