@@ -3381,7 +3381,12 @@ static bool extract_head(Arena& arena, const Mesh& m, const AxisIndex& index, co
 			break;
 		}
 		if (hs.open) open_max = std::max(open_max, hs.diameter);
-		if (!out.slices.empty() && !hs.open && out.max_diameter > 0) {
+		// The chin lies at least 0.8 head lengths below the vertex (vertex-menton height is about 1.17 times the
+		// head length, glabella-opisthocranion, in adult anthropometry; 0.8 leaves room for heads drawn big and for
+		// hair that widens the slices): a narrowing above it is hair or a hat meeting the head (a bun, a hood's
+		// peak), not the neck.
+		bool below_chin_level = H - h > 0.8 * out.max_diameter;
+		if (!out.slices.empty() && !hs.open && out.max_diameter > 0 && below_chin_level) {
 			const HeadSlice& mx = out.slices[out.max_slice];
 			bool shrunk = hs.diameter < 0.8 * out.max_diameter;
 			bool turned = hs.elongation > 1.15 && mx.elongation > 1.15 && fabs(dot(hs.axis, mx.axis)) < 0.5;

@@ -85,6 +85,18 @@ TEST_CASE("characters: a ponytail does not turn the front around: aw_female_dres
 	}
 }
 
+TEST_CASE("characters: hair that narrows into the head is not the neck: aw_female_dress's skull base in the head") {
+	Character c = load_character("aw_female_dress");
+	if (!c.loaded) return;
+	skelfit_test::Fit f = fit_character(c, true);
+	REQUIRE(f.status == SKELFIT_OK);
+	// The hair's outline narrowed 10 cm below the top and widened again into the head: taken for the neck, it put
+	// the skull base 137 mm above the rig's Head joint (the top of the neck). Now 35 mm.
+	REQUIRE(c.artist.count("skullbase"));
+	CHECK(skelfit_test::distance(joint(f, "skullbase"), c.artist["skullbase"].data()) < 0.060);
+	CHECK(joint(f, "skullbase")[1] < joint(f, "skull_tip")[1] - 0.12f);
+}
+
 TEST_CASE("characters: a helmet wider than long does not turn the frame: umm_swat without hints faces +Z") {
 	Character c = load_character("umm_swat");
 	if (!c.loaded) return;
