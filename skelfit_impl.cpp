@@ -3646,27 +3646,39 @@ static bool fit_skull(Arena& arena, const HeadResult& hr, const Frame& f, SkullR
 	if (!(wsum > 0)) return false;
 	out.centroid = c * (1 / wsum);
 	Vec2 front2(dot(f.front, hr.u), dot(f.front, hr.w));
-	// Each slice's largest forward extent; the nose is the slice of the largest.
+	// Each slice's largest forward extent; the nose is the slice of the largest among those that can be the nose:
+	// a sharp protrusion (1% of H behind the extreme point, a chord under 0.3 of the slice's diameter: the noses
+	// of the MakeHuman corpus 0.13..0.19, of three characters 0.09..0.13; foreheads 0.46..0.52, a hair fringe or a
+	// hood's rim 0.4..0.6) at least 0.4 head lengths below the vertex (the nose tip lies about 0.7 head lengths
+	// below it; a fringe's tip or a hat's brim lies higher). The max diameter is the head's length here.
 	Buf<double> ext(arena);
 	if (!ext.resize(hr.slices.size())) return false;
+	const double top = f.h_max - f.h_min;
+	const Vec2 side2(-front2.y, front2.x);
 	double best = -DBL_MAX, nose_h = -1;
+	bool nose_found = false;
 	for (size_t k = 0; k < hr.slices.size(); ++k) {
 		const HeadSlice& hs = hr.slices[k];
 		ext[k] = -DBL_MAX;
 		for (uint32_t q = hs.first_point; q < hs.first_point + hs.point_count; ++q)
 			ext[k] = std::max(ext[k], dot(hr.points[q], front2));
+		if (top - hs.h < 0.4 * hr.max_diameter || !(hs.diameter > 0)) continue;
+		if (chord_width(hr, hs, front2, side2, ext[k] - 0.01 * f.height) >= 0.3 * hs.diameter) continue;
 		if (ext[k] > best) {
 			best = ext[k];
 			out.nose_slice = uint32_t(k);
+			nose_found = true;
 		}
 	}
+	for (size_t k = 0; k < hr.slices.size() && !nose_found; ++k)
+		if (ext[k] > best) best = ext[k], out.nose_slice = uint32_t(k);
 	// The nose is blunt on coarse meshes: several slices come within 0.4% of H of the largest forward extent.
 	// Take the middle one of that run (stable under tessellation) rather than the single extreme, for the
 	// occiput's circle; the joint's height is the run's heights weighted by how far each slice's extent exceeds
 	// the run's threshold, which moves continuously as slices enter or leave the run (a tilt of the up axis by
 	// 0.13 degrees moved the middle slice, and the skull base, by 6.4 mm on two MakeHuman bodies; corpus skull
 	// base 7.6 -> 7.4 mm mean with hints, 8.7 -> 6.7 without).
-	{
+	if (nose_found) {
 		const double threshold = best - 0.004 * f.height;
 		size_t lo = out.nose_slice, hi = out.nose_slice;
 		while (lo > 0 && ext[lo - 1] >= threshold) --lo;
@@ -3687,7 +3699,18 @@ static bool fit_skull(Arena& arena, const HeadResult& hr, const Frame& f, SkullR
 	for (size_t k = 0; k < hr.slices.size(); ++k)
 		face_open = face_open || (hr.slices[k].open &&
 		                          hr.slices[k].h < f.height - 0.3 * (f.height - hr.slices[hr.slices.size() - 1].h));
-	out.nose_by_feature = !face_open;
+	out.nose_by_feature = !face_open && nose_found;
+	// No nose (a stylised head, a helmet's visor, hair over the face): the skull base lies 0.74 head lengths below
+	// the vertex (the MakeHuman corpus: 0.72..0.81 of its max slice diameter), the slice nearest that height.
+	if (!face_open && !nose_found) {
+		double want = top - 0.74 * hr.max_diameter, bd = DBL_MAX;
+		for (size_t k = 0; k < hr.slices.size(); ++k)
+			if (fabs(hr.slices[k].h - want) < bd) {
+				bd = fabs(hr.slices[k].h - want);
+				out.nose_slice = uint32_t(k);
+			}
+		nose_h = want;
+	}
 	if (face_open) {
 		double want = f.height - 0.090 * f.height, bd = DBL_MAX;
 		for (size_t k = 0; k < hr.slices.size(); ++k)

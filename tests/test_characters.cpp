@@ -97,6 +97,23 @@ TEST_CASE("characters: hair that narrows into the head is not the neck: aw_femal
 	CHECK(joint(f, "skullbase")[1] < joint(f, "skull_tip")[1] - 0.12f);
 }
 
+TEST_CASE("characters: a head without a nose (hood, hair over the brow): the skull base by the head's proportions") {
+	// umw_formal's and umw_medieval's forward-most slices are a hair fringe and a hood's rim, wide protrusions
+	// high on the head: taken for the nose they put the skull base 5 cm below the top, 188 and 232 mm above the
+	// rigs' Head joints (the top of the neck). Without a sharp protrusion low enough to be a nose, the skull base
+	// is 0.74 head lengths below the vertex: 38 and 71 mm.
+	for (const char* name : {"umw_formal", "umw_medieval"}) {
+		CAPTURE(name);
+		Character c = load_character(name);
+		if (!c.loaded) return;
+		skelfit_test::Fit f = fit_character(c, true);
+		REQUIRE(f.status == SKELFIT_OK);
+		REQUIRE(c.artist.count("skullbase"));
+		CHECK(skelfit_test::distance(joint(f, "skullbase"), c.artist["skullbase"].data()) < 0.090);
+		CHECK((f.joints[SKELFIT_JOINT_SKULLBASE].flags & SKELFIT_JOINT_FLAG_FALLBACK) != 0u);
+	}
+}
+
 TEST_CASE("characters: a helmet wider than long does not turn the frame: umm_swat without hints faces +Z") {
 	Character c = load_character("umm_swat");
 	if (!c.loaded) return;
