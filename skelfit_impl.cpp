@@ -6151,11 +6151,13 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 		}
 	} else {
 		if (arena.failed) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_SPINE, report, nullptr);
-		// The pre-aligned centre line stays, marked as a fallback.
+		// The pre-aligned centre line stays, marked as a fallback; what the failed stage found on its way (its
+		// silhouette points: a dress's hem for the crotch) is not handed on to the hips.
 		for (int id = SKELFIT_JOINT_SACROILIAC; id <= SKELFIT_JOINT_VC1; ++id) {
 			sk.flags[id] |= SKELFIT_JOINT_FLAG_FALLBACK;
 			sk.confidence[id] = 0.1f;
 		}
+		spine.control_count = 0;
 	}
 
 	// Hips and limbs (§3.3).
