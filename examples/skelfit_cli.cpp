@@ -826,6 +826,17 @@ bool write_outputs(Output outputs[2], const Arguments& args, const skelfit_io::O
 		picture.joint_count = joint_count;
 		picture.report = &report;
 		picture.title = "skelfit: " + args.mesh;
+		if (adapted && !refused) {
+			const std::vector<skelfit_io::NamedJoint>& named = *adapted->skeleton;
+			std::map<std::string, int32_t> index_of;
+			for (size_t i = 0; i < named.size(); i++) index_of[named[i].name] = int32_t(i);
+			for (size_t i = 0; i < named.size(); i++) {
+				for (int k = 0; k < 3; k++) picture.user_positions.push_back(adapted->joints[i].position[k]);
+				picture.user_parents.push_back(named[i].parent.empty() ? -1 : index_of[named[i].parent]);
+				picture.user_names.push_back(named[i].name);
+			}
+			picture.title += " with " + adapted->path;
+		}
 		picture.subtitle = svg_subtitle(report);
 		if (refused) {
 			std::string detail(report.message, strnlen(report.message, sizeof(report.message)));

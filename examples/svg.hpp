@@ -33,6 +33,11 @@ struct Input {
 	const skelfit_joint* joints = nullptr; // the fitted joints
 	uint32_t joint_count = 0;
 	const skelfit_report* report = nullptr; // the fit's report (frame, seeds, points, spine); required
+	// The caller's own skeleton adapted to the mesh (-s), drawn over the fitted one: positions (xyz each), the
+	// index of each joint's parent (-1: none) and names; empty: not drawn.
+	std::vector<float> user_positions;
+	std::vector<int32_t> user_parents;
+	std::vector<std::string> user_names;
 	std::string title;                      // first heading line, e.g. the mesh's path (escaped here)
 	std::string subtitle;                   // second heading line
 };
@@ -391,6 +396,35 @@ inline void overlay(std::string& s, const Input& in, const View& view, bool labe
 		s += "</title></circle>\n";
 	}
 	s += "</g>\n";
+	// The caller's own skeleton (-s), adapted: its bones dashed, its joints as small squares.
+	size_t users = in.user_positions.size() / 3;
+	if (users) {
+		s += "<g class=\"user\">\n";
+		for (size_t i = 0; i < users && i < in.user_parents.size(); i++) {
+			int32_t parent = in.user_parents[i];
+			const float* a = &in.user_positions[3 * i];
+			if (parent < 0 || size_t(parent) >= users || !finite3(a)) continue;
+			const float* b = &in.user_positions[3 * size_t(parent)];
+			if (!finite3(b)) continue;
+			s += "<line";
+			attribute(s, "x1", view.x(a));
+			attribute(s, "y1", view.y(a));
+			attribute(s, "x2", view.x(b));
+			attribute(s, "y2", view.y(b));
+			s += "/>\n";
+		}
+		for (size_t i = 0; i < users; i++) {
+			const float* a = &in.user_positions[3 * i];
+			if (!finite3(a)) continue;
+			s += "<rect";
+			attribute(s, "x", view.x(a) - 1.8);
+			attribute(s, "y", view.y(a) - 1.8);
+			s += " width=\"3.6\" height=\"3.6\"><title>";
+			if (i < in.user_names.size()) s += escape(in.user_names[i]);
+			s += "</title></rect>\n";
+		}
+		s += "</g>\n";
+	}
 	// Characteristic points as crosses, labelled away from the spine: a point behind the vertebral joint
 	// nearest to its height gets its label on the left.
 	auto behind_spine = [&](const float* point) {
@@ -471,6 +505,18 @@ inline void legend(std::string& s, const Input& in, double x, double y) {
 	attribute(s, "y2", row - 4);
 	s += "/>\n";
 	label("bone, child to parent");
+	if (!in.user_positions.empty()) {
+		s += "<g class=\"user\"><line";
+		attribute(s, "x1", x);
+		attribute(s, "y1", row - 4);
+		attribute(s, "x2", x + 16);
+		attribute(s, "y2", row - 4);
+		s += "/><rect";
+		attribute(s, "x", x + 6.2);
+		attribute(s, "y", row - 5.8);
+		s += " width=\"3.6\" height=\"3.6\"/></g>\n";
+		label("your skeleton (-s), adapted");
+	}
 	s += "<circle class=\"seed\"";
 	attribute(s, "cx", x + 8);
 	attribute(s, "cy", row - 4);
@@ -553,6 +599,7 @@ inline Picture render(const Input& in) {
 		if (in.indices[i] < in.vertex_count) add(in.positions + 3 * size_t(in.indices[i]));
 	for (uint32_t i = 0; i < in.joint_count; i++)
 		if (in.joints[i].flags & SKELFIT_JOINT_FLAG_VALID) add(in.joints[i].position);
+	for (size_t i = 0; i + 2 < in.user_positions.size(); i += 3) add(&in.user_positions[i]);
 	for (int32_t j = 0; j < SKELFIT_JOINT_COUNT; j++)
 		if (r.prealign_mask & (uint64_t(1) << j)) add(r.prealign[j]);
 	for (uint32_t i = 0; i < std::min<uint32_t>(r.spine_control_count, SKELFIT_MAX_SPINE_CONTROL_POINTS); i++)
@@ -635,6 +682,7 @@ inline Picture render(const Input& in) {
 	     ".spine polyline{fill:none;stroke:#c2185b;stroke-width:1.2}.spine rect{fill:#c2185b}\n"
 	     ".points path{fill:none;stroke:#5e35b1;stroke-width:1.4}\n"
 	     ".slices polyline{fill:none;stroke:#00838f;stroke-width:0.8}.slices circle{fill:#00838f}\n"
+	     ".user line{stroke:#1565c0;stroke-width:1;stroke-dasharray:3 2}.user rect{fill:#1565c0}\n"
 	     ".title{font-size:15px;font-weight:bold;fill:#222}.subtitle{font-size:11px;fill:#444}\n"
 	     ".heading{font-size:13px;font-weight:bold;fill:#222}.side-note{font-size:10px;fill:#666}\n"
 	     ".key{font-size:11px;fill:#333}.note{font-size:10px;fill:#555}.label{font-size:9px;fill:#4527a0}\n"
