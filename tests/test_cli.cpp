@@ -1081,6 +1081,21 @@ TEST_CASE("cli: -s SKELETON.joints writes that skeleton adapted: its names, orde
 	      std::string::npos);
 	CHECK(json.find("{\"name\": \"prop\", \"parent\": \"mixamorig:LeftHand\", \"role\": \"none\"") != std::string::npos);
 	CHECK(json.find("\"placed\": \"rigid\"") != std::string::npos);
+	// The JSON's positions read back are the .joints output's, joint for joint, exactly (9 significant digits).
+	size_t at = json.find("\"joints\": [");
+	REQUIRE(at != std::string::npos);
+	for (size_t i = 0; i < out.size(); i++) {
+		CAPTURE(out[i].name);
+		at = json.find("\"position\": [", at);
+		REQUIRE(at != std::string::npos);
+		at += 13;
+		for (int k = 0; k < 3; k++) {
+			char* end = nullptr;
+			double v = std::strtod(json.c_str() + at, &end);
+			CHECK(float(v) == float(out[i].position[k]));
+			at = size_t(end - json.c_str()) + 1;
+		}
+	}
 	// --names: the caller's table comes first; its errors name the line.
 	std::string table = dir.write("names.txt", "# mine\nprop l_radiocarpal\nmixamorig:LeftHand none\n");
 	Result t = run(dir, "'" + mesh + "' -s '" + skeleton + "' --names '" + table + "' -o '" + json_path + "'");
