@@ -84,7 +84,7 @@ if(SKELFIT_BUILD_TESTS)
 		                                                  ${SKELFIT_DOCTEST_INCLUDE_DIR})
 	endif()
 
-	add_executable(skelfit_tests tests/test_main.cpp tests/test_api.cpp tests/test_obj.cpp tests/test_synth.cpp
+	add_executable(skelfit_tests tests/test_main.cpp tests/test_api.cpp tests/test_obj.cpp tests/test_bvh.cpp tests/test_synth.cpp
 	                             tests/test_prealign.cpp tests/test_corpus.cpp tests/test_cli.cpp tests/test_limbs.cpp tests/test_spine.cpp tests/test_adversarial.cpp tests/test_characters.cpp tests/synth.cpp)
 	target_link_libraries(skelfit_tests PRIVATE skelfit::skelfit doctest::doctest)
 	target_compile_definitions(skelfit_tests PRIVATE SKELFIT_TOOL="$<TARGET_FILE:skelfit_cli>")

@@ -28,12 +28,12 @@ LDFLAGS += $(LDSAN)
 
 LIB_OBJ := $(BUILD)/skelfit_impl.o
 SYNTH_OBJ := $(BUILD)/synth.o
-TEST_SRC := tests/test_main.cpp tests/test_api.cpp tests/test_obj.cpp tests/test_synth.cpp \
+TEST_SRC := tests/test_main.cpp tests/test_api.cpp tests/test_obj.cpp tests/test_bvh.cpp tests/test_synth.cpp \
             tests/test_prealign.cpp tests/test_corpus.cpp tests/test_cli.cpp tests/test_limbs.cpp tests/test_spine.cpp \
             tests/test_adversarial.cpp tests/test_characters.cpp
 TEST_OBJ := $(patsubst tests/%.cpp,$(BUILD)/tests/%.o,$(TEST_SRC))
 INTERNAL_INC := $(wildcard tests/internal_*.inl)
-EXAMPLE_HDR := examples/obj_io.hpp examples/svg.hpp examples/decimate.hpp
+EXAMPLE_HDR := examples/obj_io.hpp examples/bvh_io.hpp examples/svg.hpp examples/decimate.hpp
 
 .PHONY: all run test bench eval fuzz shared clean format check-doctest
 all: $(BUILD)/libskelfit.a $(BUILD)/libskelfit.so $(BUILD)/skelfit

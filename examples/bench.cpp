@@ -11,6 +11,9 @@
 // (most are refused as not human, and the refusal is what is timed); the human with a spike fan on its head is
 // fitted, and its spikes may add at most that many passes to the fit of the same human without them. A row
 // over its limit counts as a failure.
+// BVH rows (with the corpus meshes, when ../shared/data/bvh is present): reading each motion file, retargeting it
+// onto a changed rest pose (segments scaled, turned by 90 degrees, root translation scaled; examples/bvh_io.hpp),
+// writing the result and the sum, median of R runs; a file whose sum exceeds kBvhLimit counts as a failure.
 // Only the whole fit is timed ("fit" column). Time per stage cannot be measured honestly from outside the
 // library: it needs a field in skelfit_report (e.g. per-stage milliseconds) filled by skelfit_fit.
 // Exit status 0 when every fit returns SKELFIT_OK, 1 when one fails, 2 for a usage error.
@@ -28,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "examples/bvh_io.hpp"
 #include "examples/obj_io.hpp"
 #include "skelfit.hpp"
 #include "tests/adversarial.hpp"
@@ -297,6 +301,83 @@ int adversarial_rows(bool quick) {
 	return over_count;
 }
 
+// [SECTION] BVH rows
+
+const double kBvhLimit = 1.0; // seconds to read, retarget and write one motion file
+
+// Times the BVH files of data/bvh; returns the number of files that failed or were over the limit.
+int bvh_rows(const std::string& data, bool quick) {
+	using namespace skelfit_bvh;
+	printf("\nbvh rows: read, retarget onto a changed rest pose, write (median of R runs, ms); limit %.0f ms\n",
+	       1e3 * kBvhLimit);
+	printf("%-26s %7s %7s %4s %9s %9s %9s %9s %-4s\n", "file", "frames", "joints", "R", "read", "retarget", "write",
+	       "sum", "");
+	int failures = 0;
+	for (const char* name : {"01_01.bvh", "Boxing_Toes.bvh"}) {
+		std::string path = data + "/bvh/" + name;
+		if (!is_file(path)) {
+			printf("%-26s (absent: %s)\n", name, path.c_str());
+			continue;
+		}
+		int repetitions = quick ? 3 : 7;
+		std::vector<double> read, move, write, sum;
+		Bvh b;
+		std::string error;
+		for (int r = 0; r < repetitions; r++) {
+			Clock::time_point start = Clock::now();
+			if (!read_bvh_file(path.c_str(), b, error)) break;
+			double t_read = seconds_since(start);
+			// The rest pose turned by 90 degrees about x, each segment scaled by 0.8 + 0.1 * (index % 6).
+			std::vector<Vec3> rest;
+			rest_positions(b, rest);
+			Retarget how;
+			how.rotation[1][1] = how.rotation[2][2] = 0;
+			how.rotation[2][1] = 1;
+			how.rotation[1][2] = -1;
+			how.root_scale = 2;
+			std::vector<Vec3> new_rest(rest.size());
+			for (size_t j = 0; j < rest.size(); j++) {
+				Vec3 turned = {rest[j][0], -rest[j][2], rest[j][1]};
+				if (j == 0) {
+					new_rest[j] = turned;
+					continue;
+				}
+				const Vec3& p = rest[size_t(b.joints[j].parent)];
+				Vec3 segment = {rest[j][0] - p[0], -(rest[j][2] - p[2]), rest[j][1] - p[1]};
+				double f = 0.8 + 0.1 * double(j % 6);
+				const Vec3& q = new_rest[size_t(b.joints[j].parent)];
+				new_rest[j] = {q[0] + f * segment[0], q[1] + f * segment[1], q[2] + f * segment[2]};
+			}
+			start = Clock::now();
+			Bvh out;
+			if (!retarget(b, new_rest, how, out, error)) break;
+			double t_move = seconds_since(start);
+			start = Clock::now();
+			std::string text = format_bvh(out);
+			double t_write = seconds_since(start);
+			if (text.empty()) {
+				error = "format_bvh wrote nothing";
+				break;
+			}
+			read.push_back(t_read);
+			move.push_back(t_move);
+			write.push_back(t_write);
+			sum.push_back(t_read + t_move + t_write);
+		}
+		if (int(sum.size()) < repetitions) {
+			printf("%-26s failed: %s\n", name, error.c_str());
+			failures++;
+			continue;
+		}
+		bool over = median(sum) > kBvhLimit;
+		failures += over ? 1 : 0;
+		printf("%-26s %7zu %7zu %4d %9.1f %9.1f %9.1f %9.1f %-4s\n", name, b.frame_count, b.joints.size(), repetitions,
+		       1e3 * median(read), 1e3 * median(move), 1e3 * median(write), 1e3 * median(sum), over ? "OVER" : "ok");
+		fflush(stdout);
+	}
+	return failures;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -383,6 +464,7 @@ int main(int argc, char** argv) {
 		}
 	}
 
+	if (!sizes_given && !adversarial_only) failures += bvh_rows(data, quick);
 	if (!sizes_given) failures += adversarial_rows(quick);
 
 	printf("\npass = one loop over all triangles computing each area and the bounding box (median of >= 5).\n");

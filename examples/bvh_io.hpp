@@ -61,8 +61,7 @@ inline int channel_axis(Channel c) {
 }
 
 inline const char* channel_name(Channel c) {
-	static const char* const names[6] = {"Xposition", "Yposition", "Zposition",
-	                                     "Xrotation", "Yrotation", "Zrotation"};
+	static const char* const names[6] = {"Xposition", "Yposition", "Zposition", "Xrotation", "Yrotation", "Zrotation"};
 	return names[int(c)];
 }
 
@@ -287,8 +286,10 @@ inline double angle_distance(const double* a, const double* b, size_t count) {
 //   defined) the first angle keeps its `previous` value (0 without) and the last takes the rest.
 // - 1 or 2 axes, or repeated axes: the least-squares fit (maximum of trace(R^T m)), each angle shifted by whole
 //   turns to be nearest to `previous`.
-// Finite input gives finite angles (no NaN at gimbal lock).
-inline double euler_angles(const int* axes, size_t count, const Mat3& m, const double* previous, double* angles) {
+// Finite input gives finite angles (no NaN at gimbal lock). `fitted`, when not null, receives
+// euler_matrix(axes, count, angles).
+inline double euler_angles(const int* axes, size_t count, const Mat3& m, const double* previous, double* angles,
+                           Mat3* fitted = nullptr) {
 	using namespace detail;
 	bool distinct = count == 3 && axes[0] != axes[1] && axes[1] != axes[2] && axes[0] != axes[2];
 	if (distinct) {
@@ -297,11 +298,12 @@ inline double euler_angles(const int* axes, size_t count, const Mat3& m, const d
 		double cos_middle = std::hypot(m.m[a][a], m.m[a][b]);
 		double middle = std::atan2(s * m.m[a][c], cos_middle);
 		double first = 0;
-		if (cos_middle > 1e-10) first = std::atan2(-s * m.m[b][c], m.m[c][c]);
+		if (cos_middle > 1e-14) first = std::atan2(-s * m.m[b][c], m.m[c][c]);
 		else if (previous) first = radians(previous[0]);
-		// The last angle from what the first two leave: accurate near the lock too.
-		Mat3 rest = mul(mul(transpose(axis_rotation(b, degrees(middle))), transpose(axis_rotation(a, degrees(first)))),
-		                m);
+		// The last angle from what the first two leave: accurate near the lock too (an error e in the first angle
+		// leaves a residual of e times the middle angle's cosine; below 1e-14 the first angle is free).
+		Mat3 rest =
+		    mul(mul(transpose(axis_rotation(b, degrees(middle))), transpose(axis_rotation(a, degrees(first)))), m);
 		int p = (c + 1) % 3, q = (c + 2) % 3;
 		double last = std::atan2(rest.m[q][p], rest.m[p][p]);
 		double set[2][3] = {{degrees(first), degrees(middle), degrees(last)},
@@ -314,19 +316,20 @@ inline double euler_angles(const int* axes, size_t count, const Mat3& m, const d
 		}
 		for (size_t i = 0; i < 3; i++) angles[i] = set[chosen][i];
 	} else if (count > 0) {
-		// Starts: the 3-axis solution with the missing axis dropped, and the previous frame's angles.
+		// Starts: both 3-axis solutions with the missing axis dropped, and the previous frame's angles.
 		double best[3] = {0, 0, 0}, best_trace = -1e300;
-		int tries = previous ? 2 : 1;
-		for (int t = 0; t < tries; t++) {
+		for (int t = 0; t < 3; t++) {
 			double trial[3] = {0, 0, 0};
-			if (t == 0 && count == 2 && axes[0] != axes[1]) {
+			if (t < 2 && count == 2 && axes[0] != axes[1]) {
 				int full[3] = {axes[0], axes[1], 3 - axes[0] - axes[1]};
 				double three[3];
 				euler_angles(full, 3, m, nullptr, three);
-				trial[0] = three[0];
-				trial[1] = three[1];
-			} else if (t == 1) {
+				trial[0] = t ? three[0] + 180 : three[0];
+				trial[1] = t ? 180 - three[1] : three[1];
+			} else if (t == 2 && previous) {
 				for (size_t i = 0; i < count; i++) trial[i] = previous[i];
+			} else if (t > 0) {
+				continue;
 			}
 			fit_axes(axes, count, m, trial);
 			Mat3 f = euler_matrix(axes, count, trial);
@@ -342,7 +345,9 @@ inline double euler_angles(const int* axes, size_t count, const Mat3& m, const d
 		if (!previous)
 			for (size_t i = 0; i < count; i++) angles[i] = nearest_turn(angles[i], 0);
 	}
-	return rotation_angle(mul(transpose(euler_matrix(axes, count, angles)), m));
+	Mat3 f = euler_matrix(axes, count, angles);
+	if (fitted) *fitted = f;
+	return rotation_angle(mul(transpose(f), m));
 }
 
 // [SECTION] Checking
@@ -412,7 +417,8 @@ inline bool check_bvh(const Bvh& bvh, std::string& error) {
 			}
 			auto inserted = index_of.emplace(j.name, i);
 			if (!inserted.second) {
-				error = joint_label(bvh, i) + ": the name is also joint " + std::to_string(inserted.first->second) + "'s";
+				error =
+				    joint_label(bvh, i) + ": the name is also joint " + std::to_string(inserted.first->second) + "'s";
 				return false;
 			}
 		}
@@ -431,15 +437,16 @@ inline bool check_bvh(const Bvh& bvh, std::string& error) {
 			seen |= bit;
 		}
 		if (j.first_channel != channels) {
-			error = joint_label(bvh, i) + ": first_channel is " + std::to_string(j.first_channel) + ", the joints before it have " +
-			        std::to_string(channels) + " channels";
+			error = joint_label(bvh, i) + ": first_channel is " + std::to_string(j.first_channel) +
+			        ", the joints before it have " + std::to_string(channels) + " channels";
 			return false;
 		}
 		channels += j.channels.size();
 		path.push_back(int(i));
 	}
 	if (bvh.channel_count != channels) {
-		error = "channel_count is " + std::to_string(bvh.channel_count) + ", the joints have " + std::to_string(channels);
+		error =
+		    "channel_count is " + std::to_string(bvh.channel_count) + ", the joints have " + std::to_string(channels);
 		return false;
 	}
 	if (!std::isfinite(bvh.frame_time) || bvh.frame_time <= 0) {
@@ -521,9 +528,9 @@ struct BvhParser {
 	std::string& error;
 	std::vector<std::string>* warnings;
 	Phase phase = kStart;
-	std::vector<size_t> open;  // joints whose '{' has been read and whose '}' not yet, innermost last
-	int pending = -1;          // a joint declared whose '{' is still to come
-	std::vector<Open> state;   // per joint
+	std::vector<size_t> open;              // joints whose '{' has been read and whose '}' not yet, innermost last
+	int pending = -1;                      // a joint declared whose '{' is still to come
+	std::vector<Open> state;               // per joint
 	std::map<std::string, size_t> line_of; // joint name (End Sites aside) -> its line
 	std::vector<Span> tokens;
 	size_t text_size = 0, last_line = 0, frames_line = 0, declared = 0, rows = 0, extra = 0, first_extra_line = 0;
@@ -637,12 +644,14 @@ struct BvhParser {
 					if (!declare(line, i, false)) return false;
 					if (pending < 0) phase = kBody;
 				} else if (phase == kAfterRoot && equals(t, "MOTION")) {
-					if (i + 1 < tokens.size()) return fail(line, "unexpected " + quoted(tokens[i + 1]) + " after MOTION");
+					if (i + 1 < tokens.size())
+						return fail(line, "unexpected " + quoted(tokens[i + 1]) + " after MOTION");
 					phase = kFrames;
 					return true;
 				} else {
-					return fail(line, std::string(phase == kTop ? "expected ROOT" : "expected MOTION after the HIERARCHY") +
-					                      ", found " + quoted(t));
+					return fail(line,
+					            std::string(phase == kTop ? "expected ROOT" : "expected MOTION after the HIERARCHY") +
+					                ", found " + quoted(t));
 				}
 				continue;
 			}
@@ -655,7 +664,8 @@ struct BvhParser {
 				if (st.child) return fail(line, "OFFSET after the first child of " + describe(top));
 				for (int k = 0; k < 3; k++) {
 					std::string why;
-					if (++i >= tokens.size()) return fail(line, "OFFSET has " + std::to_string(k) + " numbers, needs 3");
+					if (++i >= tokens.size())
+						return fail(line, "OFFSET has " + std::to_string(k) + " numbers, needs 3");
 					if (!parse_value(tokens[i], joint.offset[k], why)) return fail(line, "OFFSET: " + why);
 				}
 				double ignored;
@@ -664,22 +674,26 @@ struct BvhParser {
 					return fail(line, "OFFSET has more than 3 numbers");
 				st.offset = true;
 			} else if (equals(t, "CHANNELS")) {
-				if (joint.end_site) return fail(line, "CHANNELS in an End Site (line " + std::to_string(joint.line) + ")");
+				if (joint.end_site)
+					return fail(line, "CHANNELS in an End Site (line " + std::to_string(joint.line) + ")");
 				if (st.channels) return fail(line, "a second CHANNELS line for " + describe(top));
 				if (st.child) return fail(line, "CHANNELS after the first child of " + describe(top));
 				if (++i >= tokens.size()) return fail(line, "CHANNELS without a count");
 				size_t count = 0;
 				const char* p = tokens[i].begin;
-				for (; p < tokens[i].end && unsigned(*p - '0') < 10 && count < 100; p++) count = count * 10 + size_t(*p - '0');
+				for (; p < tokens[i].end && unsigned(*p - '0') < 10 && count < 100; p++)
+					count = count * 10 + size_t(*p - '0');
 				if (p == tokens[i].begin || p != tokens[i].end || count > 6)
 					return fail(line, "CHANNELS count " + quoted(tokens[i]) + " is not a whole number from 0 to 6");
 				unsigned seen = 0;
 				for (size_t k = 0; k < count; k++) {
 					Channel c;
 					if (++i >= tokens.size())
-						return fail(line, "CHANNELS " + std::to_string(count) + " lists " + std::to_string(k) + " channels");
+						return fail(line,
+						            "CHANNELS " + std::to_string(count) + " lists " + std::to_string(k) + " channels");
 					if (!parse_channel(tokens[i], c)) return fail(line, "unknown channel " + quoted(tokens[i]));
-					if (seen & (1u << unsigned(c))) return fail(line, std::string("channel ") + channel_name(c) + " repeated");
+					if (seen & (1u << unsigned(c)))
+						return fail(line, std::string("channel ") + channel_name(c) + " repeated");
 					seen |= 1u << unsigned(c);
 					joint.channels.push_back(c);
 				}
@@ -698,14 +712,15 @@ struct BvhParser {
 				if (!declare(line, i, end_site)) return false;
 			} else if (equals(t, "}")) {
 				if (!need_offset(line, top)) return false;
-				if (!joint.end_site && !st.channels) warn(joint.line, describe(top) + " has no CHANNELS: it does not move");
+				if (!joint.end_site && !st.channels)
+					warn(joint.line, describe(top) + " has no CHANNELS: it does not move");
 				open.pop_back();
 				if (open.empty()) phase = kAfterRoot;
 			} else if (equals(t, "ROOT")) {
 				return fail(line, "ROOT inside " + describe(top) + " (use JOINT)");
 			} else if (equals(t, "MOTION")) {
-				return fail(line, "MOTION before the HIERARCHY is closed (" + std::to_string(open.size()) +
-				                      " '}' missing)");
+				return fail(line,
+				            "MOTION before the HIERARCHY is closed (" + std::to_string(open.size()) + " '}' missing)");
 			} else {
 				return fail(line, "unexpected " + quoted(t) + " in " + describe(top));
 			}
@@ -729,8 +744,7 @@ struct BvhParser {
 				return true;
 			}
 		}
-		return fail(line, "expected 'Frames: N' (a whole number of frames), found " +
-		                      skelfit_io::detail::quoted(p, e));
+		return fail(line, "expected 'Frames: N' (a whole number of frames), found " + skelfit_io::detail::quoted(p, e));
 	}
 
 	// "Frame Time: T", also "Frame Time:T", "Frame  Time:\tT", "FrameTime: T"; T a positive number of seconds.
@@ -772,13 +786,14 @@ struct BvhParser {
 			if (q != t.end || !std::isfinite(values[n])) {
 				std::string why;
 				parse_value(t, values[n], why);
-				return fail(line, "frame " + std::to_string(rows + 1) + ", value " + std::to_string(n + 1) + ": " + why);
+				return fail(line,
+				            "frame " + std::to_string(rows + 1) + ", value " + std::to_string(n + 1) + ": " + why);
 			}
 			n++;
 		}
 		if (n != channels)
-			return fail(line, "frame " + std::to_string(rows + 1) + " has " + std::to_string(n) + " values, the CHANNELS add up to " +
-			                      std::to_string(channels));
+			return fail(line, "frame " + std::to_string(rows + 1) + " has " + std::to_string(n) +
+			                      " values, the CHANNELS add up to " + std::to_string(channels));
 		rows++;
 		return true;
 	}
@@ -821,25 +836,32 @@ struct BvhParser {
 	bool finish() {
 		size_t line = last_line;
 		switch (phase) {
-		case kStart: return fail(line, "no HIERARCHY (empty file)");
-		case kTop: return fail(line, "no ROOT after HIERARCHY");
+		case kStart:
+			return fail(line, "no HIERARCHY (empty file)");
+		case kTop:
+			return fail(line, "no ROOT after HIERARCHY");
 		case kBody:
 			return fail(line, "the file ends inside the HIERARCHY (" + std::to_string(open.size() + (pending >= 0)) +
 			                      " '}' missing)");
-		case kAfterRoot: return fail(line, "no MOTION section after the HIERARCHY");
-		case kFrames: return fail(line, "no 'Frames:' line after MOTION");
-		case kFrameTime: return fail(line, "no 'Frame Time:' line after 'Frames:'");
-		case kRows: break;
+		case kAfterRoot:
+			return fail(line, "no MOTION section after the HIERARCHY");
+		case kFrames:
+			return fail(line, "no 'Frames:' line after MOTION");
+		case kFrameTime:
+			return fail(line, "no 'Frame Time:' line after 'Frames:'");
+		case kRows:
+			break;
 		}
 		if (out.channel_count == 0) rows = declared;
 		if (rows < declared)
-			return fail(frames_line, "'Frames: " + std::to_string(declared) + "' but the file has " + std::to_string(rows) +
-			                             " motion rows (it ends at line " + std::to_string(last_line) + ")");
+			return fail(frames_line, "'Frames: " + std::to_string(declared) + "' but the file has " +
+			                             std::to_string(rows) + " motion rows (it ends at line " +
+			                             std::to_string(last_line) + ")");
 		out.frame_count = rows;
 		if (extra)
 			warn(first_extra_line, std::to_string(extra) + " motion row" + (extra > 1 ? "s" : "") + " after the " +
-			                           std::to_string(declared) + " that 'Frames:' (line " + std::to_string(frames_line) +
-			                           ") declares: ignored");
+			                           std::to_string(declared) + " that 'Frames:' (line " +
+			                           std::to_string(frames_line) + ") declares: ignored");
 		return true;
 	}
 };
@@ -865,9 +887,8 @@ inline bool parse_bvh(const char* text, size_t size, const char* name, Bvh& out,
 		text = skelfit_io::detail::skip_bom(text, size);
 		detail::BvhParser parser(name, out, error, warnings);
 		parser.text_size = size;
-		bool ok = skelfit_io::detail::for_each_line(text, size, [&](size_t line, const char* p, const char* e) {
-			return parser.line(line, p, e);
-		});
+		bool ok = skelfit_io::detail::for_each_line(
+		    text, size, [&](size_t line, const char* p, const char* e) { return parser.line(line, p, e); });
 		if (ok && parser.finish()) return true;
 	} catch (const std::bad_alloc&) {
 		error = std::string("out of memory reading ") + (name ? name : "<input>");
@@ -904,9 +925,9 @@ namespace detail {
 // v in C-locale text: the shortest that reads back as the same double (digits 0), or `digits` significant ones.
 inline void append_number(std::string& s, double v, int digits) {
 	char buffer[64];
-	std::to_chars_result r = digits > 0 ? std::to_chars(buffer, buffer + sizeof(buffer), v,
-	                                                    std::chars_format::general, digits)
-	                                    : std::to_chars(buffer, buffer + sizeof(buffer), v);
+	std::to_chars_result r = digits > 0
+	                             ? std::to_chars(buffer, buffer + sizeof(buffer), v, std::chars_format::general, digits)
+	                             : std::to_chars(buffer, buffer + sizeof(buffer), v);
 	s.append(buffer, r.ec == std::errc() ? r.ptr : buffer);
 }
 
@@ -978,7 +999,8 @@ inline Vec3 joint_translation(const Joint& joint, const double* row) {
 	Vec3 t = {joint.offset[0], joint.offset[1], joint.offset[2]};
 	if (row)
 		for (size_t k = 0; k < joint.channels.size(); k++)
-			if (!is_rotation(joint.channels[k])) t[size_t(channel_axis(joint.channels[k]))] = row[joint.first_channel + k];
+			if (!is_rotation(joint.channels[k]))
+				t[size_t(channel_axis(joint.channels[k]))] = row[joint.first_channel + k];
 	return t;
 }
 
@@ -989,7 +1011,8 @@ inline Mat3 joint_rotation(const Joint& joint, const double* row) {
 	if (row)
 		for (size_t k = 0; k < joint.channels.size(); k++)
 			if (is_rotation(joint.channels[k]))
-				r = detail::mul(r, detail::axis_rotation(channel_axis(joint.channels[k]), row[joint.first_channel + k]));
+				r = detail::mul(r,
+				                detail::axis_rotation(channel_axis(joint.channels[k]), row[joint.first_channel + k]));
 	return r;
 }
 
@@ -1273,10 +1296,11 @@ inline bool retarget(const Bvh& src, const std::vector<Vec3>& new_rest, const Re
 				double angles[3] = {0, 0, 0}, previous[3] = {0, 0, 0};
 				if (previous_row)
 					for (size_t i = 0; i < l.rotations; i++) previous[i] = previous_row[l.rotation_channel[i]];
-				double residual = euler_angles(l.axes, l.rotations, local, previous_row ? previous : nullptr, angles);
+				Mat3 fitted;
+				double residual =
+				    euler_angles(l.axes, l.rotations, local, previous_row ? previous : nullptr, angles, &fitted);
 				rotation_residual[j] = std::max(rotation_residual[j], residual);
 				for (size_t i = 0; i < l.rotations; i++) out_row[l.rotation_channel[i]] = angles[i];
-				Mat3 fitted = euler_matrix(l.axes, l.rotations, angles);
 				achieved[j] = parent < 0 ? fitted : mul(achieved[size_t(parent)], fitted);
 				// Position channels: the root's world position; others' displacement from their OFFSET.
 				if (joint.channels.size() == l.rotations) continue;
@@ -1372,7 +1396,8 @@ inline bool direction_errors(const Bvh& src, const Bvh& out, const double rotati
 			              norm(bone_vector(out_rest, children[j], j)) > out_zero;
 			if (j == 0) continue;
 			size_t p = size_t(src.joints[j].parent);
-			has_segment[j] = norm(sub(src_rest[j], src_rest[p])) > src_zero && norm(sub(out_rest[j], out_rest[p])) > out_zero;
+			has_segment[j] =
+			    norm(sub(src_rest[j], src_rest[p])) > src_zero && norm(sub(out_rest[j], out_rest[p])) > out_zero;
 		}
 		std::vector<Mat3> rotation_src, rotation_out;
 		std::vector<Vec3> position_src, position_out;
