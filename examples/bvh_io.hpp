@@ -354,15 +354,15 @@ inline double euler_angles(const int* axes, size_t count, const Mat3& m, const d
 
 namespace detail {
 
-// A joint name that format_bvh can write and parse_bvh reads back the same: not empty, no control characters,
-// no space at either end or two in a row, no '{' token at its end.
+// A joint name that format_bvh can write and parse_bvh reads back the same: not empty, no control characters or
+// braces, no space at either end or two in a row.
 inline bool valid_name(const std::string& name) {
 	if (name.empty() || name.front() == ' ' || name.back() == ' ') return false;
 	for (size_t i = 0; i < name.size(); i++) {
-		if ((unsigned char)name[i] < 0x20 || name[i] == 0x7f) return false;
+		if ((unsigned char)name[i] < 0x20 || name[i] == 0x7f || name[i] == '{' || name[i] == '}') return false;
 		if (name[i] == ' ' && name[i + 1] == ' ') return false;
 	}
-	return name != "{" && !(name.size() >= 2 && name.compare(name.size() - 2, 2, " {") == 0);
+	return true;
 }
 
 inline std::string joint_label(const Bvh& bvh, size_t j) {
@@ -412,7 +412,8 @@ inline bool check_bvh(const Bvh& bvh, std::string& error) {
 		}
 		if (!j.end_site) {
 			if (!detail::valid_name(j.name)) {
-				error = joint_label(bvh, i) + ": not a name that can be written (empty, control characters, spaces)";
+				error = joint_label(bvh, i) +
+				        ": not a name that can be written (empty, control characters, braces, spaces)";
 				return false;
 			}
 			auto inserted = index_of.emplace(j.name, i);
@@ -521,6 +522,7 @@ struct BvhParser {
 	enum Phase { kStart, kTop, kBody, kAfterRoot, kFrames, kFrameTime, kRows };
 	struct Open {
 		bool offset = false, channels = false, child = false;
+		size_t end_sites = 0;
 	};
 
 	const char* name;
@@ -567,35 +569,22 @@ struct BvhParser {
 		joint.first_channel = out.channel_count;
 		bool brace = false;
 		if (end_site) {
-			if (i + 1 < tokens.size() && equals_nocase(tokens[i + 1].begin, tokens[i + 1].end, "Site{")) brace = true;
-			else if (i + 1 >= tokens.size() || !equals_nocase(tokens[i + 1].begin, tokens[i + 1].end, "Site"))
+			if (i + 1 >= tokens.size() || !equals_nocase(tokens[i + 1].begin, tokens[i + 1].end, "Site"))
 				return fail(line, "expected 'End Site'");
 			i++;
-			const std::string& parent_name = out.joints[size_t(parent)].name;
-			joint.name = parent_name + "_End";
-			for (int n = 2; n < 1000000; n++) {
-				bool taken = false;
-				for (size_t k = out.joints.size(); k-- > size_t(parent) + 1 && !taken;)
-					taken = out.joints[k].parent == parent && out.joints[k].name == joint.name;
-				if (!taken) break;
-				joint.name = parent_name + "_End" + std::to_string(n);
-			}
+			size_t number = ++state[size_t(parent)].end_sites;
+			joint.name = out.joints[size_t(parent)].name + "_End" + (number > 1 ? std::to_string(number) : "");
 		} else {
 			const char* keyword = parent < 0 ? "ROOT" : "JOINT";
 			for (i++; i < tokens.size(); i++) {
 				Span t = tokens[i];
-				if (equals(t, "{")) {
-					brace = true;
+				if (equals(t, "{") || equals(t, "}")) {
+					brace = equals(t, "{");
+					if (!brace) i--; // "JOINT }": no name, the '}' is an error of its own
 					break;
 				}
-				bool glued = t.end - t.begin > 1 && t.end[-1] == '{'; // "Hips{"
-				if (glued) t.end--;
 				if (!joint.name.empty()) joint.name += ' ';
 				joint.name.append(t.begin, t.end);
-				if (glued) {
-					brace = true;
-					break;
-				}
 			}
 			if (i >= tokens.size()) i = tokens.size() - 1;
 			if (joint.name.empty()) return fail(line, std::string(keyword) + " without a name");
@@ -801,10 +790,13 @@ struct BvhParser {
 	bool line(size_t number, const char* p, const char* e) {
 		last_line = number;
 		if (phase <= kAfterRoot) {
+			// Words, and each brace a token of its own ("Hips{", "}}" and "0}" are two tokens).
 			tokens.clear();
 			for (p = skelfit_io::detail::skip_space(p, e); p < e; p = skelfit_io::detail::skip_space(p, e)) {
 				const char* t = p;
-				p = skelfit_io::detail::skip_token(p, e);
+				if (*p == '{' || *p == '}') p++;
+				else
+					while (p < e && !skelfit_io::detail::is_space(*p) && *p != '{' && *p != '}') p++;
 				tokens.push_back({t, p});
 			}
 			return hierarchy_line(number);
@@ -935,8 +927,8 @@ inline void append_number(std::string& s, double v, int digits) {
 
 // The BVH text of `bvh` (which must pass check_bvh; otherwise, or out of memory, the result is empty): the same
 // hierarchy, names, OFFSETs, channels in their order (names in the standard case), frame count and frame time,
-// tab-indented with LF line ends. Numbers: significant_digits 0 writes each as the shortest text that reads back
-// as the same double, so that parse_bvh(format_bvh(b)) == b exactly; 1 to 17 rounds to that many significant
+// tab-indented (up to 32 levels) with LF line ends. Numbers: significant_digits 0 writes each as the shortest text that
+// reads back as the same double, so that parse_bvh(format_bvh(b)) == b exactly; 1 to 17 rounds to that many significant
 // digits (9 keeps angles to about 1e-6 degree at 180 degrees and makes a smaller file).
 inline std::string format_bvh(const Bvh& bvh, int significant_digits = 0) {
 	std::string error;
@@ -947,17 +939,18 @@ inline std::string format_bvh(const Bvh& bvh, int significant_digits = 0) {
 		s.reserve(bvh.values.size() * 12 + bvh.joints.size() * 80 + 64);
 		s += "HIERARCHY\n";
 		std::vector<size_t> open;
+		const size_t max_indent = 32; // tabs: deeper levels are not indented further (the text stays linear in size)
 		auto close_to = [&](int parent) {
 			while (!open.empty() && int(open.back()) != parent) {
 				open.pop_back();
-				s.append(open.size(), '\t');
+				s.append(std::min(open.size(), max_indent), '\t');
 				s += "}\n";
 			}
 		};
 		for (size_t i = 0; i < bvh.joints.size(); i++) {
 			const Joint& j = bvh.joints[i];
 			close_to(j.parent);
-			std::string indent(open.size(), '\t');
+			std::string indent(std::min(open.size(), max_indent), '\t');
 			s += indent;
 			s += j.end_site ? std::string("End Site") : (j.parent < 0 ? "ROOT " : "JOINT ") + j.name;
 			s += "\n" + indent + "{\n" + indent + "\tOFFSET";

@@ -402,6 +402,8 @@ TEST_CASE("bvh: broken files are refused with a message that names the line") {
 	    {replaced(6, "JOINT Hips"), 6, "joint 'Hips' repeated (first on line 2)"},
 	    {replaced(2, "ROOT"), 2, "ROOT without a name"},
 	    {replaced(6, "JOINT Ch\x01st"), 6, "joint name with a control character"},
+	    {replaced(6, "JOINT Ch{st"), 6, "unexpected 'st' in JOINT 'Ch' (line 6)"},
+	    {replaced(6, "JOINT Chest }"), 6, "expected '{' after JOINT 'Chest' (line 6), found '}'"},
 	    {replaced(12, "OFFSET 0 5 0\nCHANNELS 1 Xrotation"), 13, "CHANNELS in an End Site (line 10)"},
 	    {replaced(12, "OFFSET 0 5 0\nJOINT x"), 13, "a JOINT inside an End Site (line 10)"},
 	    {replaced(7, "OFFSET 0 10 0"), 7, "expected '{' after JOINT 'Chest' (line 6), found 'OFFSET'"},
@@ -448,6 +450,68 @@ TEST_CASE("bvh: broken files are refused with a message that names the line") {
 	CHECK(empty.error == "t.bvh: no HIERARCHY (empty file)");
 	Parsed unnamed = parse("\n\n", nullptr);
 	CHECK(unnamed.error == "<input>:2: no HIERARCHY (empty file)");
+}
+
+TEST_CASE("bvh: random edits of a valid file are read or refused with a message naming the file, never a crash") {
+	std::string base = join(base_lines);
+	const char alphabet[] =
+	    "{}\n\r\t 0123456789.-+eE:HIERARCHYROOTJOINTEndSiteOFFSETCHANNELSXYZpositionrotationMOTIONFrames";
+	Rng rng(23);
+	size_t read = 0, refused = 0;
+	for (int trial = 0; trial < 4000; trial++) {
+		std::string text = base;
+		for (size_t edits = 1 + rng.below(4); edits > 0; edits--) {
+			size_t at = rng.below(text.size() + 1);
+			char c = alphabet[rng.below(sizeof(alphabet) - 1)];
+			switch (rng.below(4)) {
+			case 0:
+				text.insert(text.begin() + long(at), c);
+				break;
+			case 1:
+				if (at < text.size()) text.erase(at, 1 + rng.below(8));
+				break;
+			case 2:
+				if (at < text.size()) text[at] = c;
+				break;
+			default:
+				text.insert(at, text.substr(rng.below(text.size()), rng.below(30)));
+				break;
+			}
+		}
+		Parsed p = parse(text);
+		if (p.ok) {
+			std::string error;
+			CHECK_MESSAGE(skelfit_bvh::check_bvh(p.bvh, error), error);
+			Parsed again = parse(skelfit_bvh::format_bvh(p.bvh));
+			REQUIRE_MESSAGE(again.ok, again.error);
+			check_same(p.bvh, again.bvh, 0);
+			read++;
+		} else {
+			CHECK(p.error.rfind("t.bvh", 0) == 0);
+			CHECK(p.bvh.joints.empty());
+			refused++;
+		}
+	}
+	MESSAGE("random edits: ", read, " read, ", refused, " refused");
+	CHECK(read > 50);
+	CHECK(refused > 1000);
+}
+
+TEST_CASE("bvh: a deep hierarchy and many End Sites read and write in linear time") {
+	std::string text = "HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n";
+	const size_t depth = 20000;
+	for (size_t i = 0; i < depth; i++) text += "JOINT j" + std::to_string(i) + " { OFFSET 0 1 0 CHANNELS 0\n";
+	for (size_t i = 0; i < 20000; i++) text += "End Site { OFFSET 1 0 0 }\n";
+	text += std::string(depth + 1, '}') + "\nMOTION\nFrames: 1\nFrame Time: 1\n30\n";
+	Parsed p = parse(text);
+	REQUIRE_MESSAGE(p.ok, p.error);
+	CHECK(p.bvh.joints.size() == 1 + depth + 20000);
+	CHECK(p.bvh.joints.back().name == "j19999_End20000");
+	std::string written = skelfit_bvh::format_bvh(p.bvh);
+	CHECK(written.size() < 400 * p.bvh.joints.size()); // 32 tabs at most, not 20000
+	Parsed again = parse(written);
+	REQUIRE_MESSAGE(again.ok, again.error);
+	check_same(p.bvh, again.bvh, 0);
 }
 
 TEST_CASE("bvh: more motion rows than declared are ignored with a warning, blank lines skipped") {
@@ -536,7 +600,7 @@ TEST_CASE("bvh: format_bvh writes the layout that was read, and nothing for an i
 	    {[](Bvh& b) { b.values[3] = NAN; }, "frame 0, channel 3: not a finite number"},
 	    {[](Bvh& b) { b.joints[1].name = "Hips"; }, "joint 1 'Hips': the name is also joint 0's"},
 	    {[](Bvh& b) { b.joints[1].name = "a\nb"; },
-	     "joint 1 'a\nb': not a name that can be written (empty, control characters, spaces)"},
+	     "joint 1 'a\nb': not a name that can be written (empty, control characters, braces, spaces)"},
 	    {[](Bvh& b) { b.joints[1].channels[2] = Channel::Zrotation; }, "joint 1 'Chest': channel Zrotation repeated"},
 	    {[](Bvh& b) { b.joints[2].channels.push_back(Channel::Xrotation); },
 	     "joint 2 'Chest_End': an End Site has no channels"},
