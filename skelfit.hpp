@@ -449,9 +449,15 @@ typedef struct skelfit_adapt_options {
 	const skelfit_name_role* names; /* the caller's name -> role table, or NULL */
 	size_t name_count;
 	skelfit_allocator allocator; /* as in skelfit_options */
+	/* The skeleton's up axis in its own frame; (0,0,0) = the coordinate axis nearest its own up (from its feet to
+	 * its head) when within 25 degrees of it (skeletons are authored with an axis up: +Y in BVH), else that up. */
+	float skeleton_up[3];
+	/* The mesh's up; (0,0,0) = skelfit_fit_adapt: the fit's (report.frame.up); skelfit_adapt: the fitted joints'. */
+	float mesh_up[3];
 } skelfit_adapt_options;
 
-/* Written on success and on failure, whatever it held. */
+/* Written on success and on failure, whatever it held. rotation turns the skeleton's up onto the mesh's and its
+ * left (from its hips and shoulders), kept horizontal, onto the mesh's left. */
 typedef struct skelfit_adapt_report {
 	uint32_t struct_size; /* written by the library: sizeof(skelfit_adapt_report) */
 	int32_t status;

@@ -6938,11 +6938,38 @@ static double limb_length(const Vec3* at, const bool* has, int32_t first, int n)
 
 // Source -> mesh: rotation between the body frames, scale from the legs (hip-knee-ankle) of the sides both
 // have, else the arms, else the frames' spans; translation matching the frames' centres.
-static bool skeleton_similarity(const Vec3* src, const bool* src_has, const Vec3* dst, Similarity& out) {
+// A frame turned so that its up is `up` (unit), left kept as near as it can be.
+static void set_up(BodyFrame& f, Vec3 up) {
+	f.up = up;
+	Vec3 left = f.left - up * dot(f.left, up);
+	if (length(left) < 1e-9) left = any_orthogonal(up);
+	f.left = normalize(left);
+	f.front = cross(f.left, f.up);
+}
+
+// The coordinate axis nearest a skeleton's own up, where it lies within 25 degrees of it: skeletons are authored
+// with an axis up (+Y in BVH, +Z in 3ds Max), and a rest pose that leans (CMU's: 5.5 degrees from its head over
+// its ankles) must not tilt the motion by as much.
+static Vec3 snapped_up(Vec3 up) {
+	for (int k = 0; k < 3; ++k)
+		for (double sign : {1.0, -1.0}) {
+			Vec3 axis;
+			axis[k] = sign;
+			if (dot(axis, up) > cos(25.0 * kPi / 180)) return axis;
+		}
+	return up;
+}
+
+// Source -> mesh. Up: the caller's (skelfit_adapt_options), else the source's own, snapped to an axis; for the
+// mesh, the fit's up (the gravity the resting plane gave), else the fitted joints'.
+static bool skeleton_similarity(const Vec3* src, const bool* src_has, const Vec3* dst, const Vec3* src_up,
+                                const Vec3* dst_up, Similarity& out) {
 	bool all[SKELFIT_JOINT_COUNT];
 	for (int i = 0; i < SKELFIT_JOINT_COUNT; ++i) all[i] = src_has[i];
 	BodyFrame a = skeleton_frame(src, src_has), b = skeleton_frame(dst, all);
 	if (!a.ok || !b.ok) return false;
+	set_up(a, src_up ? *src_up : snapped_up(a.up));
+	if (dst_up) set_up(b, *dst_up);
 	out.rotation = mat_mul(mat_from_columns(b.left, b.up, b.front), mat_transpose(mat_from_columns(a.left, a.up, a.front)));
 	double ls = 0, ld = 0;
 	const int32_t firsts[4][2] = {{SKELFIT_JOINT_L_HIP, 3}, {SKELFIT_JOINT_R_HIP, 3}, {SKELFIT_JOINT_L_SHOULDER, 3},
@@ -7223,7 +7250,7 @@ static int32_t read_adapt_options(const skelfit_adapt_options* in, skelfit_adapt
 	memset(&out, 0, sizeof(out));
 	if (!in) return SKELFIT_OK;
 	const size_t known[] = {offsetof(skelfit_adapt_options, names), offsetof(skelfit_adapt_options, allocator),
-	                        sizeof(skelfit_adapt_options)};
+	                        offsetof(skelfit_adapt_options, skeleton_up), sizeof(skelfit_adapt_options)};
 	size_t size = in->struct_size ? in->struct_size : sizeof(skelfit_adapt_options);
 	if (size > sizeof(skelfit_adapt_options)) {
 		if (size > kMaxOptionsSize || size % alignof(skelfit_adapt_options) != 0) return SKELFIT_ERROR_STRUCT_SIZE;
@@ -7231,11 +7258,12 @@ static int32_t read_adapt_options(const skelfit_adapt_options* in, skelfit_adapt
 		for (size_t i = 0; i < size - sizeof(skelfit_adapt_options); ++i)
 			if (extra[i]) return SKELFIT_ERROR_STRUCT_SIZE;
 		size = sizeof(skelfit_adapt_options);
-	} else if (std::find(known, known + 3, size) == known + 3) {
+	} else if (std::find(known, known + 4, size) == known + 4) {
 		return SKELFIT_ERROR_STRUCT_SIZE;
 	}
 	memcpy(&out, in, size);
 	if (out.flags & ~uint32_t(SKELFIT_ADAPT_SEED_FIT)) return SKELFIT_ERROR_INVALID_OPTIONS;
+	if (!finite3(out.skeleton_up) || !finite3(out.mesh_up)) return SKELFIT_ERROR_NON_FINITE;
 	if ((out.allocator.allocate == nullptr) != (out.allocator.deallocate == nullptr))
 		return SKELFIT_ERROR_INVALID_OPTIONS;
 	if (out.name_count && !out.names) return SKELFIT_ERROR_NULL_ARGUMENT;
@@ -7406,9 +7434,17 @@ static int32_t resolve_roles(Arena& arena, AdaptJoint* js, const skelfit_user_jo
 	return SKELFIT_OK;
 }
 
+// An optional up vector of the options: zero = absent.
+static bool read_up(const float* v, Vec3& out) {
+	Vec3 u(v[0], v[1], v[2]);
+	if (!(length(u) > 0)) return false;
+	out = normalize(u);
+	return true;
+}
+
 static int32_t adapt(skelfit_adapted_joint* out, const skelfit_user_joint* in, size_t count,
                      const skelfit_joint* fitted, uint32_t fitted_count, const skelfit_adapt_options* options_in,
-                     skelfit_adapt_report* report) {
+                     skelfit_adapt_report* report, const Vec3* mesh_up = nullptr) {
 	if (report) {
 		memset(report, 0, sizeof(*report));
 		report->struct_size = sizeof(skelfit_adapt_report);
@@ -7466,7 +7502,11 @@ static int32_t adapt(skelfit_adapted_joint* out, const skelfit_user_joint* in, s
 		role_index[r] = int32_t(i);
 	}
 	Similarity sim;
-	if (!skeleton_similarity(src_role, src_has, dst_role, sim))
+	Vec3 up_src, up_dst;
+	bool has_src_up = read_up(opt.skeleton_up, up_src), has_dst_up = read_up(opt.mesh_up, up_dst);
+	if (!has_dst_up && mesh_up) up_dst = *mesh_up, has_dst_up = true;
+	if (!skeleton_similarity(src_role, src_has, dst_role, has_src_up ? &up_src : nullptr,
+	                         has_dst_up ? &up_dst : nullptr, sim))
 		return adapt_fail(report, SKELFIT_ERROR_INVALID_SKELETON,
 		                  "the skeleton needs roles for both hips or both shoulders, and a joint above and one below them");
 	Column col;
@@ -7579,13 +7619,17 @@ static int32_t fit_adapt(skelfit_adapted_joint* out, const skelfit_user_joint* i
 		}
 	}
 	uint32_t fitted_count = 0;
+	skelfit_report own_report;
+	skelfit_report* rep = fit_report ? fit_report : &own_report;
 	st = fit(fitted, SKELFIT_JOINT_COUNT, &fitted_count, indices, index_count, positions, vertex_count, stride,
-	         seed_count ? seeds : nullptr, seed_count, options, fit_report);
+	         seed_count ? seeds : nullptr, seed_count, options, rep);
+	const float* fit_report_up = rep->frame.up;
 	if (st != SKELFIT_OK) {
 		memset(out, 0, count * sizeof(*out));
 		return adapt_fail(adapt_report, st, "the fit failed (see the fit report)");
 	}
-	return adapt(out, in, count, fitted, fitted_count, adapt_options, adapt_report);
+	Vec3 up(fit_report_up[0], fit_report_up[1], fit_report_up[2]);
+	return adapt(out, in, count, fitted, fitted_count, adapt_options, adapt_report, length(up) > 0 ? &up : nullptr);
 }
 
 } // namespace skelfit

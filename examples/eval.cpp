@@ -7,7 +7,7 @@
 //   tessellation  the paper's Table 1: each tessellation's result against the ~27k-triangle result of the same
 //                 body, for the corpus groups (plus meshes subdivided and decimated here from male_average) and
 //                 for synthetic humans at 1.5k..200k triangles.
-//     skelfit_eval [--data DIR] [--joint NAME]... [--section corpus|pose|tessellation|all] [--quiet]
+//     skelfit_eval [--data DIR] [--joint NAME]... [--section corpus|characters|pose|tessellation|adapt|all] [--quiet]
 // Exit status 0 also when the data folder is absent (the corpus parts are skipped); 1 when a data file exists
 // but cannot be read; 2 for a usage error.
 //
@@ -27,6 +27,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "examples/bvh_io.hpp"
 #include "examples/decimate.hpp"
 #include "examples/obj_io.hpp"
 #include "skelfit.hpp"
@@ -1126,7 +1127,7 @@ size_t evaluate_characters(const std::string& dir, bool quiet) {
 }
 
 const char* const usage_text =
-    "usage: skelfit_eval [--data DIR] [--joint NAME]... [--section corpus|characters|pose|tessellation|all] "
+    "usage: skelfit_eval [--data DIR] [--joint NAME]... [--section corpus|characters|pose|tessellation|adapt|all] "
     "[--quiet] [--save-meshes DIR]\n";
 
 int usage_error(const std::string& message) {
@@ -1134,6 +1135,209 @@ int usage_error(const std::string& message) {
 	return 2;
 }
 
+
+// [SECTION] adapt: the caller's own skeleton adapted to a mesh (issue 16)
+
+struct AdaptRun {
+	int32_t status = -1;
+	std::vector<skelfit_adapted_joint> out;
+	skelfit_adapt_report report = {};
+	skelfit_report fit = {};
+	skelfit_joint fitted[SKELFIT_JOINT_COUNT] = {};
+};
+
+AdaptRun adapt_to(const skelfit_io::ObjMesh& mesh, const std::vector<skelfit_user_joint>& skeleton) {
+	AdaptRun r;
+	r.out.resize(skeleton.size());
+	r.status = skelfit_fit_adapt(r.out.data(), skeleton.data(), skeleton.size(), r.fitted, mesh.indices.data(),
+	                             mesh.indices.size(), mesh.positions.data(), mesh.positions.size() / 3, 12, nullptr,
+	                             nullptr, &r.fit, &r.report);
+	return r;
+}
+
+// The BVH skeletons of DIR/bvh onto DIR/makehuman/corpus/male_average: rest-pose limb joints against the truth,
+// every bone's world direction in every frame against the original motion's; MakeHuman's skeletons of the other
+// corpus bodies onto male_average; the characters' rigs' roles against their .map files. Returns unreadable files.
+size_t evaluate_adaption(const std::string& data, bool quiet) {
+	size_t unreadable = 0;
+	std::string corpus = data + "/makehuman/corpus/";
+	skelfit_io::ObjMesh mesh;
+	std::vector<skelfit_io::NamedJoint> truth_joints;
+	std::string error;
+	if (!skelfit_io::read_obj_file((corpus + "male_average.obj").c_str(), mesh, error) ||
+	    !skelfit_io::read_joints_file((corpus + "male_average.hanim.joints").c_str(), truth_joints, error)) {
+		fprintf(stderr, "skelfit_eval: %s\n", error.c_str());
+		return 1;
+	}
+	std::map<std::string, std::vector<double>> truth;
+	for (const auto& t : truth_joints) truth[t.name] = {t.position[0], t.position[1], t.position[2]};
+	static const int32_t limbs[] = {SKELFIT_JOINT_L_HIP,      SKELFIT_JOINT_R_HIP,        SKELFIT_JOINT_L_KNEE,
+	                                SKELFIT_JOINT_R_KNEE,     SKELFIT_JOINT_L_TALOCRURAL, SKELFIT_JOINT_R_TALOCRURAL,
+	                                SKELFIT_JOINT_L_SHOULDER, SKELFIT_JOINT_R_SHOULDER,   SKELFIT_JOINT_L_ELBOW,
+	                                SKELFIT_JOINT_R_ELBOW,    SKELFIT_JOINT_L_RADIOCARPAL, SKELFIT_JOINT_R_RADIOCARPAL};
+	printf("\nAdaption of your own skeleton (skelfit_fit_adapt) onto male_average\n");
+	printf("(limbs: hips, knees, ankles, shoulders, elbows, wrists of the written BVH's rest pose against the truth:\n"
+	       " mean and max with the root placed on the truth's, and the mean as written, which is the fit's own;\n"
+	       " directions: the largest angle over all frames between a bone's world direction and the original\n"
+	       " motion's turned into the mesh's frame: bones = joint to the mean of its children, as Blender draws\n"
+	       " them; segments = parent to each child; branched = segments from joints with several children)\n\n");
+	printf("%-18s %-14s %6s %5s %5s %5s | %6s %6s %7s | %8s %8s %8s | %s\n", "skeleton", "convention", "joints",
+	       "role", "spine", "rigid", "limbs", "max", "written", "bones", "segments", "branched", "frames");
+	std::vector<std::string> files;
+	for (const char* f : {"01_01.bvh", "Boxing_Toes.bvh"}) files.push_back(f);
+	for (const std::string& f : files) {
+		skelfit_bvh::Bvh motion;
+		if (!skelfit_bvh::read_bvh_file((data + "/bvh/" + f).c_str(), motion, error)) {
+			fprintf(stderr, "skelfit_eval: %s\n", error.c_str());
+			unreadable++;
+			continue;
+		}
+		std::vector<skelfit_bvh::Vec3> rest;
+		skelfit_bvh::rest_positions(motion, rest);
+		std::vector<skelfit_user_joint> user(motion.joints.size());
+		for (size_t i = 0; i < motion.joints.size(); i++) {
+			user[i].name = motion.joints[i].name.c_str();
+			user[i].role = SKELFIT_ROLE_FROM_NAME;
+			user[i].parent = motion.joints[i].parent;
+			for (int k = 0; k < 3; k++) user[i].position[k] = float(rest[i][size_t(k)]);
+		}
+		AdaptRun a = adapt_to(mesh, user);
+		if (a.status != SKELFIT_OK) {
+			printf("%-18s adaption failed: %s (%s)\n", f.c_str(), skelfit_status_string(a.status), a.report.message);
+			continue;
+		}
+		// The motion retargeted as the CLI does it, then its rest pose read off the written file.
+		skelfit_bvh::Retarget rt;
+		for (int i = 0; i < 3; i++)
+			for (int k = 0; k < 3; k++) rt.rotation[i][k] = double(a.report.rotation[i][k]);
+		rt.root_scale = double(a.report.scale);
+		double up[3] = {double(a.fit.frame.up[0]), double(a.fit.frame.up[1]), double(a.fit.frame.up[2])}, up_src[3];
+		for (int i = 0; i < 3; i++)
+			up_src[i] = rt.rotation[0][i] * up[0] + rt.rotation[1][i] * up[1] + rt.rotation[2][i] * up[2];
+		skelfit_bvh::motion_reference(motion, up_src, rt.src_ref, error);
+		std::vector<skelfit_bvh::Vec3> new_rest(a.out.size());
+		for (size_t i = 0; i < a.out.size(); i++)
+			for (int k = 0; k < 3; k++) new_rest[i][size_t(k)] = double(a.out[i].position[k]);
+		for (int k = 0; k < 3; k++) rt.dst_ref[k] = new_rest[0][size_t(k)];
+		skelfit_bvh::Bvh out, back;
+		if (!skelfit_bvh::retarget(motion, new_rest, rt, out, error) ||
+		    !skelfit_bvh::parse_bvh(skelfit_bvh::format_bvh(out).c_str(), skelfit_bvh::format_bvh(out).size(), f.c_str(),
+		                            back, error)) {
+			printf("%-18s retargeting failed: %s\n", f.c_str(), error.c_str());
+			continue;
+		}
+		std::vector<skelfit_bvh::Vec3> written;
+		skelfit_bvh::rest_positions(back, written);
+		// Root placed: the written rest pose moved so that its root is the truth's humanoid_root.
+		const std::vector<double>& root = truth["humanoid_root"];
+		double shift[3] = {root[0] - written[0][0], root[1] - written[0][1], root[2] - written[0][2]};
+		double sum = 0, worst = 0, sum_written = 0;
+		int n = 0;
+		for (int32_t id : limbs)
+			for (size_t i = 0; i < a.out.size(); i++)
+				if (a.out[i].role == id) {
+					const std::vector<double>& t = truth[skelfit_joint_name(id)];
+					double d = 0, w = 0;
+					for (int k = 0; k < 3; k++) {
+						double e = written[i][size_t(k)] + shift[k] - t[size_t(k)];
+						double g = written[i][size_t(k)] - t[size_t(k)];
+						d += e * e, w += g * g;
+					}
+					d = std::sqrt(d) * 1000;
+					sum += d, worst = std::max(worst, d), n++;
+					sum_written += std::sqrt(w) * 1000;
+				}
+		skelfit_bvh::DirectionErrors de;
+		if (!skelfit_bvh::direction_errors(motion, back, rt.rotation, de, error)) de.max_bone = -1;
+		printf("%-18s %-14s %6zu %5u %5u %5u | %6.1f %6.1f %7.1f | %8.3f %8.3f %8.3f | %zu\n", f.c_str(),
+		       skelfit_convention_name(a.report.convention), user.size(), a.report.role_count, a.report.spine_count,
+		       a.report.rigid_count + a.report.global_count, n ? sum / n : -1.0, worst, n ? sum_written / n : -1.0,
+		       de.max_bone, de.max_segment, de.max_branched_segment, motion.frame_count);
+	}
+	// MakeHuman's default rig of every other corpus body (no parents), onto male_average, against its own truth.
+	std::vector<skelfit_io::NamedJoint> own;
+	if (!skelfit_io::read_joints_file((corpus + "male_average.joints").c_str(), own, error)) return unreadable + 1;
+	std::map<std::string, const skelfit_io::NamedJoint*> own_of;
+	for (const auto& j : own) own_of[j.name] = &j;
+	double sums[3] = {}, counts[3] = {}, worst_role = 0;
+	int bodies = 0;
+	for (const std::string& name : meshes_with_truth(corpus.substr(0, corpus.size() - 1))) {
+		if (name == "male_average" || name.find("__") != std::string::npos) continue;
+		std::vector<skelfit_io::NamedJoint> rig;
+		if (!skelfit_io::read_joints_file((corpus + name + ".joints").c_str(), rig, error)) continue;
+		std::vector<skelfit_user_joint> user(rig.size());
+		for (size_t i = 0; i < rig.size(); i++) {
+			user[i].name = rig[i].name.c_str();
+			user[i].role = SKELFIT_ROLE_FROM_NAME;
+			user[i].parent = -1;
+			for (int k = 0; k < 3; k++) user[i].position[k] = float(rig[i].position[k]);
+		}
+		AdaptRun a = adapt_to(mesh, user);
+		if (a.status != SKELFIT_OK) continue;
+		++bodies;
+		for (size_t i = 0; i < rig.size(); i++) {
+			auto it = own_of.find(rig[i].name);
+			if (it == own_of.end()) continue;
+			double d = 0;
+			for (int k = 0; k < 3; k++) {
+				double e = double(a.out[i].position[k]) - it->second->position[k];
+				d += e * e;
+			}
+			d = std::sqrt(d) * 1000;
+			int c = (a.out[i].flags & SKELFIT_ADAPT_FLAG_ROLE) ? 0 : (a.out[i].flags & SKELFIT_ADAPT_FLAG_SPINE) ? 1 : 2;
+			sums[c] += d, counts[c] += 1;
+			if (c == 0) worst_role = std::max(worst_role, d);
+		}
+	}
+	if (bodies)
+		printf("\nMakeHuman rigs of %d other corpus bodies onto male_average, against its own joints (mm): by role "
+		       "%.1f mean (%.0f joints, max %.1f); spine %.1f (%.0f); rigid: fingers, toes, face, twist %.1f (%.0f)\n",
+		       bodies, sums[0] / counts[0], counts[0], worst_role, sums[1] / counts[1], counts[1], sums[2] / counts[2],
+		       counts[2]);
+	// The characters' rigs: the role each mapped bone gets.
+	int rigs = 0, agree = 0, total = 0;
+	std::string dir = data + "/characters/";
+	for (const std::string& name : characters_in(data + "/characters")) {
+		std::vector<skelfit_io::NamedJoint> rig;
+		if (!skelfit_io::read_joints_file((dir + name + ".joints").c_str(), rig, error)) continue;
+		std::vector<skelfit_user_joint> user(rig.size());
+		for (size_t i = 0; i < rig.size(); i++) {
+			user[i].name = rig[i].name.c_str();
+			user[i].role = SKELFIT_ROLE_FROM_NAME;
+			user[i].parent = -1;
+			for (int k = 0; k < 3; k++) user[i].position[k] = float(rig[i].position[k]);
+		}
+		std::vector<skelfit_adapted_joint> out(user.size());
+		skelfit_adapt_report ar;
+		AdaptRun fit_once = adapt_to(mesh, user); // any fitted anatomy: roles do not depend on it
+		if (fit_once.status != SKELFIT_OK) continue;
+		out = fit_once.out;
+		ar = fit_once.report;
+		++rigs;
+		FILE* f = fopen((dir + name + ".map").c_str(), "rb");
+		if (!f) continue;
+		char line[512], hanim[128], bone[256];
+		std::string wrong;
+		while (fgets(line, sizeof(line), f)) {
+			if (line[0] == '#' || sscanf(line, "%127s %255s", hanim, bone) != 2) continue;
+			int32_t want = skelfit_joint_from_name(hanim);
+			if (want == SKELFIT_JOINT_SACROILIAC) want = SKELFIT_JOINT_HUMANOID_ROOT; // the rig's pelvis
+			for (size_t i = 0; i < rig.size(); i++)
+				if (rig[i].name == bone) {
+					++total;
+					if (out[i].role == want) ++agree;
+					else wrong += std::string(" ") + bone;
+				}
+		}
+		fclose(f);
+		if (!quiet || !wrong.empty())
+			printf("  %-18s %-22s %3zu joints: %u by role, %u spine, %u rigid%s%s\n", name.c_str(),
+			       skelfit_convention_name(ar.convention), rig.size(), ar.role_count, ar.spine_count,
+			       ar.rigid_count + ar.global_count, wrong.empty() ? "" : "; wrong:", wrong.c_str());
+	}
+	if (rigs) printf("character rigs: %d, mapped bones given the map's role %d of %d\n", rigs, agree, total);
+	return unreadable;
+}
 } // namespace
 
 int main(int argc, char** argv) {
@@ -1158,6 +1362,8 @@ int main(int argc, char** argv) {
 			    "  pose          segment lengths of synthetic humans over 20 arm/leg poses (paper §4)\n"
 			    "  tessellation  each tessellation's result against the 27k-triangle result (paper Table 1), for\n"
 			    "                the corpus groups and for synthetic humans\n"
+			    "  adapt         your own skeleton adapted: the BVH files onto male_average (rest pose, bone\n"
+			    "                directions over the motion), MakeHuman rigs of other bodies, the characters' rigs\n"
 			    "--joint limits the per-mesh, per-joint and 'all joints' columns to the named H-Anim joints;\n"
 			    "--quiet leaves out the progress lines, the per-mesh table and the per-pose tables;\n"
 			    "--save-meshes writes every mesh made here (decimated, clustered, synthetic) with its truth to DIR.\n");
@@ -1174,7 +1380,7 @@ int main(int argc, char** argv) {
 				save_dir = value;
 			} else if (arg == "--section") {
 				if (value != "corpus" && value != "characters" && value != "pose" && value != "tessellation" &&
-				    value != "all")
+				    value != "adapt" && value != "all")
 					return usage_error("unknown section '" + value + "'");
 				section = value;
 			} else {
@@ -1193,6 +1399,7 @@ int main(int argc, char** argv) {
 	bool do_characters = section == "all" || section == "characters";
 	bool do_pose = section == "all" || section == "pose";
 	bool do_tessellation = section == "all" || section == "tessellation";
+	bool do_adapt = section == "all" || section == "adapt";
 
 	// The meshes with ground truth: the rest-pose corpus, and for the corpus section the posed bodies and the
 	// assimp human.
@@ -1252,6 +1459,7 @@ int main(int argc, char** argv) {
 	}
 
 	if (do_characters && have_data) unreadable += evaluate_characters(data + "/characters", quiet);
+	if (do_adapt && have_data) unreadable += evaluate_adaption(data, quiet);
 
 	// Pose independence: the default shape in full, a heavy broad-shouldered shape in the summary.
 	if (do_pose) {

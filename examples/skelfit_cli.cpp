@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "examples/bvh_io.hpp"
 #include "examples/obj_io.hpp"
 #include "examples/svg.hpp"
 #include "skelfit.hpp"
@@ -174,13 +175,9 @@ bool parse_arguments(int argc, char** argv, Arguments& args, std::string& error)
 		}
 	}
 	if (args.help || args.version) return true;
-	// Formats that a later version will read and write.
-	if (ends_with(args.rough, ".bvh")) {
-		error = "-s: .bvh skeletons are not supported yet (use .joints)";
-		return false;
-	}
-	if (ends_with(args.output, ".bvh")) {
-		error = "-o: " + args.output.substr(args.output.rfind('.')) + " output is not supported yet (use .joints)";
+	// A BVH is written back only from a BVH: its channels and motion come from there.
+	if (ends_with(args.output, ".bvh") && !ends_with(args.rough, ".bvh")) {
+		error = "-o " + args.output + ": a .bvh output needs a BVH skeleton with its motion (-s FILE.bvh)";
 		return false;
 	}
 	if (args.mesh.empty()) {
@@ -261,6 +258,28 @@ void to_user_joints(const std::vector<skelfit_io::NamedJoint>& named, std::vecto
 		j.parent = named[i].parent.empty() ? -1 : index_of[named[i].parent];
 		for (int c = 0; c < 3; c++) j.position[c] = float(named[i].position[c]);
 	}
+}
+
+// A BVH skeleton as named joints (its rest pose: the accumulated OFFSETs; End Sites as "<parent>_End") and as
+// the user joints for skelfit_adapt, parents by index.
+void bvh_skeleton(const skelfit_bvh::Bvh& motion, std::vector<skelfit_io::NamedJoint>& named,
+                  std::vector<skelfit_user_joint>& user) {
+	std::vector<skelfit_bvh::Vec3> rest;
+	skelfit_bvh::rest_positions(motion, rest);
+	named.assign(motion.joints.size(), skelfit_io::NamedJoint());
+	user.assign(motion.joints.size(), skelfit_user_joint());
+	for (size_t i = 0; i < motion.joints.size(); i++) {
+		const skelfit_bvh::Joint& j = motion.joints[i];
+		named[i].name = j.name;
+		if (j.parent >= 0) named[i].parent = motion.joints[size_t(j.parent)].name;
+		user[i].role = SKELFIT_ROLE_FROM_NAME;
+		user[i].parent = j.parent;
+		for (int c = 0; c < 3; c++) {
+			named[i].position[c] = rest[i][size_t(c)];
+			user[i].position[c] = float(rest[i][size_t(c)]);
+		}
+	}
+	for (size_t i = 0; i < named.size(); i++) user[i].name = named[i].name.c_str();
 }
 
 // The role words of a --names table: H-Anim joint names, "spine", "none".
@@ -739,6 +758,7 @@ struct Adapted {
 	std::vector<skelfit_adapted_joint> joints;
 	skelfit_adapt_report report = {};
 	std::string path;
+	std::string bvh_text; // -o OUT.bvh: the motion retargeted onto the adapted skeleton
 };
 
 const char* role_text(int32_t role) {
@@ -791,6 +811,33 @@ std::string format_adapted_json(const std::string& mesh, const char* version, co
 		     ", \"confidence\": " + json_number(std::round(double(anatomy[i].confidence) * 1000) / 1000) + "}" +
 		     (i + 1 < anatomy_count ? ",\n" : "\n");
 	return j + "  ]\n}\n";
+}
+
+// The motion carried over to the adapted skeleton: the adapted rest pose as OFFSETs, every bone keeping its
+// world direction (turned into the mesh's frame), the root's path scaled by the ratio of the leg lengths and
+// placed so that it starts over the fitted root with the motion's floor on the mesh's.
+bool retarget_motion(const skelfit_bvh::Bvh& motion, const Adapted& a, const skelfit_report& fit, std::string& text,
+                     std::string& error) {
+	skelfit_bvh::Retarget r;
+	for (int i = 0; i < 3; i++)
+		for (int k = 0; k < 3; k++) r.rotation[i][k] = double(a.report.rotation[i][k]);
+	r.root_scale = double(a.report.scale);
+	double up[3] = {double(fit.frame.up[0]), double(fit.frame.up[1]), double(fit.frame.up[2])};
+	double up_source[3];
+	for (int i = 0; i < 3; i++) // G^T up: the mesh's up in the motion's frame
+		up_source[i] = r.rotation[0][i] * up[0] + r.rotation[1][i] * up[1] + r.rotation[2][i] * up[2];
+	if (!skelfit_bvh::motion_reference(motion, up_source, r.src_ref, error)) return false;
+	std::vector<skelfit_bvh::Vec3> rest(a.joints.size());
+	for (size_t i = 0; i < a.joints.size(); i++)
+		for (int k = 0; k < 3; k++) rest[i][size_t(k)] = double(a.joints[i].position[k]);
+	// dst_ref: the root's rest position, lowered along up onto the mesh's lowest point.
+	double height = 0;
+	for (int k = 0; k < 3; k++) height += (rest[0][size_t(k)] - double(fit.frame.origin[k])) * up[k];
+	for (int k = 0; k < 3; k++) r.dst_ref[k] = rest[0][size_t(k)] - height * up[k];
+	skelfit_bvh::Bvh out;
+	if (!skelfit_bvh::retarget(motion, rest, r, out, error)) return false;
+	text = skelfit_bvh::format_bvh(out);
+	return true;
 }
 
 // The second heading line of the --svg picture: mesh size and how the body frame was found.
@@ -848,7 +895,9 @@ bool write_outputs(Output outputs[2], const Arguments& args, const skelfit_io::O
 	char version[32];
 	snprintf(version, sizeof(version), "%d.%d.%d", SKELFIT_VERSION_MAJOR, SKELFIT_VERSION_MINOR, SKELFIT_VERSION_PATCH);
 	std::string text;
-	if (adapted && !refused)
+	if (adapted && !refused && !adapted->bvh_text.empty())
+		text = adapted->bvh_text;
+	else if (adapted && !refused)
 		text = json ? format_adapted_json(args.mesh, version, *adapted, joints, joint_count)
 		            : std::string("# skelfit ") + version + ": " + printable(adapted->path) + " (" +
 		                  skelfit_convention_name(adapted->report.convention) + " names) adapted to " +
@@ -930,13 +979,14 @@ int run(int argc, char** argv, Output outputs[2]) {
 	}
 
 	bool json = ends_with(args.output, ".json");
-	if (!out.path.empty() && out.stream < 0 && !out.in_place && !json && !ends_with(args.output, ".joints")) {
+	if (!out.path.empty() && out.stream < 0 && !out.in_place && !json && !ends_with(args.output, ".joints") &&
+	    !ends_with(args.output, ".bvh")) {
 		size_t dot = args.output.rfind('.'), slash = args.output.rfind('/');
 		bool has_extension = dot != std::string::npos && (slash == std::string::npos || dot > slash);
 		return fail(exit_usage, "-o " + args.output + ": " +
 		                            (has_extension ? "unknown extension '" + args.output.substr(dot) + "'"
 		                                           : std::string("no extension")) +
-		                            " (use .joints or .json)");
+		                            " (use .joints, .json, or .bvh with -s FILE.bvh)");
 	}
 
 	// Inputs: the mesh and the optional rough skeleton.
@@ -949,7 +999,14 @@ int run(int argc, char** argv, Output outputs[2]) {
 	std::vector<std::string> table_names;
 	std::vector<int32_t> table_roles;
 	std::vector<skelfit_name_role> table;
-	if (!args.rough.empty()) {
+	skelfit_bvh::Bvh motion;
+	bool bvh_in = ends_with(args.rough, ".bvh");
+	if (bvh_in) {
+		std::vector<std::string> warnings;
+		if (!skelfit_bvh::read_bvh_file(args.rough.c_str(), motion, error, &warnings)) return fail(exit_io, error);
+		for (const std::string& w : warnings) fprintf(stderr, "skelfit: warning: %s\n", printable(w).c_str());
+		bvh_skeleton(motion, named, user);
+	} else if (!args.rough.empty()) {
 		if (!skelfit_io::read_joints_file(args.rough.c_str(), named, error)) return fail(exit_io, error);
 		if (named.empty()) return fail(exit_io, args.rough + ": no joints");
 		std::vector<skelfit_input_joint> order_check;
@@ -1020,6 +1077,9 @@ int run(int argc, char** argv, Output outputs[2]) {
 		std::string detail(adapted.report.message, strnlen(adapted.report.message, sizeof(adapted.report.message)));
 		return fail(exit_io, args.rough + ": cannot adapt this skeleton: " + detail);
 	}
+	if (bvh_in && ends_with(args.output, ".bvh") &&
+	    !retarget_motion(motion, adapted, report, adapted.bvh_text, error))
+		return fail(exit_io, args.rough + ": cannot carry the motion over: " + error);
 
 	// Output, written only now that everything has succeeded.
 	if (!write_outputs(outputs, args, mesh, report, joints.data(), joint_count, json, false, error,

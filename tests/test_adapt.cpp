@@ -428,6 +428,39 @@ TEST_CASE("adapt: a skeleton in another frame and unit (turned, in centimetres, 
 	}
 }
 
+TEST_CASE("adapt: the skeleton's up is an axis when it leans a little; the caller can give both ups") {
+	std::vector<V3> p = rig_positions();
+	// The rig leaning 8 degrees forward (about +X): its up still +Y, so the similarity keeps +Y on the mesh's up.
+	double R[9];
+	skelfit_test::rotation_matrix(1, 0, 0, 8 * 3.14159265358979 / 180, R);
+	std::vector<V3> q(p.size());
+	for (size_t i = 0; i < p.size(); ++i) {
+		double in[3] = {p[i].x, p[i].y, p[i].z}, out[3], t[3] = {0, 0, 0};
+		skelfit_test::apply(R, 1.0, t, in, out);
+		q[i] = {out[0], out[1], out[2]};
+	}
+	skelfit_adapt_options o = {};
+	const float* up = target_fit().report.frame.up;
+	memcpy(o.mesh_up, up, sizeof(o.mesh_up));
+	Adapted a = adapt(named_rig(kConventions[0], q), &o);
+	REQUIRE(a.status == SKELFIT_OK);
+	// rotation * (0,1,0) is the mesh's up.
+	CHECK(a.report.rotation[0][1] == doctest::Approx(up[0]).epsilon(1e-5));
+	CHECK(a.report.rotation[1][1] == doctest::Approx(up[1]).epsilon(1e-5));
+	CHECK(a.report.rotation[2][1] == doctest::Approx(up[2]).epsilon(1e-5));
+	// Given as the skeleton's up, the lean itself is taken out: its up (R * +Y) goes onto the mesh's.
+	o.skeleton_up[0] = float(R[1]), o.skeleton_up[1] = float(R[4]), o.skeleton_up[2] = float(R[7]);
+	Adapted b = adapt(named_rig(kConventions[0], q), &o);
+	REQUIRE(b.status == SKELFIT_OK);
+	double mapped[3];
+	for (int i = 0; i < 3; ++i)
+		mapped[i] = b.report.rotation[i][0] * o.skeleton_up[0] + b.report.rotation[i][1] * o.skeleton_up[1] +
+		            b.report.rotation[i][2] * o.skeleton_up[2];
+	for (int i = 0; i < 3; ++i) CHECK(mapped[i] == doctest::Approx(up[i]).epsilon(1e-5));
+	o.skeleton_up[0] = std::nanf("");
+	CHECK(adapt(named_rig(kConventions[0], q), &o).status == SKELFIT_ERROR_NON_FINITE);
+}
+
 TEST_CASE("adapt: a skeleton without parents is adapted by its names and positions alone") {
 	std::vector<V3> p = rig_positions();
 	std::vector<skelfit_user_joint> with = named_rig(kConventions[2], p); // CMU names: the LeftShoulder ambiguity
@@ -544,7 +577,10 @@ TEST_CASE("adapt: skelfit_fit_adapt is skelfit_fit then skelfit_adapt; a skeleto
 	int32_t st = skelfit_fit_adapt(out.data(), s.data(), s.size(), fitted, h.indices.data(), h.indices.size(),
 	                               h.positions.data(), h.positions.size() / 3, 12, nullptr, nullptr, &fr, &ar);
 	REQUIRE(st == SKELFIT_OK);
-	Adapted two = adapt(s);
+	// The same as skelfit_adapt given the fit's up (which skelfit_fit_adapt takes from its report).
+	skelfit_adapt_options with_up = {};
+	memcpy(with_up.mesh_up, fr.frame.up, sizeof(with_up.mesh_up));
+	Adapted two = adapt(s, &with_up);
 	for (size_t i = 0; i < s.size(); ++i) CHECK(dist(of(out[i].position), of(two.joints[i].position)) < 1e-7);
 	CHECK(ar.convention == SKELFIT_CONVENTION_UNREAL);
 	// Seeded with the truth placed on the mesh (the synthetic body's own joints, H-Anim names): the fit reports

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "examples/bvh_io.hpp"
 #include "examples/obj_io.hpp"
 #include "examples/svg.hpp"
 #include "tests/synth.hpp"
@@ -275,16 +276,90 @@ TEST_CASE("cli: --help prints the usage on stdout and exits 0; --version names t
 	CHECK(version.out.compare(0, strlen(expected), expected) == 0);
 }
 
-TEST_CASE("cli: .bvh files are refused as not supported yet, exit 2") {
+TEST_CASE("cli: -o OUT.bvh needs a BVH skeleton; a missing or broken BVH is an input error naming the line") {
 	TempDir dir;
 	REQUIRE(!dir.path.empty());
 	std::string mesh = dir.write("t.obj", square_obj);
-	const char* arguments[] = {"-s rough.bvh", "-o out.bvh"};
-	for (const char* a : arguments) {
-		CAPTURE(a);
-		Result r = run(dir, "'" + mesh + "' " + a);
-		check_failure(r, 2);
-		CHECK(r.err.find("not supported yet") != std::string::npos);
+	std::string joints = dir.write("rig.joints", "l_hip 0 0 0\n");
+	Result a = run(dir, "'" + mesh + "' -o out.bvh");
+	check_failure(a, 2);
+	CHECK(a.err.find("a .bvh output needs a BVH skeleton") != std::string::npos);
+	Result b = run(dir, "'" + mesh + "' -s '" + joints + "' -o out.bvh");
+	check_failure(b, 2);
+	Result c = run(dir, "'" + mesh + "' -s '" + dir.path + "/none.bvh'");
+	check_failure(c, 3);
+	std::string broken = dir.write("broken.bvh", "HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 0 zero\n}\n");
+	Result d = run(dir, "'" + mesh + "' -s '" + broken + "'");
+	check_failure(d, 3);
+	CHECK(d.err.find(broken + ":4:") != std::string::npos);
+}
+
+TEST_CASE("cli data: a mocap BVH adapted to male_average: same hierarchy, channels and frames; rest pose on the fit; "
+          "bone directions kept") {
+	std::string data = skelfit_test::data_dir();
+	if (data.empty()) {
+		MESSAGE("skipped: ../shared/data is absent (bvh, makehuman/corpus)");
+		return;
+	}
+	TempDir dir;
+	REQUIRE(!dir.path.empty());
+	std::string mesh = data + "/makehuman/corpus/male_average.obj";
+	std::string error;
+	skelfit_io::ObjMesh obj;
+	REQUIRE(skelfit_io::read_obj_file(mesh.c_str(), obj, error));
+	skelfit_test::Fit direct = skelfit_test::fit(obj.positions, obj.indices);
+	REQUIRE(direct.status == SKELFIT_OK);
+	std::vector<skelfit_io::NamedJoint> truth;
+	REQUIRE(skelfit_io::read_joints_file((data + "/makehuman/corpus/male_average.hanim.joints").c_str(), truth, error));
+	for (const char* file : {"01_01.bvh", "Boxing_Toes.bvh"}) {
+		CAPTURE(file);
+		std::string input = data + "/bvh/" + file, output = dir.file(std::string("out_") + file);
+		Result r = run(dir, "'" + mesh + "' -s '" + input + "' -o '" + output + "'");
+		REQUIRE(r.status == 0);
+		skelfit_bvh::Bvh src, out;
+		REQUIRE(skelfit_bvh::read_bvh_file(input.c_str(), src, error));
+		REQUIRE_MESSAGE(skelfit_bvh::read_bvh_file(output.c_str(), out, error), error);
+		// Same hierarchy, names, channel layout, frame count and frame time.
+		REQUIRE(out.joints.size() == src.joints.size());
+		for (size_t i = 0; i < src.joints.size(); i++) {
+			CHECK(out.joints[i].name == src.joints[i].name);
+			CHECK(out.joints[i].parent == src.joints[i].parent);
+			CHECK(out.joints[i].channels == src.joints[i].channels);
+		}
+		CHECK(out.frame_count == src.frame_count);
+		CHECK(out.frame_time == doctest::Approx(src.frame_time));
+		// The rest pose: the joints with roles at the fitted anatomy (so within the fit's error of the truth).
+		std::vector<skelfit_bvh::Vec3> rest;
+		skelfit_bvh::rest_positions(out, rest);
+		std::map<std::string, int32_t> roles = {{"LeftUpLeg", SKELFIT_JOINT_L_HIP}, {"LeftHip", SKELFIT_JOINT_L_HIP},
+		                                        {"RightLeg", SKELFIT_JOINT_R_KNEE}, {"RightKnee", SKELFIT_JOINT_R_KNEE},
+		                                        {"LeftFoot", SKELFIT_JOINT_L_TALOCRURAL},
+		                                        {"LeftAnkle", SKELFIT_JOINT_L_TALOCRURAL},
+		                                        {"LeftArm", SKELFIT_JOINT_L_SHOULDER},
+		                                        {"LeftShoulder", SKELFIT_JOINT_L_SHOULDER},
+		                                        {"RightForeArm", SKELFIT_JOINT_R_ELBOW}, {"RightElbow", SKELFIT_JOINT_R_ELBOW},
+		                                        {"LeftHand", SKELFIT_JOINT_L_RADIOCARPAL},
+		                                        {"LeftWrist", SKELFIT_JOINT_L_RADIOCARPAL}};
+		double sum = 0;
+		int n = 0;
+		for (size_t i = 0; i < out.joints.size(); i++) {
+			auto it = roles.find(out.joints[i].name);
+			// CMU's LeftShoulder is the clavicle (it sits above a LeftArm); Biovision's is the shoulder.
+			if (it == roles.end() || (out.joints[i].name == "LeftShoulder" && std::string(file) == "01_01.bvh")) continue;
+			const float* fitted = direct.joints[it->second].position;
+			for (int k = 0; k < 3; k++) CHECK(rest[i][size_t(k)] == doctest::Approx(double(fitted[k])).epsilon(1e-6));
+			for (const auto& t : truth)
+				if (t.name == skelfit_joint_name(it->second)) sum += skelfit_test::distance(fitted, t.position), n++;
+		}
+		CHECK(n == 6);
+		CHECK(sum / n < 0.020);
+		// Every bone keeps its world direction, turned into the mesh's frame (here the mesh's frame is the BVH's:
+		// both +Y up, facing +Z), in every frame.
+		double identity[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+		skelfit_bvh::DirectionErrors de;
+		REQUIRE_MESSAGE(skelfit_bvh::direction_errors(src, out, identity, de, error), error);
+		CHECK(de.max_bone < 2.0);
+		MESSAGE(std::string(file), ": bones' largest direction error over ", src.frame_count, " frames ", de.max_bone, " degrees");
 	}
 }
 
@@ -916,7 +991,7 @@ TEST_CASE("cli: -o '' and an -o without .joints or .json are usage errors naming
 		CAPTURE(out);
 		Result r = run(dir, "'" + mesh + "' -o '" + out + "'");
 		check_failure(r, 2);
-		CHECK(r.err == "skelfit: -o " + out + ": " + n[1] + " (use .joints or .json)\n");
+		CHECK(r.err == "skelfit: -o " + out + ": " + n[1] + " (use .joints, .json, or .bvh with -s FILE.bvh)\n");
 		CHECK(!skelfit_test::file_exists(out));
 	}
 }
