@@ -36,7 +36,7 @@ const int exit_usage = 2, exit_io = 3, exit_fit = 4;
 const double min_hint_length = 1e-9, min_hint_sine = 0.0174524;
 
 const char* const usage_text =
-    "usage: skelfit MESH.obj [-s SKELETON.joints] [--names TABLE] [-o OUT.(joints|json)] [--svg OUT.svg]\n"
+    "usage: skelfit MESH.obj [-s SKELETON.(joints|bvh)] [--names TABLE] [-o OUT.(joints|json|bvh)] [--svg OUT.svg]\n"
     "               [--up A] [--front A] [--report]\n"
     "       skelfit -h | --help | --version\n"
     "\n"
@@ -47,6 +47,8 @@ const char* const usage_text =
     "                  that skeleton adapted to the mesh, its joints, names and order in the mesh's frame; roles\n"
     "                  come from the names (Mixamo, Unreal, Unity, Godot, VRM, CMU, Biovision, MakeHuman, Rigify,\n"
     "                  H-Anim, ...). A skeleton already placed on the mesh also guides the fit\n"
+    "  -s FILE.bvh     a mocap skeleton: the same, from its rest pose; with -o OUT.bvh its motion is written back\n"
+    "                  onto the adapted skeleton, every bone keeping its world direction in every frame\n"
     "  --names FILE    your own name -> role table for -s: \"name role\" per line, role an H-Anim joint name\n"
     "                  (l_hip, vc7, skullbase ...), spine (a spine joint of unknown level) or none\n"
     "  -o FILE.joints  write the result to FILE instead of stdout (a device or FIFO such as /dev/stdout\n"
