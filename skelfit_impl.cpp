@@ -6412,15 +6412,17 @@ static bool word_in(const char* word, const char* const* list) {
 
 // Words that make a joint roleless wherever they appear: controls, helpers, props, face, fingers, end bones.
 static const char* const kNoRoleWords[] = {
-    "ik", "fk", "pole", "polevector", "pt", "target", "ctrl", "ctl", "control", "controller", "twist", "roll",
-    "helper", "mch", "prop", "weapon", "sword", "shield", "casing", "gun", "eye", "eyes", "eyeball", "jaw", "tongue",
-    "teeth", "tooth", "breast", "nose", "ear", "lip", "lips", "brow", "eyebrow", "lid", "eyelid", "cheek", "heel",
-    "global", "master", "locator", "aim", "corrective", "attach", "socket", "hair", "cape", "skirt", "cloth",
-    "thumb", "index", "middle", "ring", "pinky", "pinkie", "little", "finger", "fingers", "metacarpal", "knuckle",
-    "phalanx", "end", "nub", "leaf", "tip", "site", "bigtoe", "smalltoe", nullptr};
+    "ik",         "fk",     "pole",   "polevector", "pt",         "target",  "ctrl",       "ctl",    "control",
+    "controller", "twist",  "roll",   "helper",     "mch",        "prop",    "weapon",     "sword",  "shield",
+    "casing",     "gun",    "eye",    "eyes",       "eyeball",    "jaw",     "tongue",     "teeth",  "tooth",
+    "breast",     "nose",   "ear",    "lip",        "lips",       "brow",    "eyebrow",    "lid",    "eyelid",
+    "cheek",      "heel",   "global", "master",     "locator",    "aim",     "corrective", "attach", "socket",
+    "hair",       "cape",   "skirt",  "cloth",      "thumb",      "index",   "middle",     "ring",   "pinky",
+    "pinkie",     "little", "finger", "fingers",    "metacarpal", "knuckle", "phalanx",    "end",    "nub",
+    "leaf",       "tip",    "site",   "bigtoe",     "smalltoe",   nullptr};
 // Words that carry no meaning for the role: rig and exporter prefixes.
-static const char* const kFillerWords[] = {"bip", "def", "org", "bone", "jnt", "character", "armature", "rig",
-                                           "skeleton", "mixamorig", "b", "v", "vertebra", nullptr};
+static const char* const kFillerWords[] = {"bip", "def",      "org",       "bone", "jnt", "character", "armature",
+                                           "rig", "skeleton", "mixamorig", "b",    "v",   "vertebra",  nullptr};
 
 struct WordRoles {
 	const char* word; // the name's meaning words, concatenated ("upleg", "forearm")
@@ -6482,9 +6484,9 @@ static const WordRoles kWordRoles[] = {
     {"skullbase", {SKELFIT_JOINT_SKULLBASE, -3, -3}, {3, 0, 0}},
 };
 // Words that name a part of the spinal column without its level.
-static const char* const kSpineWords[] = {"spine", "chest", "upperchest", "abdomen", "ab", "abs", "torso",
-                                          "lowerback", "back", "upperback", "waist", "belly", "stomach", "lumbar",
-                                          "thorax", "thoracic", "ribcage", "ribs", nullptr};
+static const char* const kSpineWords[] = {
+    "spine", "chest", "upperchest", "abdomen", "ab",     "abs",      "torso",   "lowerback", "back", "upperback",
+    "waist", "belly", "stomach",    "lumbar",  "thorax", "thoracic", "ribcage", "ribs",      nullptr};
 
 // H-Anim 200x names that differ from H-Anim 2.0's.
 struct NameAlias {
@@ -6492,9 +6494,12 @@ struct NameAlias {
 	int32_t role;
 };
 static const NameAlias kHanimAliases[] = {
-    {"l_ankle", SKELFIT_JOINT_L_TALOCRURAL},       {"r_ankle", SKELFIT_JOINT_R_TALOCRURAL},
-    {"l_wrist", SKELFIT_JOINT_L_RADIOCARPAL},      {"r_wrist", SKELFIT_JOINT_R_RADIOCARPAL},
-    {"l_metatarsal", SKELFIT_JOINT_L_METATARSOPHALANGEAL}, {"r_metatarsal", SKELFIT_JOINT_R_METATARSOPHALANGEAL},
+    {"l_ankle", SKELFIT_JOINT_L_TALOCRURAL},
+    {"r_ankle", SKELFIT_JOINT_R_TALOCRURAL},
+    {"l_wrist", SKELFIT_JOINT_L_RADIOCARPAL},
+    {"r_wrist", SKELFIT_JOINT_R_RADIOCARPAL},
+    {"l_metatarsal", SKELFIT_JOINT_L_METATARSOPHALANGEAL},
+    {"r_metatarsal", SKELFIT_JOINT_R_METATARSOPHALANGEAL},
     {"humanoidroot", SKELFIT_JOINT_HUMANOID_ROOT},
 };
 
@@ -6603,8 +6608,8 @@ static void classify_name(const char* name, NameClass& out) {
 		return;
 	}
 	// The top of the head is an end bone that has a role (Mixamo HeadTop_End, Biped HeadNub, Blender's head_end).
-	static const char* const head_tops[] = {"headtop", "headtopend", "headend", "headnub", "headtip", "skulltip",
-	                                        nullptr};
+	static const char* const head_tops[] = {"headtop", "headtopend", "headend", "headnub",
+	                                        "headtip", "skulltip",   nullptr};
 	if (out.side == 0 && word_in(meaning, head_tops)) {
 		out.add(SKELFIT_JOINT_SKULL_TIP, 2);
 		return;
@@ -6613,7 +6618,7 @@ static void classify_name(const char* name, NameClass& out) {
 	if (strcmp(meaning, "toe") == 0 && numbers_after_toe >= 2) return; // one phalanx of one toe (MakeHuman toe3-1)
 	if (strcmp(meaning, "hipjoint") == 0) return;                      // CMU: the pelvis bone towards the hip
 	if ((strcmp(meaning, "pelvis") == 0 || strcmp(meaning, "hip") == 0)) {
-		if (out.side == 0) out.add(SKELFIT_JOINT_HUMANOID_ROOT, 2); // the pelvis of the rig
+		if (out.side == 0) out.add(SKELFIT_JOINT_HUMANOID_ROOT, 2);            // the pelvis of the rig
 		else if (strcmp(meaning, "hip") == 0) out.add(SKELFIT_JOINT_L_HIP, 2); // Biovision LeftHip
 		if (out.side == 2) out.cand[0].role = mirror_role(out.cand[0].role);
 		return;
@@ -6623,7 +6628,7 @@ static void classify_name(const char* name, NameClass& out) {
 		for (int k = 0; k < 3 && wr.role[k] != -3; ++k) {
 			int32_t role = wr.role[k];
 			bool sided = left_role(role);
-			if (sided && out.side == 0) continue; // a limb word without a side: no role
+			if (sided && out.side == 0) continue;  // a limb word without a side: no role
 			if (!sided && out.side != 0) continue; // a sided axial word (pelvis.L): no role
 			out.add(out.side == 2 ? mirror_role(role) : role, wr.preference[k]);
 		}
@@ -6645,36 +6650,36 @@ static void classify_name(const char* name, NameClass& out) {
 // ---- naming conventions ----
 
 static const char* const kConventionNames[SKELFIT_CONVENTION_COUNT] = {
-    "none", "generic", "H-Anim", "CMU BVH", "Biovision BVH", "Mixamo", "Unreal", "Unity/Godot humanoid", "VRM",
-    "MakeHuman", "Rigify", "Quaternius", "3ds Max Biped"};
+    "none", "generic",   "H-Anim", "CMU BVH",    "Biovision BVH", "Mixamo", "Unreal", "Unity/Godot humanoid",
+    "VRM",  "MakeHuman", "Rigify", "Quaternius", "3ds Max Biped"};
 
 struct ConventionMark {
 	int32_t convention;
 	const char* name; // lower case, namespace dropped; a trailing '*' matches any continuation
 };
 static const ConventionMark kConventionMarks[] = {
-    {SKELFIT_CONVENTION_CMU, "lhipjoint"},        {SKELFIT_CONVENTION_CMU, "rhipjoint"},
-    {SKELFIT_CONVENTION_CMU, "lowerback"},        {SKELFIT_CONVENTION_CMU, "lthumb"},
-    {SKELFIT_CONVENTION_CMU, "leftfingerbase"},   {SKELFIT_CONVENTION_CMU, "neck1"},
-    {SKELFIT_CONVENTION_BIOVISION, "leftcollar"}, {SKELFIT_CONVENTION_BIOVISION, "leftelbow"},
-    {SKELFIT_CONVENTION_BIOVISION, "leftwrist"},  {SKELFIT_CONVENTION_BIOVISION, "leftknee"},
-    {SKELFIT_CONVENTION_BIOVISION, "leftankle"},  {SKELFIT_CONVENTION_BIOVISION, "lefthip"},
-    {SKELFIT_CONVENTION_MIXAMO, "headtop_end*"},  {SKELFIT_CONVENTION_MIXAMO, "lefthandindex1*"},
-    {SKELFIT_CONVENTION_MIXAMO, "spine2*"},       {SKELFIT_CONVENTION_UNREAL, "thigh_l"},
-    {SKELFIT_CONVENTION_UNREAL, "calf_l"},        {SKELFIT_CONVENTION_UNREAL, "upperarm_l"},
-    {SKELFIT_CONVENTION_UNREAL, "lowerarm_l"},    {SKELFIT_CONVENTION_UNREAL, "clavicle_l"},
-    {SKELFIT_CONVENTION_UNREAL, "spine_01"},      {SKELFIT_CONVENTION_UNREAL, "ball_l"},
-    {SKELFIT_CONVENTION_UNITY, "leftupperleg"},   {SKELFIT_CONVENTION_UNITY, "leftlowerleg"},
-    {SKELFIT_CONVENTION_UNITY, "leftupperarm"},   {SKELFIT_CONVENTION_UNITY, "leftlowerarm"},
-    {SKELFIT_CONVENTION_UNITY, "upperchest"},     {SKELFIT_CONVENTION_UNITY, "lefttoes"},
+    {SKELFIT_CONVENTION_CMU, "lhipjoint"},          {SKELFIT_CONVENTION_CMU, "rhipjoint"},
+    {SKELFIT_CONVENTION_CMU, "lowerback"},          {SKELFIT_CONVENTION_CMU, "lthumb"},
+    {SKELFIT_CONVENTION_CMU, "leftfingerbase"},     {SKELFIT_CONVENTION_CMU, "neck1"},
+    {SKELFIT_CONVENTION_BIOVISION, "leftcollar"},   {SKELFIT_CONVENTION_BIOVISION, "leftelbow"},
+    {SKELFIT_CONVENTION_BIOVISION, "leftwrist"},    {SKELFIT_CONVENTION_BIOVISION, "leftknee"},
+    {SKELFIT_CONVENTION_BIOVISION, "leftankle"},    {SKELFIT_CONVENTION_BIOVISION, "lefthip"},
+    {SKELFIT_CONVENTION_MIXAMO, "headtop_end*"},    {SKELFIT_CONVENTION_MIXAMO, "lefthandindex1*"},
+    {SKELFIT_CONVENTION_MIXAMO, "spine2*"},         {SKELFIT_CONVENTION_UNREAL, "thigh_l"},
+    {SKELFIT_CONVENTION_UNREAL, "calf_l"},          {SKELFIT_CONVENTION_UNREAL, "upperarm_l"},
+    {SKELFIT_CONVENTION_UNREAL, "lowerarm_l"},      {SKELFIT_CONVENTION_UNREAL, "clavicle_l"},
+    {SKELFIT_CONVENTION_UNREAL, "spine_01"},        {SKELFIT_CONVENTION_UNREAL, "ball_l"},
+    {SKELFIT_CONVENTION_UNITY, "leftupperleg"},     {SKELFIT_CONVENTION_UNITY, "leftlowerleg"},
+    {SKELFIT_CONVENTION_UNITY, "leftupperarm"},     {SKELFIT_CONVENTION_UNITY, "leftlowerarm"},
+    {SKELFIT_CONVENTION_UNITY, "upperchest"},       {SKELFIT_CONVENTION_UNITY, "lefttoes"},
     {SKELFIT_CONVENTION_MAKEHUMAN, "upperleg01.l"}, {SKELFIT_CONVENTION_MAKEHUMAN, "lowerarm01.l"},
-    {SKELFIT_CONVENTION_MAKEHUMAN, "spine05"},    {SKELFIT_CONVENTION_MAKEHUMAN, "clavicle.l"},
-    {SKELFIT_CONVENTION_MAKEHUMAN, "wrist.l"},    {SKELFIT_CONVENTION_RIGIFY, "upper_arm.l"},
-    {SKELFIT_CONVENTION_RIGIFY, "forearm.l"},     {SKELFIT_CONVENTION_RIGIFY, "shin.l"},
-    {SKELFIT_CONVENTION_RIGIFY, "spine.001"},     {SKELFIT_CONVENTION_RIGIFY, "thigh.l"},
-    {SKELFIT_CONVENTION_QUATERNIUS, "upperarm.l"}, {SKELFIT_CONVENTION_QUATERNIUS, "lowerarm.l"},
-    {SKELFIT_CONVENTION_QUATERNIUS, "upperleg.l"}, {SKELFIT_CONVENTION_QUATERNIUS, "lowerleg.l"},
-    {SKELFIT_CONVENTION_QUATERNIUS, "abdomen"},   {SKELFIT_CONVENTION_BIPED, "bip01*"},
+    {SKELFIT_CONVENTION_MAKEHUMAN, "spine05"},      {SKELFIT_CONVENTION_MAKEHUMAN, "clavicle.l"},
+    {SKELFIT_CONVENTION_MAKEHUMAN, "wrist.l"},      {SKELFIT_CONVENTION_RIGIFY, "upper_arm.l"},
+    {SKELFIT_CONVENTION_RIGIFY, "forearm.l"},       {SKELFIT_CONVENTION_RIGIFY, "shin.l"},
+    {SKELFIT_CONVENTION_RIGIFY, "spine.001"},       {SKELFIT_CONVENTION_RIGIFY, "thigh.l"},
+    {SKELFIT_CONVENTION_QUATERNIUS, "upperarm.l"},  {SKELFIT_CONVENTION_QUATERNIUS, "lowerarm.l"},
+    {SKELFIT_CONVENTION_QUATERNIUS, "upperleg.l"},  {SKELFIT_CONVENTION_QUATERNIUS, "lowerleg.l"},
+    {SKELFIT_CONVENTION_QUATERNIUS, "abdomen"},     {SKELFIT_CONVENTION_BIPED, "bip01*"},
     {SKELFIT_CONVENTION_BIPED, "bip001*"},
 };
 
@@ -6721,14 +6726,14 @@ static int32_t detect_convention(const skelfit_user_joint* joints, size_t count,
 
 // One joint as the adaption sees it.
 struct AdaptJoint {
-	Vec3 p;            // given rest position
-	int32_t parent;    // -1 root
-	int32_t depth;     // number of ancestors (0 without hierarchy)
-	int32_t role;      // resolved role
-	NameClass cls;     // candidates from the name (or the caller's role)
-	double order;      // proximal -> distal order key on its chain
-	double height;     // without hierarchy: along the up the limbs give
-	Vec3 out;          // placed position
+	Vec3 p;         // given rest position
+	int32_t parent; // -1 root
+	int32_t depth;  // number of ancestors (0 without hierarchy)
+	int32_t role;   // resolved role
+	NameClass cls;  // candidates from the name (or the caller's role)
+	double order;   // proximal -> distal order key on its chain
+	double height;  // without hierarchy: along the up the limbs give
+	Vec3 out;       // placed position
 	bool placed;
 	float confidence;
 	uint32_t flags;
@@ -6790,7 +6795,8 @@ static bool assign_chain_roles(Arena& arena, AdaptJoint* joints, size_t count, i
 				int rank = chain_rank(c.cand[k].role);
 				if (rank < r) continue;
 				// A small bonus for the proximal joint decides ties (upperarm01 before upperarm02).
-				double s = c.cand[k].preference + 1e-3 * double(n - i) + best[(i + 1) * size_t(R + 1) + size_t(rank + 1)];
+				double s =
+				    c.cand[k].preference + 1e-3 * double(n - i) + best[(i + 1) * size_t(R + 1) + size_t(rank + 1)];
 				if (s > score) {
 					score = s;
 					chosen = int8_t(rank);
@@ -6841,11 +6847,12 @@ static BodyFrame skeleton_frame(const Vec3* at, const bool* has) {
 		++used;
 	}
 	static const int32_t lower[] = {SKELFIT_JOINT_L_TALOCRURAL, SKELFIT_JOINT_R_TALOCRURAL, SKELFIT_JOINT_L_KNEE,
-	                                SKELFIT_JOINT_R_KNEE, SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_R_HIP,
+	                                SKELFIT_JOINT_R_KNEE,       SKELFIT_JOINT_L_HIP,        SKELFIT_JOINT_R_HIP,
 	                                SKELFIT_JOINT_HUMANOID_ROOT};
-	static const int32_t upper[] = {SKELFIT_JOINT_SKULL_TIP, SKELFIT_JOINT_SKULLBASE, SKELFIT_JOINT_VC7,
-	                                SKELFIT_JOINT_L_SHOULDER, SKELFIT_JOINT_R_SHOULDER, SKELFIT_JOINT_L_STERNOCLAVICULAR,
-	                                SKELFIT_JOINT_R_STERNOCLAVICULAR};
+	static const int32_t upper[] = {
+	    SKELFIT_JOINT_SKULL_TIP,         SKELFIT_JOINT_SKULLBASE,  SKELFIT_JOINT_VC7,
+	    SKELFIT_JOINT_L_SHOULDER,        SKELFIT_JOINT_R_SHOULDER, SKELFIT_JOINT_L_STERNOCLAVICULAR,
+	    SKELFIT_JOINT_R_STERNOCLAVICULAR};
 	Vec3 lo, hi;
 	int nlo = 0, nhi = 0;
 	for (int32_t id : lower)
@@ -6970,9 +6977,12 @@ static bool skeleton_similarity(const Vec3* src, const bool* src_has, const Vec3
 	if (!a.ok || !b.ok) return false;
 	set_up(a, src_up ? *src_up : snapped_up(a.up));
 	if (dst_up) set_up(b, *dst_up);
-	out.rotation = mat_mul(mat_from_columns(b.left, b.up, b.front), mat_transpose(mat_from_columns(a.left, a.up, a.front)));
+	out.rotation =
+	    mat_mul(mat_from_columns(b.left, b.up, b.front), mat_transpose(mat_from_columns(a.left, a.up, a.front)));
 	double ls = 0, ld = 0;
-	const int32_t firsts[4][2] = {{SKELFIT_JOINT_L_HIP, 3}, {SKELFIT_JOINT_R_HIP, 3}, {SKELFIT_JOINT_L_SHOULDER, 3},
+	const int32_t firsts[4][2] = {{SKELFIT_JOINT_L_HIP, 3},
+	                              {SKELFIT_JOINT_R_HIP, 3},
+	                              {SKELFIT_JOINT_L_SHOULDER, 3},
 	                              {SKELFIT_JOINT_R_SHOULDER, 3}};
 	for (int pass = 0; pass < 2 && ls <= 0; ++pass)
 		for (int k = 2 * pass; k < 2 * pass + 2; ++k) {
@@ -7145,7 +7155,8 @@ static void place_rigid_joint(AdaptJoint* js, size_t count, size_t i, const Simi
 	int32_t anchor = -1;
 	if (hierarchy) {
 		for (int32_t k = j.parent; k >= 0; k = js[k].parent)
-			if (js[k].placed && !(js[k].flags & SKELFIT_ADAPT_FLAG_RIGID) && !(js[k].flags & SKELFIT_ADAPT_FLAG_GLOBAL)) {
+			if (js[k].placed && !(js[k].flags & SKELFIT_ADAPT_FLAG_RIGID) &&
+			    !(js[k].flags & SKELFIT_ADAPT_FLAG_GLOBAL)) {
 				anchor = k;
 				break;
 			}
@@ -7389,8 +7400,8 @@ static int32_t resolve_roles(Arena& arena, AdaptJoint* js, const skelfit_user_jo
 			if (js[i].role != SKELFIT_ROLE_SPINE) continue;
 			for (int32_t root : arm_roots) {
 				if (root < 0) continue;
-				bool above = hierarchy ? (js[i].parent >= 0 && js[i].parent == js[root].parent)
-				                       : js[i].height > js[root].height;
+				bool above =
+				    hierarchy ? (js[i].parent >= 0 && js[i].parent == js[root].parent) : js[i].height > js[root].height;
 				if (above && (neck < 0 || js[i].order < js[neck].order)) neck = int32_t(i);
 			}
 		}
@@ -7463,11 +7474,13 @@ static int32_t adapt(skelfit_adapted_joint* out, const skelfit_user_joint* in, s
 	int32_t st = read_adapt_options(options_in, opt);
 	if (st != SKELFIT_OK) return adapt_fail(report, st, nullptr);
 	for (size_t i = 0; i < count; ++i) {
-		if (!finite3(in[i].position)) return adapt_fail(report, SKELFIT_ERROR_NON_FINITE, "a joint position is NaN or infinite");
+		if (!finite3(in[i].position))
+			return adapt_fail(report, SKELFIT_ERROR_NON_FINITE, "a joint position is NaN or infinite");
 		if (!in_range3(in[i].position))
 			return adapt_fail(report, SKELFIT_ERROR_COORDINATE_RANGE, "a joint coordinate exceeds 1e7");
 		if (in[i].role == SKELFIT_ROLE_FROM_NAME && !in[i].name)
-			return adapt_fail(report, SKELFIT_ERROR_NULL_ARGUMENT, "a joint whose role comes from its name has no name");
+			return adapt_fail(report, SKELFIT_ERROR_NULL_ARGUMENT,
+			                  "a joint whose role comes from its name has no name");
 	}
 	Arena arena(&opt.allocator);
 	Buf<AdaptJoint> buf(arena);
@@ -7481,7 +7494,8 @@ static int32_t adapt(skelfit_adapted_joint* out, const skelfit_user_joint* in, s
 	}
 	bool hierarchy = false;
 	if (!hierarchy_depths(js, count, hierarchy))
-		return adapt_fail(report, SKELFIT_ERROR_INVALID_SKELETON, "a parent index is out of range or the parents form a cycle");
+		return adapt_fail(report, SKELFIT_ERROR_INVALID_SKELETON,
+		                  "a parent index is out of range or the parents form a cycle");
 	char message[124] = "";
 	size_t from_names = 0;
 	st = resolve_roles(arena, js, in, count, opt, hierarchy, from_names, message, sizeof(message));
@@ -7507,8 +7521,9 @@ static int32_t adapt(skelfit_adapted_joint* out, const skelfit_user_joint* in, s
 	if (!has_dst_up && mesh_up) up_dst = *mesh_up, has_dst_up = true;
 	if (!skeleton_similarity(src_role, src_has, dst_role, has_src_up ? &up_src : nullptr,
 	                         has_dst_up ? &up_dst : nullptr, sim))
-		return adapt_fail(report, SKELFIT_ERROR_INVALID_SKELETON,
-		                  "the skeleton needs roles for both hips or both shoulders, and a joint above and one below them");
+		return adapt_fail(
+		    report, SKELFIT_ERROR_INVALID_SKELETON,
+		    "the skeleton needs roles for both hips or both shoulders, and a joint above and one below them");
 	Column col;
 	build_column(fitted, col);
 	uint32_t counts[4] = {};
@@ -7562,10 +7577,11 @@ static int32_t adapt(skelfit_adapted_joint* out, const skelfit_user_joint* in, s
 			report->translation[a] = float(sim.translation[a]);
 		}
 		// The roles a full fit has that the skeleton lacks, named (at most a few).
-		static const int32_t major[] = {SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_R_HIP, SKELFIT_JOINT_L_KNEE,
-		                                SKELFIT_JOINT_R_KNEE, SKELFIT_JOINT_L_TALOCRURAL, SKELFIT_JOINT_R_TALOCRURAL,
-		                                SKELFIT_JOINT_L_SHOULDER, SKELFIT_JOINT_R_SHOULDER, SKELFIT_JOINT_L_ELBOW,
-		                                SKELFIT_JOINT_R_ELBOW, SKELFIT_JOINT_L_RADIOCARPAL, SKELFIT_JOINT_R_RADIOCARPAL};
+		static const int32_t major[] = {
+		    SKELFIT_JOINT_L_HIP,      SKELFIT_JOINT_R_HIP,         SKELFIT_JOINT_L_KNEE,
+		    SKELFIT_JOINT_R_KNEE,     SKELFIT_JOINT_L_TALOCRURAL,  SKELFIT_JOINT_R_TALOCRURAL,
+		    SKELFIT_JOINT_L_SHOULDER, SKELFIT_JOINT_R_SHOULDER,    SKELFIT_JOINT_L_ELBOW,
+		    SKELFIT_JOINT_R_ELBOW,    SKELFIT_JOINT_L_RADIOCARPAL, SKELFIT_JOINT_R_RADIOCARPAL};
 		size_t len = 0;
 		for (int32_t id : major)
 			if (!src_has[id] && len + 24 < sizeof(report->message))
@@ -7575,11 +7591,10 @@ static int32_t adapt(skelfit_adapted_joint* out, const skelfit_user_joint* in, s
 	return SKELFIT_OK;
 }
 
-static int32_t fit_adapt(skelfit_adapted_joint* out, const skelfit_user_joint* in, size_t count,
-                         skelfit_joint* fitted, const uint32_t* indices, size_t index_count, const float* positions,
-                         size_t vertex_count, size_t stride, const skelfit_options* options,
-                         const skelfit_adapt_options* adapt_options, skelfit_report* fit_report,
-                         skelfit_adapt_report* adapt_report) {
+static int32_t fit_adapt(skelfit_adapted_joint* out, const skelfit_user_joint* in, size_t count, skelfit_joint* fitted,
+                         const uint32_t* indices, size_t index_count, const float* positions, size_t vertex_count,
+                         size_t stride, const skelfit_options* options, const skelfit_adapt_options* adapt_options,
+                         skelfit_report* fit_report, skelfit_adapt_report* adapt_report) {
 	if (adapt_report) {
 		memset(adapt_report, 0, sizeof(*adapt_report));
 		adapt_report->struct_size = sizeof(skelfit_adapt_report);

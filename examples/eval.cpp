@@ -1135,7 +1135,6 @@ int usage_error(const std::string& message) {
 	return 2;
 }
 
-
 // [SECTION] adapt: the caller's own skeleton adapted to a mesh (issue 16)
 
 struct AdaptRun {
@@ -1171,9 +1170,9 @@ size_t evaluate_adaption(const std::string& data, bool quiet) {
 	}
 	std::map<std::string, std::vector<double>> truth;
 	for (const auto& t : truth_joints) truth[t.name] = {t.position[0], t.position[1], t.position[2]};
-	static const int32_t limbs[] = {SKELFIT_JOINT_L_HIP,      SKELFIT_JOINT_R_HIP,        SKELFIT_JOINT_L_KNEE,
-	                                SKELFIT_JOINT_R_KNEE,     SKELFIT_JOINT_L_TALOCRURAL, SKELFIT_JOINT_R_TALOCRURAL,
-	                                SKELFIT_JOINT_L_SHOULDER, SKELFIT_JOINT_R_SHOULDER,   SKELFIT_JOINT_L_ELBOW,
+	static const int32_t limbs[] = {SKELFIT_JOINT_L_HIP,      SKELFIT_JOINT_R_HIP,         SKELFIT_JOINT_L_KNEE,
+	                                SKELFIT_JOINT_R_KNEE,     SKELFIT_JOINT_L_TALOCRURAL,  SKELFIT_JOINT_R_TALOCRURAL,
+	                                SKELFIT_JOINT_L_SHOULDER, SKELFIT_JOINT_R_SHOULDER,    SKELFIT_JOINT_L_ELBOW,
 	                                SKELFIT_JOINT_R_ELBOW,    SKELFIT_JOINT_L_RADIOCARPAL, SKELFIT_JOINT_R_RADIOCARPAL};
 	printf("\nAdaption of your own skeleton (skelfit_fit_adapt) onto male_average\n");
 	printf("(limbs: hips, knees, ankles, shoulders, elbows, wrists of the written BVH's rest pose against the truth:\n"
@@ -1181,8 +1180,8 @@ size_t evaluate_adaption(const std::string& data, bool quiet) {
 	       " directions: the largest angle over all frames between a bone's world direction and the original\n"
 	       " motion's turned into the mesh's frame: bones = joint to the mean of its children, as Blender draws\n"
 	       " them; segments = parent to each child; branched = segments from joints with several children)\n\n");
-	printf("%-18s %-14s %6s %5s %5s %5s | %6s %6s %7s | %8s %8s %8s | %s\n", "skeleton", "convention", "joints",
-	       "role", "spine", "rigid", "limbs", "max", "written", "bones", "segments", "branched", "frames");
+	printf("%-18s %-14s %6s %5s %5s %5s | %6s %6s %7s | %8s %8s %8s | %s\n", "skeleton", "convention", "joints", "role",
+	       "spine", "rigid", "limbs", "max", "written", "bones", "segments", "branched", "frames");
 	std::vector<std::string> files;
 	for (const char* f : {"01_01.bvh", "Boxing_Toes.bvh"}) files.push_back(f);
 	for (const std::string& f : files) {
@@ -1221,8 +1220,8 @@ size_t evaluate_adaption(const std::string& data, bool quiet) {
 		for (int k = 0; k < 3; k++) rt.dst_ref[k] = new_rest[0][size_t(k)];
 		skelfit_bvh::Bvh out, back;
 		if (!skelfit_bvh::retarget(motion, new_rest, rt, out, error) ||
-		    !skelfit_bvh::parse_bvh(skelfit_bvh::format_bvh(out).c_str(), skelfit_bvh::format_bvh(out).size(), f.c_str(),
-		                            back, error)) {
+		    !skelfit_bvh::parse_bvh(skelfit_bvh::format_bvh(out).c_str(), skelfit_bvh::format_bvh(out).size(),
+		                            f.c_str(), back, error)) {
 			printf("%-18s retargeting failed: %s\n", f.c_str(), error.c_str());
 			continue;
 		}
@@ -1284,7 +1283,9 @@ size_t evaluate_adaption(const std::string& data, bool quiet) {
 				d += e * e;
 			}
 			d = std::sqrt(d) * 1000;
-			int c = (a.out[i].flags & SKELFIT_ADAPT_FLAG_ROLE) ? 0 : (a.out[i].flags & SKELFIT_ADAPT_FLAG_SPINE) ? 1 : 2;
+			int c = (a.out[i].flags & SKELFIT_ADAPT_FLAG_ROLE)    ? 0
+			        : (a.out[i].flags & SKELFIT_ADAPT_FLAG_SPINE) ? 1
+			                                                      : 2;
 			sums[c] += d, counts[c] += 1;
 			if (c == 0) worst_role = std::max(worst_role, d);
 		}

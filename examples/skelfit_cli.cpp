@@ -319,7 +319,8 @@ bool read_names_table(const std::string& path, std::vector<std::string>& names, 
 			return false;
 		}
 		if (!line_of.emplace(fields[0], number).second) {
-			error = where + "name '" + fields[0] + "' repeated (first on line " + std::to_string(line_of[fields[0]]) + ")";
+			error =
+			    where + "name '" + fields[0] + "' repeated (first on line " + std::to_string(line_of[fields[0]]) + ")";
 			return false;
 		}
 		names.push_back(fields[0]);
@@ -340,7 +341,8 @@ bool read_names_table(const std::string& path, std::vector<std::string>& names, 
 bool skeleton_on_mesh(const std::vector<skelfit_user_joint>& skeleton, const std::vector<float>& positions) {
 	float lo[3] = {positions[0], positions[1], positions[2]}, hi[3] = {lo[0], lo[1], lo[2]};
 	for (size_t i = 0; i + 2 < positions.size(); i += 3)
-		for (int c = 0; c < 3; c++) lo[c] = std::min(lo[c], positions[i + c]), hi[c] = std::max(hi[c], positions[i + c]);
+		for (size_t c = 0; c < 3; c++)
+			lo[c] = std::min(lo[c], positions[i + c]), hi[c] = std::max(hi[c], positions[i + c]);
 	double diagonal = std::sqrt(double(hi[0] - lo[0]) * (hi[0] - lo[0]) + double(hi[1] - lo[1]) * (hi[1] - lo[1]) +
 	                            double(hi[2] - lo[2]) * (hi[2] - lo[2]));
 	double slo[3] = {1e300, 1e300, 1e300}, shi[3] = {-1e300, -1e300, -1e300};
@@ -800,8 +802,8 @@ std::string format_adapted_json(const std::string& mesh, const char* version, co
 	const std::vector<skelfit_io::NamedJoint>& named = *a.skeleton;
 	for (size_t i = 0; i < named.size(); i++) {
 		const skelfit_adapted_joint& q = a.joints[i];
-		j += "    {\"name\": " + json_string(named[i].name) + ", \"parent\": " +
-		     (named[i].parent.empty() ? std::string("null") : json_string(named[i].parent)) +
+		j += "    {\"name\": " + json_string(named[i].name) +
+		     ", \"parent\": " + (named[i].parent.empty() ? std::string("null") : json_string(named[i].parent)) +
 		     ", \"role\": " + json_string(role_text(q.role)) + ", \"position\": " + json_vector(q.position) +
 		     ", \"confidence\": " + json_number(std::round(double(q.confidence) * 1000) / 1000) +
 		     ", \"placed\": " + json_string(adapt_placed(q.flags)) + "}" + (i + 1 < named.size() ? ",\n" : "\n");
@@ -897,13 +899,13 @@ bool write_outputs(Output outputs[2], const Arguments& args, const skelfit_io::O
 	char version[32];
 	snprintf(version, sizeof(version), "%d.%d.%d", SKELFIT_VERSION_MAJOR, SKELFIT_VERSION_MINOR, SKELFIT_VERSION_PATCH);
 	std::string text;
-	if (adapted && !refused && !adapted->bvh_text.empty())
-		text = adapted->bvh_text;
+	if (adapted && !refused && !adapted->bvh_text.empty()) text = adapted->bvh_text;
 	else if (adapted && !refused)
 		text = json ? format_adapted_json(args.mesh, version, *adapted, joints, joint_count)
 		            : std::string("# skelfit ") + version + ": " + printable(adapted->path) + " (" +
 		                  skelfit_convention_name(adapted->report.convention) + " names) adapted to " +
-		                  printable(args.mesh) + "\n# name x y z parent (mesh units)\n" + format_adapted_joints(*adapted);
+		                  printable(args.mesh) + "\n# name x y z parent (mesh units)\n" +
+		                  format_adapted_joints(*adapted);
 	else if (json) text = format_json(args.mesh, version, joints, joint_count, report);
 	else if (!refused)
 		text = std::string("# skelfit ") + version + ": H-Anim joints fitted to " + printable(args.mesh) +
@@ -1045,10 +1047,10 @@ int run(int argc, char** argv, Output outputs[2]) {
 		adapted.skeleton = &named;
 		adapted.path = args.rough;
 		adapted.joints.resize(user.size());
-		adapt_status = skelfit_fit_adapt(adapted.joints.data(), user.data(), user.size(), joints.data(),
-		                                 mesh.indices.data(), mesh.indices.size(), mesh.positions.data(),
-		                                 mesh.positions.size() / 3, 3 * sizeof(float), &options, &adapt_options,
-		                                 &report, &adapted.report);
+		adapt_status =
+		    skelfit_fit_adapt(adapted.joints.data(), user.data(), user.size(), joints.data(), mesh.indices.data(),
+		                      mesh.indices.size(), mesh.positions.data(), mesh.positions.size() / 3, 3 * sizeof(float),
+		                      &options, &adapt_options, &report, &adapted.report);
 		status = report.status;
 		joint_count = status == SKELFIT_OK ? uint32_t(SKELFIT_JOINT_COUNT) : 0u;
 	}
@@ -1079,8 +1081,7 @@ int run(int argc, char** argv, Output outputs[2]) {
 		std::string detail(adapted.report.message, strnlen(adapted.report.message, sizeof(adapted.report.message)));
 		return fail(exit_io, args.rough + ": cannot adapt this skeleton: " + detail);
 	}
-	if (bvh_in && ends_with(args.output, ".bvh") &&
-	    !retarget_motion(motion, adapted, report, adapted.bvh_text, error))
+	if (bvh_in && ends_with(args.output, ".bvh") && !retarget_motion(motion, adapted, report, adapted.bvh_text, error))
 		return fail(exit_io, args.rough + ": cannot carry the motion over: " + error);
 
 	// Output, written only now that everything has succeeded.

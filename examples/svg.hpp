@@ -38,8 +38,8 @@ struct Input {
 	std::vector<float> user_positions;
 	std::vector<int32_t> user_parents;
 	std::vector<std::string> user_names;
-	std::string title;                      // first heading line, e.g. the mesh's path (escaped here)
-	std::string subtitle;                   // second heading line
+	std::string title;    // first heading line, e.g. the mesh's path (escaped here)
+	std::string subtitle; // second heading line
 };
 
 // Occupancy of the projected triangles: row 0 at the top, cell (x, y) at cells[y * width + x].

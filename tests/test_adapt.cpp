@@ -51,24 +51,71 @@ V3 of(const float* p) {
 // The test rig: one topology that every convention can name. Keys and parents; positions from a source anatomy
 // (a T-posed, differently proportioned body: the synthetic one with the arms raised, in centimetres at the origin).
 enum Key {
-	HIPS, SPINE1, SPINE2, SPINE3, NECK, HEAD, HEADTOP,
-	L_CLAV, L_UPARM, L_FOREARM, L_HAND, L_FINGER, L_FINGER_END, L_THIGH, L_CALF, L_FOOT, L_TOE, L_TOE_END,
-	R_CLAV, R_UPARM, R_FOREARM, R_HAND, R_FINGER, R_FINGER_END, R_THIGH, R_CALF, R_FOOT, R_TOE, R_TOE_END,
+	HIPS,
+	SPINE1,
+	SPINE2,
+	SPINE3,
+	NECK,
+	HEAD,
+	HEADTOP,
+	L_CLAV,
+	L_UPARM,
+	L_FOREARM,
+	L_HAND,
+	L_FINGER,
+	L_FINGER_END,
+	L_THIGH,
+	L_CALF,
+	L_FOOT,
+	L_TOE,
+	L_TOE_END,
+	R_CLAV,
+	R_UPARM,
+	R_FOREARM,
+	R_HAND,
+	R_FINGER,
+	R_FINGER_END,
+	R_THIGH,
+	R_CALF,
+	R_FOOT,
+	R_TOE,
+	R_TOE_END,
 	KEY_COUNT
 };
-const int kParent[KEY_COUNT] = {-1, HIPS, SPINE1, SPINE2, SPINE3, NECK, HEAD,
-                                SPINE3, L_CLAV, L_UPARM, L_FOREARM, L_HAND, L_FINGER, HIPS, L_THIGH, L_CALF, L_FOOT, L_TOE,
-                                SPINE3, R_CLAV, R_UPARM, R_FOREARM, R_HAND, R_FINGER, HIPS, R_THIGH, R_CALF, R_FOOT, R_TOE};
+const int kParent[KEY_COUNT] = {-1,     HIPS,    SPINE1,    SPINE2, SPINE3,   NECK,      HEAD,    SPINE3,
+                                L_CLAV, L_UPARM, L_FOREARM, L_HAND, L_FINGER, HIPS,      L_THIGH, L_CALF,
+                                L_FOOT, L_TOE,   SPINE3,    R_CLAV, R_UPARM,  R_FOREARM, R_HAND,  R_FINGER,
+                                HIPS,   R_THIGH, R_CALF,    R_FOOT, R_TOE};
 // The role each key must get (spine joints of unknown level: SKELFIT_ROLE_SPINE; fingers and ends: none).
-const int32_t kRole[KEY_COUNT] = {
-    SKELFIT_JOINT_HUMANOID_ROOT, SKELFIT_ROLE_SPINE, SKELFIT_ROLE_SPINE, SKELFIT_ROLE_SPINE, SKELFIT_JOINT_VC7,
-    SKELFIT_JOINT_SKULLBASE, SKELFIT_JOINT_SKULL_TIP,
-    SKELFIT_JOINT_L_STERNOCLAVICULAR, SKELFIT_JOINT_L_SHOULDER, SKELFIT_JOINT_L_ELBOW, SKELFIT_JOINT_L_RADIOCARPAL,
-    SKELFIT_ROLE_NONE, SKELFIT_ROLE_NONE, SKELFIT_JOINT_L_HIP, SKELFIT_JOINT_L_KNEE, SKELFIT_JOINT_L_TALOCRURAL,
-    SKELFIT_JOINT_L_METATARSOPHALANGEAL, SKELFIT_ROLE_NONE,
-    SKELFIT_JOINT_R_STERNOCLAVICULAR, SKELFIT_JOINT_R_SHOULDER, SKELFIT_JOINT_R_ELBOW, SKELFIT_JOINT_R_RADIOCARPAL,
-    SKELFIT_ROLE_NONE, SKELFIT_ROLE_NONE, SKELFIT_JOINT_R_HIP, SKELFIT_JOINT_R_KNEE, SKELFIT_JOINT_R_TALOCRURAL,
-    SKELFIT_JOINT_R_METATARSOPHALANGEAL, SKELFIT_ROLE_NONE};
+const int32_t kRole[KEY_COUNT] = {SKELFIT_JOINT_HUMANOID_ROOT,
+                                  SKELFIT_ROLE_SPINE,
+                                  SKELFIT_ROLE_SPINE,
+                                  SKELFIT_ROLE_SPINE,
+                                  SKELFIT_JOINT_VC7,
+                                  SKELFIT_JOINT_SKULLBASE,
+                                  SKELFIT_JOINT_SKULL_TIP,
+                                  SKELFIT_JOINT_L_STERNOCLAVICULAR,
+                                  SKELFIT_JOINT_L_SHOULDER,
+                                  SKELFIT_JOINT_L_ELBOW,
+                                  SKELFIT_JOINT_L_RADIOCARPAL,
+                                  SKELFIT_ROLE_NONE,
+                                  SKELFIT_ROLE_NONE,
+                                  SKELFIT_JOINT_L_HIP,
+                                  SKELFIT_JOINT_L_KNEE,
+                                  SKELFIT_JOINT_L_TALOCRURAL,
+                                  SKELFIT_JOINT_L_METATARSOPHALANGEAL,
+                                  SKELFIT_ROLE_NONE,
+                                  SKELFIT_JOINT_R_STERNOCLAVICULAR,
+                                  SKELFIT_JOINT_R_SHOULDER,
+                                  SKELFIT_JOINT_R_ELBOW,
+                                  SKELFIT_JOINT_R_RADIOCARPAL,
+                                  SKELFIT_ROLE_NONE,
+                                  SKELFIT_ROLE_NONE,
+                                  SKELFIT_JOINT_R_HIP,
+                                  SKELFIT_JOINT_R_KNEE,
+                                  SKELFIT_JOINT_R_TALOCRURAL,
+                                  SKELFIT_JOINT_R_METATARSOPHALANGEAL,
+                                  SKELFIT_ROLE_NONE};
 
 struct Convention {
 	const char* label;
@@ -77,94 +124,282 @@ struct Convention {
 };
 // Left names; the right ones follow by the convention's own rule (spelled out here, not derived).
 const Convention kConventions[] = {
-    {"Mixamo", SKELFIT_CONVENTION_MIXAMO,
-     {"mixamorig:Hips", "mixamorig:Spine", "mixamorig:Spine1", "mixamorig:Spine2", "mixamorig:Neck", "mixamorig:Head",
-      "mixamorig:HeadTop_End", "mixamorig:LeftShoulder", "mixamorig:LeftArm", "mixamorig:LeftForeArm",
-      "mixamorig:LeftHand", "mixamorig:LeftHandIndex1", "mixamorig:LeftHandIndex4", "mixamorig:LeftUpLeg",
-      "mixamorig:LeftLeg", "mixamorig:LeftFoot", "mixamorig:LeftToeBase", "mixamorig:LeftToe_End",
-      "mixamorig:RightShoulder", "mixamorig:RightArm", "mixamorig:RightForeArm", "mixamorig:RightHand",
-      "mixamorig:RightHandIndex1", "mixamorig:RightHandIndex4", "mixamorig:RightUpLeg", "mixamorig:RightLeg",
-      "mixamorig:RightFoot", "mixamorig:RightToeBase", "mixamorig:RightToe_End"}},
-    {"Mixamo (mixamorig1:, export counters)", SKELFIT_CONVENTION_MIXAMO,
-     {"mixamorig1:Hips_01", "mixamorig1:Spine_02", "mixamorig1:Spine1_03", "mixamorig1:Spine2_04",
-      "mixamorig1:Neck_05", "mixamorig1:Head_06", "mixamorig1:HeadTop_End_07", "mixamorig1:LeftShoulder_08",
-      "mixamorig1:LeftArm_09", "mixamorig1:LeftForeArm_010", "mixamorig1:LeftHand_011",
-      "mixamorig1:LeftHandIndex1_012", "mixamorig1:LeftHandIndex4_013", "mixamorig1:LeftUpLeg_014",
-      "mixamorig1:LeftLeg_015", "mixamorig1:LeftFoot_016", "mixamorig1:LeftToeBase_017",
-      "mixamorig1:LeftToe_End_018", "mixamorig1:RightShoulder_019", "mixamorig1:RightArm_020",
-      "mixamorig1:RightForeArm_021", "mixamorig1:RightHand_022", "mixamorig1:RightHandIndex1_023",
-      "mixamorig1:RightHandIndex4_024", "mixamorig1:RightUpLeg_025", "mixamorig1:RightLeg_026",
-      "mixamorig1:RightFoot_027", "mixamorig1:RightToeBase_028", "mixamorig1:RightToe_End_029"}},
-    {"CMU", SKELFIT_CONVENTION_CMU,
-     {"Hips", "LowerBack", "Spine", "Spine1", "Neck", "Head", "Head_End", "LeftShoulder", "LeftArm", "LeftForeArm",
-      "LeftHand", "LeftFingerBase", "LFingers", "LeftUpLeg", "LeftLeg", "LeftFoot", "LeftToeBase", "LeftToeBase_End",
-      "RightShoulder", "RightArm", "RightForeArm", "RightHand", "RightFingerBase", "RFingers", "RightUpLeg",
-      "RightLeg", "RightFoot", "RightToeBase", "RightToeBase_End"}},
-    {"Biovision", SKELFIT_CONVENTION_BIOVISION,
-     {"Hips", "Ab", "Chest", "Chest2", "Neck", "Head", "Head_End", "LeftCollar", "LeftShoulder", "LeftElbow",
-      "LeftWrist", "LeftFingerBase", "LeftWrist_End", "LeftHip", "LeftKnee", "LeftAnkle", "LeftToes", "LeftToes_End",
-      "RightCollar", "RightShoulder", "RightElbow", "RightWrist", "RightFingerBase", "RightWrist_End", "RightHip",
-      "RightKnee", "RightAnkle", "RightToes", "RightToes_End"}},
-    {"Unreal UE4 / MakeHuman game engine", SKELFIT_CONVENTION_UNREAL,
-     {"pelvis", "spine_01", "spine_02", "spine_03", "neck_01", "head", "head_end", "clavicle_l", "upperarm_l",
-      "lowerarm_l", "hand_l", "index_01_l", "index_03_l", "thigh_l", "calf_l", "foot_l", "ball_l", "ball_end_l",
-      "clavicle_r", "upperarm_r", "lowerarm_r", "hand_r", "index_01_r", "index_03_r", "thigh_r", "calf_r", "foot_r",
-      "ball_r", "ball_end_r"}},
-    {"Unreal UE5", SKELFIT_CONVENTION_UNREAL,
-     {"pelvis", "spine_01", "spine_03", "spine_05", "neck_01", "head", "head_end", "clavicle_l", "upperarm_l",
-      "lowerarm_l", "hand_l", "index_metacarpal_l", "index_03_l", "thigh_l", "calf_l", "foot_l", "ball_l",
-      "ball_end_l", "clavicle_r", "upperarm_r", "lowerarm_r", "hand_r", "index_metacarpal_r", "index_03_r",
-      "thigh_r", "calf_r", "foot_r", "ball_r", "ball_end_r"}},
-    {"Unity Humanoid", SKELFIT_CONVENTION_UNITY,
-     {"Hips", "Spine", "Chest", "UpperChest", "Neck", "Head", "Head_End", "LeftShoulder", "LeftUpperArm",
-      "LeftLowerArm", "LeftHand", "LeftIndexProximal", "LeftIndexDistal", "LeftUpperLeg", "LeftLowerLeg", "LeftFoot",
-      "LeftToes", "LeftToes_End", "RightShoulder", "RightUpperArm", "RightLowerArm", "RightHand",
-      "RightIndexProximal", "RightIndexDistal", "RightUpperLeg", "RightLowerLeg", "RightFoot", "RightToes",
+    {"Mixamo",
+     SKELFIT_CONVENTION_MIXAMO,
+     {"mixamorig:Hips",           "mixamorig:Spine",       "mixamorig:Spine1",          "mixamorig:Spine2",
+      "mixamorig:Neck",           "mixamorig:Head",        "mixamorig:HeadTop_End",     "mixamorig:LeftShoulder",
+      "mixamorig:LeftArm",        "mixamorig:LeftForeArm", "mixamorig:LeftHand",        "mixamorig:LeftHandIndex1",
+      "mixamorig:LeftHandIndex4", "mixamorig:LeftUpLeg",   "mixamorig:LeftLeg",         "mixamorig:LeftFoot",
+      "mixamorig:LeftToeBase",    "mixamorig:LeftToe_End", "mixamorig:RightShoulder",   "mixamorig:RightArm",
+      "mixamorig:RightForeArm",   "mixamorig:RightHand",   "mixamorig:RightHandIndex1", "mixamorig:RightHandIndex4",
+      "mixamorig:RightUpLeg",     "mixamorig:RightLeg",    "mixamorig:RightFoot",       "mixamorig:RightToeBase",
+      "mixamorig:RightToe_End"}},
+    {"Mixamo (mixamorig1:, export counters)",
+     SKELFIT_CONVENTION_MIXAMO,
+     {"mixamorig1:Hips_01",
+      "mixamorig1:Spine_02",
+      "mixamorig1:Spine1_03",
+      "mixamorig1:Spine2_04",
+      "mixamorig1:Neck_05",
+      "mixamorig1:Head_06",
+      "mixamorig1:HeadTop_End_07",
+      "mixamorig1:LeftShoulder_08",
+      "mixamorig1:LeftArm_09",
+      "mixamorig1:LeftForeArm_010",
+      "mixamorig1:LeftHand_011",
+      "mixamorig1:LeftHandIndex1_012",
+      "mixamorig1:LeftHandIndex4_013",
+      "mixamorig1:LeftUpLeg_014",
+      "mixamorig1:LeftLeg_015",
+      "mixamorig1:LeftFoot_016",
+      "mixamorig1:LeftToeBase_017",
+      "mixamorig1:LeftToe_End_018",
+      "mixamorig1:RightShoulder_019",
+      "mixamorig1:RightArm_020",
+      "mixamorig1:RightForeArm_021",
+      "mixamorig1:RightHand_022",
+      "mixamorig1:RightHandIndex1_023",
+      "mixamorig1:RightHandIndex4_024",
+      "mixamorig1:RightUpLeg_025",
+      "mixamorig1:RightLeg_026",
+      "mixamorig1:RightFoot_027",
+      "mixamorig1:RightToeBase_028",
+      "mixamorig1:RightToe_End_029"}},
+    {"CMU",
+     SKELFIT_CONVENTION_CMU,
+     {"Hips",         "LowerBack",      "Spine",           "Spine1",          "Neck",
+      "Head",         "Head_End",       "LeftShoulder",    "LeftArm",         "LeftForeArm",
+      "LeftHand",     "LeftFingerBase", "LFingers",        "LeftUpLeg",       "LeftLeg",
+      "LeftFoot",     "LeftToeBase",    "LeftToeBase_End", "RightShoulder",   "RightArm",
+      "RightForeArm", "RightHand",      "RightFingerBase", "RFingers",        "RightUpLeg",
+      "RightLeg",     "RightFoot",      "RightToeBase",    "RightToeBase_End"}},
+    {"Biovision", SKELFIT_CONVENTION_BIOVISION, {"Hips",          "Ab",           "Chest",           "Chest2",
+                                                 "Neck",          "Head",         "Head_End",        "LeftCollar",
+                                                 "LeftShoulder",  "LeftElbow",    "LeftWrist",       "LeftFingerBase",
+                                                 "LeftWrist_End", "LeftHip",      "LeftKnee",        "LeftAnkle",
+                                                 "LeftToes",      "LeftToes_End", "RightCollar",     "RightShoulder",
+                                                 "RightElbow",    "RightWrist",   "RightFingerBase", "RightWrist_End",
+                                                 "RightHip",      "RightKnee",    "RightAnkle",      "RightToes",
+                                                 "RightToes_End"}},
+    {"Unreal UE4 / MakeHuman game engine",
+     SKELFIT_CONVENTION_UNREAL,
+     {"pelvis",     "spine_01",   "spine_02",   "spine_03",   "neck_01",    "head",    "head_end",   "clavicle_l",
+      "upperarm_l", "lowerarm_l", "hand_l",     "index_01_l", "index_03_l", "thigh_l", "calf_l",     "foot_l",
+      "ball_l",     "ball_end_l", "clavicle_r", "upperarm_r", "lowerarm_r", "hand_r",  "index_01_r", "index_03_r",
+      "thigh_r",    "calf_r",     "foot_r",     "ball_r",     "ball_end_r"}},
+    {"Unreal UE5",
+     SKELFIT_CONVENTION_UNREAL,
+     {"pelvis",
+      "spine_01",
+      "spine_03",
+      "spine_05",
+      "neck_01",
+      "head",
+      "head_end",
+      "clavicle_l",
+      "upperarm_l",
+      "lowerarm_l",
+      "hand_l",
+      "index_metacarpal_l",
+      "index_03_l",
+      "thigh_l",
+      "calf_l",
+      "foot_l",
+      "ball_l",
+      "ball_end_l",
+      "clavicle_r",
+      "upperarm_r",
+      "lowerarm_r",
+      "hand_r",
+      "index_metacarpal_r",
+      "index_03_r",
+      "thigh_r",
+      "calf_r",
+      "foot_r",
+      "ball_r",
+      "ball_end_r"}},
+    {"Unity Humanoid",
+     SKELFIT_CONVENTION_UNITY,
+     {"Hips",
+      "Spine",
+      "Chest",
+      "UpperChest",
+      "Neck",
+      "Head",
+      "Head_End",
+      "LeftShoulder",
+      "LeftUpperArm",
+      "LeftLowerArm",
+      "LeftHand",
+      "LeftIndexProximal",
+      "LeftIndexDistal",
+      "LeftUpperLeg",
+      "LeftLowerLeg",
+      "LeftFoot",
+      "LeftToes",
+      "LeftToes_End",
+      "RightShoulder",
+      "RightUpperArm",
+      "RightLowerArm",
+      "RightHand",
+      "RightIndexProximal",
+      "RightIndexDistal",
+      "RightUpperLeg",
+      "RightLowerLeg",
+      "RightFoot",
+      "RightToes",
       "RightToes_End"}},
-    {"Godot humanoid profile", SKELFIT_CONVENTION_UNITY,
-     {"Hips", "Spine", "Chest", "UpperChest", "Neck", "Head", "HeadTop", "LeftShoulder", "LeftUpperArm",
-      "LeftLowerArm", "LeftHand", "LeftIndexProximal", "LeftIndexDistal", "LeftUpperLeg", "LeftLowerLeg", "LeftFoot",
-      "LeftToes", "LeftToesEnd", "RightShoulder", "RightUpperArm", "RightLowerArm", "RightHand",
-      "RightIndexProximal", "RightIndexDistal", "RightUpperLeg", "RightLowerLeg", "RightFoot", "RightToes",
+    {"Godot humanoid profile",
+     SKELFIT_CONVENTION_UNITY,
+     {"Hips",
+      "Spine",
+      "Chest",
+      "UpperChest",
+      "Neck",
+      "Head",
+      "HeadTop",
+      "LeftShoulder",
+      "LeftUpperArm",
+      "LeftLowerArm",
+      "LeftHand",
+      "LeftIndexProximal",
+      "LeftIndexDistal",
+      "LeftUpperLeg",
+      "LeftLowerLeg",
+      "LeftFoot",
+      "LeftToes",
+      "LeftToesEnd",
+      "RightShoulder",
+      "RightUpperArm",
+      "RightLowerArm",
+      "RightHand",
+      "RightIndexProximal",
+      "RightIndexDistal",
+      "RightUpperLeg",
+      "RightLowerLeg",
+      "RightFoot",
+      "RightToes",
       "RightToesEnd"}},
-    {"VRM", SKELFIT_CONVENTION_VRM,
-     {"hips", "spine", "chest", "upperChest", "neck", "head", "head_end", "leftShoulder", "leftUpperArm",
-      "leftLowerArm", "leftHand", "leftIndexProximal", "leftIndexDistal", "leftUpperLeg", "leftLowerLeg", "leftFoot",
-      "leftToes", "leftToes_end", "rightShoulder", "rightUpperArm", "rightLowerArm", "rightHand",
-      "rightIndexProximal", "rightIndexDistal", "rightUpperLeg", "rightLowerLeg", "rightFoot", "rightToes",
+    {"VRM",
+     SKELFIT_CONVENTION_VRM,
+     {"hips",
+      "spine",
+      "chest",
+      "upperChest",
+      "neck",
+      "head",
+      "head_end",
+      "leftShoulder",
+      "leftUpperArm",
+      "leftLowerArm",
+      "leftHand",
+      "leftIndexProximal",
+      "leftIndexDistal",
+      "leftUpperLeg",
+      "leftLowerLeg",
+      "leftFoot",
+      "leftToes",
+      "leftToes_end",
+      "rightShoulder",
+      "rightUpperArm",
+      "rightLowerArm",
+      "rightHand",
+      "rightIndexProximal",
+      "rightIndexDistal",
+      "rightUpperLeg",
+      "rightLowerLeg",
+      "rightFoot",
+      "rightToes",
       "rightToes_end"}},
-    {"Rigify", SKELFIT_CONVENTION_RIGIFY,
-     {"spine", "spine.001", "spine.002", "spine.003", "neck", "head", "head_end", "shoulder.L", "upper_arm.L",
-      "forearm.L", "hand.L", "f_index.01.L", "f_index.03.L", "thigh.L", "shin.L", "foot.L", "toe.L", "toe_end.L",
-      "shoulder.R", "upper_arm.R", "forearm.R", "hand.R", "f_index.01.R", "f_index.03.R", "thigh.R", "shin.R",
-      "foot.R", "toe.R", "toe_end.R"}},
-    {"Quaternius", SKELFIT_CONVENTION_QUATERNIUS,
-     {"Hips", "Abdomen", "Torso", "Chest", "Neck", "Head", "HeadTop", "Shoulder.L", "UpperArm.L", "LowerArm.L",
-      "Wrist.L", "Index1.L", "Index4.L", "UpperLeg.L", "LowerLeg.L", "Foot.L", "Toes.L", "Toes_End.L", "Shoulder.R",
-      "UpperArm.R", "LowerArm.R", "Wrist.R", "Index1.R", "Index4.R", "UpperLeg.R", "LowerLeg.R", "Foot.R", "Toes.R",
-      "Toes_End.R"}},
-    {"3ds Max Biped", SKELFIT_CONVENTION_BIPED,
-     {"Bip01 Pelvis", "Bip01 Spine", "Bip01 Spine1", "Bip01 Spine2", "Bip01 Neck", "Bip01 Head", "Bip01 HeadNub",
-      "Bip01 L Clavicle", "Bip01 L UpperArm", "Bip01 L Forearm", "Bip01 L Hand", "Bip01 L Finger1",
-      "Bip01 L Finger1Nub", "Bip01 L Thigh", "Bip01 L Calf", "Bip01 L Foot", "Bip01 L Toe0", "Bip01 L Toe0Nub",
-      "Bip01 R Clavicle", "Bip01 R UpperArm", "Bip01 R Forearm", "Bip01 R Hand", "Bip01 R Finger1",
-      "Bip01 R Finger1Nub", "Bip01 R Thigh", "Bip01 R Calf", "Bip01 R Foot", "Bip01 R Toe0", "Bip01 R Toe0Nub"}},
-    {"MakeHuman default (toes as toe1-1: no ball role)", SKELFIT_CONVENTION_MAKEHUMAN,
-     {"spine05", "spine04", "spine03", "spine01", "neck01", "head", "head_end", "clavicle.L", "upperarm01.L",
-      "lowerarm01.L", "wrist.L", "finger2-1.L", "finger2-3.L", "upperleg01.L", "lowerleg01.L", "foot.L", "toe3-1.L",
-      "toe3-3.L", "clavicle.R", "upperarm01.R", "lowerarm01.R", "wrist.R", "finger2-1.R", "finger2-3.R",
-      "upperleg01.R", "lowerleg01.R", "foot.R", "toe3-1.R", "toe3-3.R"}},
-    {"H-Anim 2.0 (spine without levels)", SKELFIT_CONVENTION_HANIM,
-     {"humanoid_root", "spine_a", "spine_b", "spine_c", "vc7", "skullbase", "skull_tip", "l_sternoclavicular",
-      "l_shoulder", "l_elbow", "l_radiocarpal", "l_carpometacarpal_2", "l_carpal_distal_interphalangeal_2", "l_hip",
-      "l_knee", "l_talocrural", "l_metatarsophalangeal", "l_tarsal_distal_interphalangeal_2", "r_sternoclavicular",
-      "r_shoulder", "r_elbow", "r_radiocarpal", "r_carpometacarpal_2", "r_carpal_distal_interphalangeal_2", "r_hip",
-      "r_knee", "r_talocrural", "r_metatarsophalangeal", "r_tarsal_distal_interphalangeal_2"}},
-    {"H-Anim 200x", SKELFIT_CONVENTION_HANIM,
-     {"HumanoidRoot", "spine_a", "spine_b", "spine_c", "vc7", "skullbase", "skull_tip", "l_sternoclavicular",
-      "l_shoulder", "l_elbow", "l_wrist", "l_index1", "l_index3", "l_hip", "l_knee", "l_ankle", "l_metatarsal",
-      "l_toe_end", "r_sternoclavicular", "r_shoulder", "r_elbow", "r_wrist", "r_index1", "r_index3", "r_hip",
-      "r_knee", "r_ankle", "r_metatarsal", "r_toe_end"}},
+    {"Rigify", SKELFIT_CONVENTION_RIGIFY, {"spine",     "spine.001",    "spine.002",    "spine.003",    "neck",
+                                           "head",      "head_end",     "shoulder.L",   "upper_arm.L",  "forearm.L",
+                                           "hand.L",    "f_index.01.L", "f_index.03.L", "thigh.L",      "shin.L",
+                                           "foot.L",    "toe.L",        "toe_end.L",    "shoulder.R",   "upper_arm.R",
+                                           "forearm.R", "hand.R",       "f_index.01.R", "f_index.03.R", "thigh.R",
+                                           "shin.R",    "foot.R",       "toe.R",        "toe_end.R"}},
+    {"Quaternius",
+     SKELFIT_CONVENTION_QUATERNIUS,
+     {"Hips",       "Abdomen",    "Torso",      "Chest",      "Neck",       "Head",       "HeadTop",    "Shoulder.L",
+      "UpperArm.L", "LowerArm.L", "Wrist.L",    "Index1.L",   "Index4.L",   "UpperLeg.L", "LowerLeg.L", "Foot.L",
+      "Toes.L",     "Toes_End.L", "Shoulder.R", "UpperArm.R", "LowerArm.R", "Wrist.R",    "Index1.R",   "Index4.R",
+      "UpperLeg.R", "LowerLeg.R", "Foot.R",     "Toes.R",     "Toes_End.R"}},
+    {"3ds Max Biped",
+     SKELFIT_CONVENTION_BIPED,
+     {"Bip01 Pelvis",    "Bip01 Spine",     "Bip01 Spine1",       "Bip01 Spine2",       "Bip01 Neck",
+      "Bip01 Head",      "Bip01 HeadNub",   "Bip01 L Clavicle",   "Bip01 L UpperArm",   "Bip01 L Forearm",
+      "Bip01 L Hand",    "Bip01 L Finger1", "Bip01 L Finger1Nub", "Bip01 L Thigh",      "Bip01 L Calf",
+      "Bip01 L Foot",    "Bip01 L Toe0",    "Bip01 L Toe0Nub",    "Bip01 R Clavicle",   "Bip01 R UpperArm",
+      "Bip01 R Forearm", "Bip01 R Hand",    "Bip01 R Finger1",    "Bip01 R Finger1Nub", "Bip01 R Thigh",
+      "Bip01 R Calf",    "Bip01 R Foot",    "Bip01 R Toe0",       "Bip01 R Toe0Nub"}},
+    {"MakeHuman default (toes as toe1-1: no ball role)",
+     SKELFIT_CONVENTION_MAKEHUMAN,
+     {"spine05",      "spine04",      "spine03",      "spine01",      "neck01",      "head",
+      "head_end",     "clavicle.L",   "upperarm01.L", "lowerarm01.L", "wrist.L",     "finger2-1.L",
+      "finger2-3.L",  "upperleg01.L", "lowerleg01.L", "foot.L",       "toe3-1.L",    "toe3-3.L",
+      "clavicle.R",   "upperarm01.R", "lowerarm01.R", "wrist.R",      "finger2-1.R", "finger2-3.R",
+      "upperleg01.R", "lowerleg01.R", "foot.R",       "toe3-1.R",     "toe3-3.R"}},
+    {"H-Anim 2.0 (spine without levels)",
+     SKELFIT_CONVENTION_HANIM,
+     {"humanoid_root",
+      "spine_a",
+      "spine_b",
+      "spine_c",
+      "vc7",
+      "skullbase",
+      "skull_tip",
+      "l_sternoclavicular",
+      "l_shoulder",
+      "l_elbow",
+      "l_radiocarpal",
+      "l_carpometacarpal_2",
+      "l_carpal_distal_interphalangeal_2",
+      "l_hip",
+      "l_knee",
+      "l_talocrural",
+      "l_metatarsophalangeal",
+      "l_tarsal_distal_interphalangeal_2",
+      "r_sternoclavicular",
+      "r_shoulder",
+      "r_elbow",
+      "r_radiocarpal",
+      "r_carpometacarpal_2",
+      "r_carpal_distal_interphalangeal_2",
+      "r_hip",
+      "r_knee",
+      "r_talocrural",
+      "r_metatarsophalangeal",
+      "r_tarsal_distal_interphalangeal_2"}},
+    {"H-Anim 200x",
+     SKELFIT_CONVENTION_HANIM,
+     {"HumanoidRoot",
+      "spine_a",
+      "spine_b",
+      "spine_c",
+      "vc7",
+      "skullbase",
+      "skull_tip",
+      "l_sternoclavicular",
+      "l_shoulder",
+      "l_elbow",
+      "l_wrist",
+      "l_index1",
+      "l_index3",
+      "l_hip",
+      "l_knee",
+      "l_ankle",
+      "l_metatarsal",
+      "l_toe_end",
+      "r_sternoclavicular",
+      "r_shoulder",
+      "r_elbow",
+      "r_wrist",
+      "r_index1",
+      "r_index3",
+      "r_hip",
+      "r_knee",
+      "r_ankle",
+      "r_metatarsal",
+      "r_toe_end"}},
 };
 
 // Source positions of the test rig: a T-posed synthetic body, 1.6 m, in centimetres, its feet at the origin.
@@ -272,7 +507,8 @@ TEST_CASE("adapt: the same rig under every naming convention gets the same roles
 	}
 }
 
-TEST_CASE("adapt: joints with roles land on the fitted anatomy; the hierarchy tells CMU's from Biovision's LeftShoulder") {
+TEST_CASE(
+    "adapt: joints with roles land on the fitted anatomy; the hierarchy tells CMU's from Biovision's LeftShoulder") {
 	std::vector<V3> p = rig_positions();
 	const skelfit_joint* f = target_fit().joints;
 	for (const Convention& c : kConventions) {
@@ -309,7 +545,8 @@ TEST_CASE("adapt: fingers and end sites keep their length relative to the segmen
 	for (int s = 0; s < 2; ++s) {
 		int o = s ? R_CLAV - L_CLAV : 0;
 		double forearm_src = dist(p[size_t(L_FOREARM + o)], p[size_t(L_HAND + o)]);
-		double forearm_dst = dist(of(a.joints[size_t(L_FOREARM + o)].position), of(a.joints[size_t(L_HAND + o)].position));
+		double forearm_dst =
+		    dist(of(a.joints[size_t(L_FOREARM + o)].position), of(a.joints[size_t(L_HAND + o)].position));
 		double finger_src = dist(p[size_t(L_FINGER + o)], p[size_t(L_FINGER_END + o)]);
 		double finger_dst =
 		    dist(of(a.joints[size_t(L_FINGER + o)].position), of(a.joints[size_t(L_FINGER_END + o)].position));
@@ -323,7 +560,8 @@ TEST_CASE("adapt: fingers and end sites keep their length relative to the segmen
 	}
 }
 
-TEST_CASE("adapt: a spine chain of 3, 6 or 24 joints lands on the fitted column, ordered, at the levels its names give") {
+TEST_CASE(
+    "adapt: a spine chain of 3, 6 or 24 joints lands on the fitted column, ordered, at the levels its names give") {
 	const skelfit_joint* f = target_fit().joints;
 	std::vector<V3> p = rig_positions();
 	// The fitted column: humanoid_root, vl5 .. vc1, skullbase.
@@ -362,8 +600,9 @@ TEST_CASE("adapt: a spine chain of 3, 6 or 24 joints lands on the fitted column,
 		int hips = add("Hips", -1, p[HIPS]);
 		int prev = hips;
 		// With 24 joints, the vertebral levels by name: L5 .. L1, T12 .. T1, C7 .. C2 (the joint below each).
-		static const char* const levels[24] = {"L5", "L4", "L3", "L2", "L1", "T12", "T11", "T10", "T9", "T8", "T7", "T6",
-		                                       "T5", "T4", "T3", "T2", "T1", "C7", "C6", "C5", "C4", "C3", "C2", "C1"};
+		static const char* const levels[24] = {"L5", "L4", "L3", "L2", "L1", "T12", "T11", "T10",
+		                                       "T9", "T8", "T7", "T6", "T5", "T4",  "T3",  "T2",
+		                                       "T1", "C7", "C6", "C5", "C4", "C3",  "C2",  "C1"};
 		for (int k = 0; k < n; ++k) {
 			double t = double(k + 1) / double(n + 1);
 			prev = add(n == 24 ? levels[k] : "spine_" + std::to_string(k + 1), prev, lerp(p[HIPS], p[HEAD], t));
@@ -479,7 +718,8 @@ TEST_CASE("adapt: a skeleton without parents is adapted by its names and positio
 	}
 	// Spine joints by height between the pelvis and the neck, close to the chain rule's.
 	for (int k = SPINE1; k <= SPINE3; ++k)
-		CHECK(dist(of(a.joints[size_t(k)].position), of(ref.joints[size_t(k)].position)) < 0.02 * target_fit().report.frame.height);
+		CHECK(dist(of(a.joints[size_t(k)].position), of(ref.joints[size_t(k)].position)) <
+		      0.02 * target_fit().report.frame.height);
 }
 
 TEST_CASE("adapt: the caller's name table comes first; roles given directly need no name") {
@@ -488,7 +728,8 @@ TEST_CASE("adapt: the caller's name table comes first; roles given directly need
 	// Rename two joints to words no convention knows, and say in the table what they are.
 	s[L_HAND].name = "hand_of_the_left";
 	s[L_FOREARM].name = "Unterarm_L";
-	skelfit_name_role table[] = {{"hand_of_the_left", SKELFIT_JOINT_L_RADIOCARPAL}, {"Unterarm_L", SKELFIT_JOINT_L_ELBOW}};
+	skelfit_name_role table[] = {{"hand_of_the_left", SKELFIT_JOINT_L_RADIOCARPAL},
+	                             {"Unterarm_L", SKELFIT_JOINT_L_ELBOW}};
 	skelfit_adapt_options o = {};
 	o.struct_size = sizeof(o);
 	o.names = table;
@@ -511,9 +752,11 @@ TEST_CASE("adapt: bad input gets its own status and a message") {
 	const skelfit_joint* f = target_fit().joints;
 	std::vector<skelfit_adapted_joint> out(s.size());
 	skelfit_adapt_report r;
-	CHECK(skelfit_adapt(nullptr, s.data(), s.size(), f, SKELFIT_JOINT_COUNT, nullptr, &r) == SKELFIT_ERROR_NULL_ARGUMENT);
+	CHECK(skelfit_adapt(nullptr, s.data(), s.size(), f, SKELFIT_JOINT_COUNT, nullptr, &r) ==
+	      SKELFIT_ERROR_NULL_ARGUMENT);
 	CHECK(r.status == SKELFIT_ERROR_NULL_ARGUMENT);
-	CHECK(skelfit_adapt(out.data(), s.data(), 0, f, SKELFIT_JOINT_COUNT, nullptr, &r) == SKELFIT_ERROR_INVALID_SKELETON);
+	CHECK(skelfit_adapt(out.data(), s.data(), 0, f, SKELFIT_JOINT_COUNT, nullptr, &r) ==
+	      SKELFIT_ERROR_INVALID_SKELETON);
 	CHECK(skelfit_adapt(out.data(), s.data(), SKELFIT_MAX_ADAPT_JOINTS + 1, f, SKELFIT_JOINT_COUNT, nullptr, &r) ==
 	      SKELFIT_ERROR_INVALID_SKELETON);
 	CHECK(skelfit_adapt(out.data(), s.data(), s.size(), f, 10, nullptr, &r) == SKELFIT_ERROR_CAPACITY);
@@ -640,8 +883,9 @@ TEST_CASE("adapt data: MakeHuman's skeleton of another body (female_average, 163
 	std::vector<skelfit_adapted_joint> out(s.size());
 	skelfit_joint fitted[SKELFIT_JOINT_COUNT];
 	skelfit_adapt_report ar;
-	int32_t st = skelfit_fit_adapt(out.data(), s.data(), s.size(), fitted, mesh.indices.data(), mesh.indices.size(),
-	                               mesh.positions.data(), mesh.positions.size() / 3, 12, nullptr, nullptr, nullptr, &ar);
+	int32_t st =
+	    skelfit_fit_adapt(out.data(), s.data(), s.size(), fitted, mesh.indices.data(), mesh.indices.size(),
+	                      mesh.positions.data(), mesh.positions.size() / 3, 12, nullptr, nullptr, nullptr, &ar);
 	REQUIRE(st == SKELFIT_OK);
 	CHECK(ar.convention == SKELFIT_CONVENTION_MAKEHUMAN);
 	double sum[3] = {}, n[3] = {};
@@ -669,10 +913,10 @@ TEST_CASE("adapt data: the artists' rigs of the characters get the roles their .
 	dir += "/characters/";
 	int rigs = 0, checked = 0;
 	for (const std::string& name : skelfit_test::meshes_with_truth(dir)) (void)name;
-	static const char* const characters[] = {"am_male_casual", "aw_female_dress", "boqsc_male_base",
-	                                         "lhp_male_basemesh", "ts_human", "ts_knight", "ual2_mannequin_f",
-	                                         "umm_adventurer", "umm_spacesuit", "umm_swat", "umw_formal",
-	                                         "umw_medieval", "umw_witch"};
+	static const char* const characters[] = {
+	    "am_male_casual", "aw_female_dress",  "boqsc_male_base", "lhp_male_basemesh", "ts_human",
+	    "ts_knight",      "ual2_mannequin_f", "umm_adventurer",  "umm_spacesuit",     "umm_swat",
+	    "umw_formal",     "umw_medieval",     "umw_witch"};
 	for (const char* name : characters) {
 		std::string character = name;
 		CAPTURE(character);

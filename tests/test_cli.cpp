@@ -331,21 +331,20 @@ TEST_CASE("cli data: a mocap BVH adapted to male_average: same hierarchy, channe
 		// The rest pose: the joints with roles at the fitted anatomy (so within the fit's error of the truth).
 		std::vector<skelfit_bvh::Vec3> rest;
 		skelfit_bvh::rest_positions(out, rest);
-		std::map<std::string, int32_t> roles = {{"LeftUpLeg", SKELFIT_JOINT_L_HIP}, {"LeftHip", SKELFIT_JOINT_L_HIP},
-		                                        {"RightLeg", SKELFIT_JOINT_R_KNEE}, {"RightKnee", SKELFIT_JOINT_R_KNEE},
-		                                        {"LeftFoot", SKELFIT_JOINT_L_TALOCRURAL},
-		                                        {"LeftAnkle", SKELFIT_JOINT_L_TALOCRURAL},
-		                                        {"LeftArm", SKELFIT_JOINT_L_SHOULDER},
-		                                        {"LeftShoulder", SKELFIT_JOINT_L_SHOULDER},
-		                                        {"RightForeArm", SKELFIT_JOINT_R_ELBOW}, {"RightElbow", SKELFIT_JOINT_R_ELBOW},
-		                                        {"LeftHand", SKELFIT_JOINT_L_RADIOCARPAL},
-		                                        {"LeftWrist", SKELFIT_JOINT_L_RADIOCARPAL}};
+		std::map<std::string, int32_t> roles = {
+		    {"LeftUpLeg", SKELFIT_JOINT_L_HIP},        {"LeftHip", SKELFIT_JOINT_L_HIP},
+		    {"RightLeg", SKELFIT_JOINT_R_KNEE},        {"RightKnee", SKELFIT_JOINT_R_KNEE},
+		    {"LeftFoot", SKELFIT_JOINT_L_TALOCRURAL},  {"LeftAnkle", SKELFIT_JOINT_L_TALOCRURAL},
+		    {"LeftArm", SKELFIT_JOINT_L_SHOULDER},     {"LeftShoulder", SKELFIT_JOINT_L_SHOULDER},
+		    {"RightForeArm", SKELFIT_JOINT_R_ELBOW},   {"RightElbow", SKELFIT_JOINT_R_ELBOW},
+		    {"LeftHand", SKELFIT_JOINT_L_RADIOCARPAL}, {"LeftWrist", SKELFIT_JOINT_L_RADIOCARPAL}};
 		double sum = 0;
 		int n = 0;
 		for (size_t i = 0; i < out.joints.size(); i++) {
 			auto it = roles.find(out.joints[i].name);
 			// CMU's LeftShoulder is the clavicle (it sits above a LeftArm); Biovision's is the shoulder.
-			if (it == roles.end() || (out.joints[i].name == "LeftShoulder" && std::string(file) == "01_01.bvh")) continue;
+			if (it == roles.end() || (out.joints[i].name == "LeftShoulder" && std::string(file) == "01_01.bvh"))
+				continue;
 			const float* fitted = direct.joints[it->second].position;
 			for (int k = 0; k < 3; k++) CHECK(rest[i][size_t(k)] == doctest::Approx(double(fitted[k])).epsilon(1e-6));
 			for (const auto& t : truth)
@@ -359,7 +358,8 @@ TEST_CASE("cli data: a mocap BVH adapted to male_average: same hierarchy, channe
 		skelfit_bvh::DirectionErrors de;
 		REQUIRE_MESSAGE(skelfit_bvh::direction_errors(src, out, identity, de, error), error);
 		CHECK(de.max_bone < 2.0);
-		MESSAGE(std::string(file), ": bones' largest direction error over ", src.frame_count, " frames ", de.max_bone, " degrees");
+		MESSAGE(std::string(file), ": bones' largest direction error over ", src.frame_count, " frames ", de.max_bone,
+		        " degrees");
 	}
 }
 
@@ -1080,7 +1080,8 @@ TEST_CASE("run_tests.sh: cases that skip themselves count as skipped, not passed
 	      "2 skipped (no ../shared/data), 1 skipped otherwise (see their 'skipped:' messages)\n");
 }
 
-TEST_CASE("cli: -s SKELETON.joints writes that skeleton adapted: its names, order and parents, the library's positions") {
+TEST_CASE(
+    "cli: -s SKELETON.joints writes that skeleton adapted: its names, order and parents, the library's positions") {
 	TempDir dir;
 	REQUIRE(!dir.path.empty());
 	std::string mesh = dir.file("human.obj");
@@ -1098,21 +1099,50 @@ TEST_CASE("cli: -s SKELETON.joints writes that skeleton adapted: its names, orde
 		return std::string(text);
 	};
 	std::string rig = "# a rig\n"
-	                  "mixamorig:LeftHand " + cm("l_radiocarpal") + " mixamorig:LeftForeArm\n"
-	                  "mixamorig:Hips " + cm("humanoid_root") + "\n"
-	                  "mixamorig:Spine " + cm("vl2") + " mixamorig:Hips\n"
-	                  "mixamorig:Neck " + cm("vc7") + " mixamorig:Spine\n"
-	                  "mixamorig:Head " + cm("skullbase") + " mixamorig:Neck\n"
-	                  "mixamorig:LeftShoulder " + cm("l_sternoclavicular") + " mixamorig:Spine\n"
-	                  "mixamorig:LeftArm " + cm("l_shoulder") + " mixamorig:LeftShoulder\n"
-	                  "mixamorig:LeftForeArm " + cm("l_elbow") + " mixamorig:LeftArm\n"
-	                  "mixamorig:RightShoulder " + cm("r_sternoclavicular") + " mixamorig:Spine\n"
-	                  "mixamorig:RightArm " + cm("r_shoulder") + " mixamorig:RightShoulder\n"
-	                  "mixamorig:LeftUpLeg " + cm("l_hip") + " mixamorig:Hips\n"
-	                  "mixamorig:LeftLeg " + cm("l_knee") + " mixamorig:LeftUpLeg\n"
-	                  "mixamorig:RightUpLeg " + cm("r_hip") + " mixamorig:Hips\n"
-	                  "mixamorig:RightLeg " + cm("r_knee") + " mixamorig:RightUpLeg\n"
-	                  "prop " + cm("l_radiocarpal") + " mixamorig:LeftHand\n";
+	                  "mixamorig:LeftHand " +
+	                  cm("l_radiocarpal") +
+	                  " mixamorig:LeftForeArm\n"
+	                  "mixamorig:Hips " +
+	                  cm("humanoid_root") +
+	                  "\n"
+	                  "mixamorig:Spine " +
+	                  cm("vl2") +
+	                  " mixamorig:Hips\n"
+	                  "mixamorig:Neck " +
+	                  cm("vc7") +
+	                  " mixamorig:Spine\n"
+	                  "mixamorig:Head " +
+	                  cm("skullbase") +
+	                  " mixamorig:Neck\n"
+	                  "mixamorig:LeftShoulder " +
+	                  cm("l_sternoclavicular") +
+	                  " mixamorig:Spine\n"
+	                  "mixamorig:LeftArm " +
+	                  cm("l_shoulder") +
+	                  " mixamorig:LeftShoulder\n"
+	                  "mixamorig:LeftForeArm " +
+	                  cm("l_elbow") +
+	                  " mixamorig:LeftArm\n"
+	                  "mixamorig:RightShoulder " +
+	                  cm("r_sternoclavicular") +
+	                  " mixamorig:Spine\n"
+	                  "mixamorig:RightArm " +
+	                  cm("r_shoulder") +
+	                  " mixamorig:RightShoulder\n"
+	                  "mixamorig:LeftUpLeg " +
+	                  cm("l_hip") +
+	                  " mixamorig:Hips\n"
+	                  "mixamorig:LeftLeg " +
+	                  cm("l_knee") +
+	                  " mixamorig:LeftUpLeg\n"
+	                  "mixamorig:RightUpLeg " +
+	                  cm("r_hip") +
+	                  " mixamorig:Hips\n"
+	                  "mixamorig:RightLeg " +
+	                  cm("r_knee") +
+	                  " mixamorig:RightUpLeg\n"
+	                  "prop " +
+	                  cm("l_radiocarpal") + " mixamorig:LeftHand\n";
 	std::string skeleton = dir.write("rig.joints", rig);
 	Result r = run(dir, "'" + mesh + "' -s '" + skeleton + "'");
 	REQUIRE(r.status == 0);
@@ -1144,7 +1174,8 @@ TEST_CASE("cli: -s SKELETON.joints writes that skeleton adapted: its names, orde
 	}
 	// The held prop moves with the hand: at the fitted wrist, as it was at the given one.
 	for (int k = 0; k < 3; k++)
-		CHECK(out.back().position[k] == doctest::Approx(direct.joints[SKELFIT_JOINT_L_RADIOCARPAL].position[k]).epsilon(1e-5));
+		CHECK(out.back().position[k] ==
+		      doctest::Approx(direct.joints[SKELFIT_JOINT_L_RADIOCARPAL].position[k]).epsilon(1e-5));
 	CHECK(r.out.find("(Mixamo names)") != std::string::npos);
 	// JSON: the convention, and per joint the role and how it was placed.
 	std::string json_path = dir.file("rig.json");
@@ -1152,9 +1183,11 @@ TEST_CASE("cli: -s SKELETON.joints writes that skeleton adapted: its names, orde
 	REQUIRE(j.status == 0);
 	std::string json = read_text(json_path);
 	CHECK(json.find("\"convention\": \"Mixamo\"") != std::string::npos);
-	CHECK(json.find("{\"name\": \"mixamorig:LeftArm\", \"parent\": \"mixamorig:LeftShoulder\", \"role\": \"l_shoulder\"") !=
+	CHECK(json.find(
+	          "{\"name\": \"mixamorig:LeftArm\", \"parent\": \"mixamorig:LeftShoulder\", \"role\": \"l_shoulder\"") !=
 	      std::string::npos);
-	CHECK(json.find("{\"name\": \"prop\", \"parent\": \"mixamorig:LeftHand\", \"role\": \"none\"") != std::string::npos);
+	CHECK(json.find("{\"name\": \"prop\", \"parent\": \"mixamorig:LeftHand\", \"role\": \"none\"") !=
+	      std::string::npos);
 	CHECK(json.find("\"placed\": \"rigid\"") != std::string::npos);
 	// The JSON's positions read back are the .joints output's, joint for joint, exactly (9 significant digits).
 	size_t at = json.find("\"joints\": [");
@@ -1175,12 +1208,14 @@ TEST_CASE("cli: -s SKELETON.joints writes that skeleton adapted: its names, orde
 	std::string table = dir.write("names.txt", "# mine\nprop l_radiocarpal\nmixamorig:LeftHand none\n");
 	Result t = run(dir, "'" + mesh + "' -s '" + skeleton + "' --names '" + table + "' -o '" + json_path + "'");
 	REQUIRE(t.status == 0);
-	CHECK(read_text(json_path).find("{\"name\": \"prop\", \"parent\": \"mixamorig:LeftHand\", \"role\": \"l_radiocarpal\"") !=
+	CHECK(read_text(json_path).find(
+	          "{\"name\": \"prop\", \"parent\": \"mixamorig:LeftHand\", \"role\": \"l_radiocarpal\"") !=
 	      std::string::npos);
 	std::string bad = dir.write("bad.txt", "prop l_hand\n");
 	Result b = run(dir, "'" + mesh + "' -s '" + skeleton + "' --names '" + bad + "'");
 	check_failure(b, 3);
-	CHECK(b.err == "skelfit: " + bad + ":1: unknown role 'l_hand' (an H-Anim joint name such as l_hip, spine or none)\n");
+	CHECK(b.err ==
+	      "skelfit: " + bad + ":1: unknown role 'l_hand' (an H-Anim joint name such as l_hip, spine or none)\n");
 	Result alone = run(dir, "'" + mesh + "' --names '" + table + "'");
 	check_failure(alone, 2);
 	// A skeleton with no joint that has a role cannot be adapted: an input error, with the reason.
