@@ -5759,26 +5759,35 @@ static bool limbs_leave_mesh_unexplained(Arena& arena, const Mesh& m, const Skel
 	return area_of[0] > 0 && far_of[0] > 0.01 * area_of[0];
 }
 
-// The caller's options as this version reads them, in a zeroed copy. struct_size 0 is this version's size; a
-// smaller one is an older caller's prefix (it must end at a field boundary; the fields past it are defaults); a
-// larger one is a newer caller's struct, accepted when every byte this version does not know is zero.
 static const size_t kMaxOptionsSize = 4096;
-static int32_t read_options(const skelfit_options* in, skelfit_options& out) {
-	memset(&out, 0, sizeof(out));
+// A caller's versioned struct (its first field struct_size) copied into `out`, zeroed first: struct_size 0 or
+// own_size is this version's; a smaller one an older caller's prefix (it must end at a known field boundary; the
+// fields past it are defaults); a larger one, at most kMaxOptionsSize and a multiple of the alignment, a newer
+// caller's, accepted when every byte this version does not know is zero.
+static int32_t read_versioned(const void* in, uint32_t struct_size, size_t own_size, size_t alignment,
+                              const size_t* known, size_t known_count, void* out) {
+	memset(out, 0, own_size);
 	if (!in) return SKELFIT_OK;
-	const size_t known[] = {offsetof(skelfit_options, up), offsetof(skelfit_options, front),
-	                        offsetof(skelfit_options, allocator), sizeof(skelfit_options)};
-	size_t size = in->struct_size ? in->struct_size : sizeof(skelfit_options);
-	if (size > sizeof(skelfit_options)) {
-		if (size > kMaxOptionsSize || size % alignof(skelfit_options) != 0) return SKELFIT_ERROR_STRUCT_SIZE;
-		const unsigned char* extra = reinterpret_cast<const unsigned char*>(in) + sizeof(skelfit_options);
-		for (size_t i = 0; i < size - sizeof(skelfit_options); ++i)
+	size_t size = struct_size ? struct_size : own_size;
+	if (size > own_size) {
+		if (size > kMaxOptionsSize || size % alignment != 0) return SKELFIT_ERROR_STRUCT_SIZE;
+		const unsigned char* extra = static_cast<const unsigned char*>(in) + own_size;
+		for (size_t i = 0; i < size - own_size; ++i)
 			if (extra[i]) return SKELFIT_ERROR_STRUCT_SIZE;
-		size = sizeof(skelfit_options);
-	} else if (std::find(known, known + 4, size) == known + 4) {
+		size = own_size;
+	} else if (std::find(known, known + known_count, size) == known + known_count) {
 		return SKELFIT_ERROR_STRUCT_SIZE;
 	}
-	memcpy(&out, in, size);
+	memcpy(out, in, size);
+	return SKELFIT_OK;
+}
+
+// The caller's options as this version reads them.
+static int32_t read_options(const skelfit_options* in, skelfit_options& out) {
+	const size_t known[] = {offsetof(skelfit_options, up), offsetof(skelfit_options, front),
+	                        offsetof(skelfit_options, allocator), sizeof(skelfit_options)};
+	int32_t st = read_versioned(in, in ? in->struct_size : 0, sizeof(out), alignof(skelfit_options), known, 4, &out);
+	if (st != SKELFIT_OK || !in) return st;
 	if (out.flags != 0) return SKELFIT_ERROR_INVALID_OPTIONS;
 	if ((out.allocator.allocate == nullptr) != (out.allocator.deallocate == nullptr))
 		return SKELFIT_ERROR_INVALID_OPTIONS;
@@ -7258,21 +7267,11 @@ static int32_t adapt_fail(skelfit_adapt_report* report, int32_t status, const ch
 }
 
 static int32_t read_adapt_options(const skelfit_adapt_options* in, skelfit_adapt_options& out) {
-	memset(&out, 0, sizeof(out));
-	if (!in) return SKELFIT_OK;
 	const size_t known[] = {offsetof(skelfit_adapt_options, names), offsetof(skelfit_adapt_options, allocator),
 	                        offsetof(skelfit_adapt_options, skeleton_up), sizeof(skelfit_adapt_options)};
-	size_t size = in->struct_size ? in->struct_size : sizeof(skelfit_adapt_options);
-	if (size > sizeof(skelfit_adapt_options)) {
-		if (size > kMaxOptionsSize || size % alignof(skelfit_adapt_options) != 0) return SKELFIT_ERROR_STRUCT_SIZE;
-		const unsigned char* extra = reinterpret_cast<const unsigned char*>(in) + sizeof(skelfit_adapt_options);
-		for (size_t i = 0; i < size - sizeof(skelfit_adapt_options); ++i)
-			if (extra[i]) return SKELFIT_ERROR_STRUCT_SIZE;
-		size = sizeof(skelfit_adapt_options);
-	} else if (std::find(known, known + 4, size) == known + 4) {
-		return SKELFIT_ERROR_STRUCT_SIZE;
-	}
-	memcpy(&out, in, size);
+	int32_t st =
+	    read_versioned(in, in ? in->struct_size : 0, sizeof(out), alignof(skelfit_adapt_options), known, 4, &out);
+	if (st != SKELFIT_OK || !in) return st;
 	if (out.flags & ~uint32_t(SKELFIT_ADAPT_SEED_FIT)) return SKELFIT_ERROR_INVALID_OPTIONS;
 	if (!finite3(out.skeleton_up) || !finite3(out.mesh_up)) return SKELFIT_ERROR_NON_FINITE;
 	if ((out.allocator.allocate == nullptr) != (out.allocator.deallocate == nullptr))

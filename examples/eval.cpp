@@ -1145,6 +1145,18 @@ struct AdaptRun {
 	skelfit_joint fitted[SKELFIT_JOINT_COUNT] = {};
 };
 
+// A .joints skeleton as skelfit_adapt's input: roles from the names, no parents (the data's files have none).
+std::vector<skelfit_user_joint> user_joints_of(const std::vector<skelfit_io::NamedJoint>& rig) {
+	std::vector<skelfit_user_joint> user(rig.size());
+	for (size_t i = 0; i < rig.size(); i++) {
+		user[i].name = rig[i].name.c_str();
+		user[i].role = SKELFIT_ROLE_FROM_NAME;
+		user[i].parent = -1;
+		for (int k = 0; k < 3; k++) user[i].position[k] = float(rig[i].position[k]);
+	}
+	return user;
+}
+
 AdaptRun adapt_to(const skelfit_io::ObjMesh& mesh, const std::vector<skelfit_user_joint>& skeleton) {
 	AdaptRun r;
 	r.out.resize(skeleton.size());
@@ -1264,13 +1276,7 @@ size_t evaluate_adaption(const std::string& data, bool quiet) {
 		if (name == "male_average" || name.find("__") != std::string::npos) continue;
 		std::vector<skelfit_io::NamedJoint> rig;
 		if (!skelfit_io::read_joints_file((corpus + name + ".joints").c_str(), rig, error)) continue;
-		std::vector<skelfit_user_joint> user(rig.size());
-		for (size_t i = 0; i < rig.size(); i++) {
-			user[i].name = rig[i].name.c_str();
-			user[i].role = SKELFIT_ROLE_FROM_NAME;
-			user[i].parent = -1;
-			for (int k = 0; k < 3; k++) user[i].position[k] = float(rig[i].position[k]);
-		}
+		std::vector<skelfit_user_joint> user = user_joints_of(rig);
 		AdaptRun a = adapt_to(mesh, user);
 		if (a.status != SKELFIT_OK) continue;
 		++bodies;
@@ -1301,13 +1307,7 @@ size_t evaluate_adaption(const std::string& data, bool quiet) {
 	for (const std::string& name : characters_in(data + "/characters")) {
 		std::vector<skelfit_io::NamedJoint> rig;
 		if (!skelfit_io::read_joints_file((dir + name + ".joints").c_str(), rig, error)) continue;
-		std::vector<skelfit_user_joint> user(rig.size());
-		for (size_t i = 0; i < rig.size(); i++) {
-			user[i].name = rig[i].name.c_str();
-			user[i].role = SKELFIT_ROLE_FROM_NAME;
-			user[i].parent = -1;
-			for (int k = 0; k < 3; k++) user[i].position[k] = float(rig[i].position[k]);
-		}
+		std::vector<skelfit_user_joint> user = user_joints_of(rig);
 		std::vector<skelfit_adapted_joint> out(user.size());
 		skelfit_adapt_report ar;
 		AdaptRun fit_once = adapt_to(mesh, user); // any fitted anatomy: roles do not depend on it
