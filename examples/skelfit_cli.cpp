@@ -8,6 +8,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -38,6 +39,7 @@ const double min_hint_length = 1e-9, min_hint_sine = 0.0174524;
 const char* const usage_text =
     "usage: skelfit MESH.obj [-s SKELETON.(joints|bvh)] [--names TABLE] [-o OUT.(joints|json|bvh)] [--svg OUT.svg]\n"
     "               [--up A] [--front A] [--report]\n"
+    "       skelfit [-j N] MESH.obj... -o FOLDER [--format joints|json|bvh] [--svg FOLDER] [options]\n"
     "       skelfit -h | --help | --version\n"
     "\n"
     "Fits an anatomical H-Anim skeleton (46 joints) to the triangle mesh of a standing human and writes\n"
@@ -60,6 +62,9 @@ const char* const usage_text =
     "  --up A          body up axis hint (towards the head)\n"
     "  --front A       direction the body faces\n"
     "  --report        print what each stage found to stderr\n"
+    "  -j N            batch mode: fit the meshes N at a time, each as its own run, into FOLDER/NAME.joints\n"
+    "                  (--format json or bvh for NAME.json, NAME.bvh; --svg FOLDER for NAME.svg); the exit status\n"
+    "                  is the worst of the runs. Several meshes without -j run one at a time\n"
     "  --version       print the version\n"
     "An axis A is +x, -x, +y, -y, +z, -z (the sign is optional) or three numbers \"0.1,0.9,0\".\n"
     "Exit status: 0 success, 2 usage error, 3 input/output error, 4 the fit failed.\n";
@@ -98,6 +103,10 @@ bool ends_with(const std::string& s, const char* suffix) {
 
 struct Arguments {
 	std::string mesh, rough, names, output, svg;
+	std::vector<std::string> meshes; // several: batch mode, -o and --svg are folders
+	int jobs = 1;                    // -j: fits run at once in batch mode
+	bool batch = false;
+	std::string format = "joints"; // --format: the batch outputs' kind
 	float up[3] = {0, 0, 0}, front[3] = {0, 0, 0};
 	bool report = false, help = false, version = false;
 };
@@ -166,17 +175,33 @@ bool parse_arguments(int argc, char** argv, Arguments& args, std::string& error)
 				error = "--svg needs a file name";
 				return false;
 			}
+		} else if (arg == "--format") {
+			if (!value(args.format)) return false;
+			if (args.format != "joints" && args.format != "json" && args.format != "bvh") {
+				error = "--format is joints, json or bvh, not '" + args.format + "'";
+				return false;
+			}
+		} else if (arg == "-j" || arg == "--jobs") {
+			std::string text;
+			if (!value(text)) return false;
+			char* end = nullptr;
+			long n = std::strtol(text.c_str(), &end, 10);
+			if (text.empty() || *end || n < 1 || n > 256) {
+				error = "-j needs a number of jobs from 1 to 256, not '" + text + "'";
+				return false;
+			}
+			args.jobs = int(n);
+			args.batch = true;
 		} else if (arg.size() > 1 && arg[0] == '-') {
 			error = "unknown option '" + arg + "' (see --help)";
 			return false;
-		} else if (!args.mesh.empty()) {
-			error = "more than one mesh given ('" + args.mesh + "', '" + arg + "')";
-			return false;
 		} else {
-			args.mesh = arg;
+			args.meshes.push_back(arg);
+			args.mesh = args.meshes[0];
 		}
 	}
 	if (args.help || args.version) return true;
+	if (args.meshes.size() > 1) args.batch = true;
 	// A BVH is written back only from a BVH: its channels and motion come from there.
 	if (ends_with(args.output, ".bvh") && !ends_with(args.rough, ".bvh")) {
 		error = "-o " + args.output + ": a .bvh output needs a BVH skeleton with its motion (-s FILE.bvh)";
@@ -945,6 +970,68 @@ std::string next_step(const skelfit_report& r, const Arguments& args) {
 	}
 }
 
+int run_one(const Arguments& args, Output outputs[2]);
+
+// [SECTION] Batch mode
+//
+// `skelfit -j N A.obj B.obj ... -o DIR [--svg DIR]`: every mesh fitted as a run of its own (the same options, the
+// same bytes out as one at a time), into DIR/NAME.joints (NAME: the mesh's file name without .obj; the output's
+// extension .json or .bvh with --format), N at once in child processes. The exit status is the worst of the runs.
+int run_batch(const Arguments& args, const std::string& format, Output outputs[2]) {
+	auto is_folder = [](const std::string& path) {
+		struct stat st;
+		return !path.empty() && stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+	};
+	if (!is_folder(args.output))
+		return fail(exit_usage,
+		            "several meshes (or -j) need -o FOLDER, an existing folder for NAME." + format + " each");
+	if (!args.svg.empty() && !is_folder(args.svg))
+		return fail(exit_usage, "with several meshes --svg must be a folder");
+	std::vector<std::string> stems;
+	for (const std::string& m : args.meshes) {
+		size_t slash = m.rfind('/');
+		std::string stem = slash == std::string::npos ? m : m.substr(slash + 1);
+		if (ends_with(stem, ".obj")) stem.resize(stem.size() - 4);
+		if (stem.empty() || std::find(stems.begin(), stems.end(), stem) != stems.end())
+			return fail(exit_usage, "two meshes would write the same output '" + stem + "." + format + "'");
+		stems.push_back(stem);
+	}
+	fflush(stdout);
+	fflush(stderr);
+	int worst = 0;
+	size_t next = 0, running = 0;
+	while (next < args.meshes.size() || running > 0) {
+		if (next < args.meshes.size() && running < size_t(args.jobs)) {
+			Arguments one = args;
+			one.batch = false;
+			one.mesh = args.meshes[next];
+			one.meshes.assign(1, one.mesh);
+			one.output = args.output + "/" + stems[next] + "." + format;
+			if (!args.svg.empty()) one.svg = args.svg + "/" + stems[next] + ".svg";
+			pid_t child = fork();
+			if (child == 0) {
+				int code = run_one(one, outputs);
+				fflush(stdout);
+				fflush(stderr);
+				_exit(code);
+			}
+			if (child < 0) {
+				worst = std::max(worst, fail(exit_io, std::string("cannot start a job: ") + strerror(errno)));
+				next = args.meshes.size();
+				continue;
+			}
+			next++;
+			running++;
+			continue;
+		}
+		int status = 0;
+		if (wait(&status) < 0) break;
+		running--;
+		worst = std::max(worst, WIFEXITED(status) ? WEXITSTATUS(status) : exit_io);
+	}
+	return worst;
+}
+
 int run(int argc, char** argv, Output outputs[2]) {
 	Arguments args;
 	std::string error;
@@ -959,6 +1046,12 @@ int run(int argc, char** argv, Output outputs[2]) {
 		       SKELFIT_VERSION_PATCH, v >> 16, (v >> 8) & 255u, v & 255u);
 		return 0;
 	}
+	if (args.batch) return run_batch(args, args.format, outputs);
+	return run_one(args, outputs);
+}
+
+int run_one(const Arguments& args, Output outputs[2]) {
+	std::string error;
 
 	// The outputs, checked before anything is read: writable kinds, the -o format, none of them an input.
 	Output& svg = outputs[0];

@@ -1224,3 +1224,50 @@ TEST_CASE(
 	check_failure(n, 3);
 	CHECK(n.err.find("cannot adapt this skeleton") != std::string::npos);
 }
+
+TEST_CASE("cli: batch mode (-j N, several meshes, -o FOLDER) writes the same bytes as one run per mesh") {
+	TempDir dir;
+	REQUIRE(!dir.path.empty());
+	std::vector<std::string> meshes;
+	for (int k = 0; k < 4; k++) {
+		skelfit_synth::Params p;
+		p.target_triangles = 6000 + 2000 * k;
+		p.girth = 0.9 + 0.1 * k;
+		skelfit_synth::Human h = skelfit_synth::generate(p);
+		std::string path = dir.file("body" + std::to_string(k) + ".obj");
+		(void)skelfit_synth::write_obj(h, path.c_str());
+		meshes.push_back(path);
+	}
+	std::string square = dir.write("square.obj", square_obj);
+	std::string all;
+	for (const std::string& m : meshes) all += " '" + m + "'";
+	REQUIRE(mkdir(dir.file("one").c_str(), 0700) == 0);
+	REQUIRE(mkdir(dir.file("two").c_str(), 0700) == 0);
+	Result a = run(dir, "-j 1" + all + " -o '" + dir.file("one") + "'");
+	Result b = run(dir, "-j 2" + all + " '" + square + "' -o '" + dir.file("two") + "' --format json");
+	CHECK(a.status == 0);
+	CHECK(a.out.empty());
+	CHECK(a.err.empty());
+	// The square is no human: its run fails (exit 4, its one line), the others are written.
+	CHECK(b.status == 4);
+	CHECK(b.err_lines() == 1);
+	CHECK(b.err.find("square.obj") != std::string::npos);
+	for (int k = 0; k < 4; k++) {
+		CAPTURE(k);
+		std::string name = "body" + std::to_string(k);
+		Result single = run(dir, "'" + meshes[size_t(k)] + "'");
+		REQUIRE(single.status == 0);
+		CHECK(read_text(dir.file("one/" + name + ".joints")) == single.out);
+		std::string json = dir.file("single.json");
+		Result sj = run(dir, "'" + meshes[size_t(k)] + "' -o '" + json + "'");
+		REQUIRE(sj.status == 0);
+		CHECK(read_text(dir.file("two/" + name + ".json")) == read_text(json));
+	}
+	// A refusal's JSON is written, as in a single run: its status, no joints.
+	CHECK(read_text(dir.file("two/square.json")).find("\"failed_stage\"") != std::string::npos);
+	// Usage errors: no folder, two meshes with one name, a bad -j or --format.
+	check_failure(run(dir, "-j 2" + all), 2);
+	check_failure(run(dir, all + " '" + meshes[0] + "' -o '" + dir.file("one") + "'"), 2);
+	check_failure(run(dir, "-j 0" + all + " -o '" + dir.file("one") + "'"), 2);
+	check_failure(run(dir, "-j 2" + all + " -o '" + dir.file("one") + "' --format obj"), 2);
+}
