@@ -7653,6 +7653,8 @@ static_assert(sizeof(skelfit_joint) == 32, "skelfit_joint layout");
 static_assert(sizeof(skelfit_input_joint) == 20, "skelfit_input_joint layout");
 static_assert(sizeof(skelfit_point) == 16, "skelfit_point layout");
 static_assert(sizeof(skelfit_frame) == 64, "skelfit_frame layout");
+static_assert(sizeof(skelfit_adapted_joint) == 32, "skelfit_adapted_joint layout");
+static_assert(sizeof(skelfit_adapt_report) == 332, "skelfit_adapt_report layout");
 
 extern "C" {
 

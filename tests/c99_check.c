@@ -150,7 +150,34 @@ C99_CHECK_LAYOUT(skelfit_options, flags, 4);
 C99_CHECK_LAYOUT(skelfit_options, up, 8);
 C99_CHECK_LAYOUT(skelfit_options, front, 20);
 C99_CHECK_LAYOUT(skelfit_options, allocator, 32);
+
+/* Adaption of the caller's skeleton. */
+C99_CHECK(sizeof(skelfit_user_joint) == 32);
+C99_CHECK_LAYOUT(skelfit_user_joint, role, 8);
+C99_CHECK_LAYOUT(skelfit_user_joint, parent, 12);
+C99_CHECK_LAYOUT(skelfit_user_joint, position, 16);
+C99_CHECK(sizeof(skelfit_name_role) == 16);
+C99_CHECK(sizeof(skelfit_adapt_options) == 72);
+C99_CHECK_LAYOUT(skelfit_adapt_options, names, 8);
+C99_CHECK_LAYOUT(skelfit_adapt_options, name_count, 16);
+C99_CHECK_LAYOUT(skelfit_adapt_options, allocator, 24);
+C99_CHECK_LAYOUT(skelfit_adapt_options, skeleton_up, 48);
+C99_CHECK_LAYOUT(skelfit_adapt_options, mesh_up, 60);
 #endif
+
+/* Adaption: output joint and report (no pointers). */
+C99_CHECK(sizeof(skelfit_adapted_joint) == 32);
+C99_CHECK_LAYOUT(skelfit_adapted_joint, role, 12);
+C99_CHECK_LAYOUT(skelfit_adapted_joint, anchor, 24);
+C99_CHECK(sizeof(skelfit_adapt_report) == 332);
+C99_CHECK_LAYOUT(skelfit_adapt_report, convention, 8);
+C99_CHECK_LAYOUT(skelfit_adapt_report, scale, 28);
+C99_CHECK_LAYOUT(skelfit_adapt_report, rotation, 32);
+C99_CHECK_LAYOUT(skelfit_adapt_report, translation, 68);
+C99_CHECK_LAYOUT(skelfit_adapt_report, message, 80);
+C99_CHECK_LAYOUT(skelfit_adapt_report, reserved, 204);
+C99_CHECK(SKELFIT_ROLE_FROM_NAME == -2 && SKELFIT_ROLE_NONE == -1 && SKELFIT_ROLE_SPINE == 64);
+C99_CHECK(SKELFIT_CONVENTION_BIPED == 12 && SKELFIT_CONVENTION_COUNT == 13);
 
 /* Allocator callbacks with the exact signatures of skelfit_allocator. */
 static void* c99_allocate(void* user_data, size_t size) {
@@ -209,6 +236,8 @@ int c99_check_use_every_type(void) {
 	(void)skelfit_joint_name(joint_id);
 	(void)skelfit_joint_parent(joint_id);
 	(void)skelfit_joint_from_name("l_hip");
+	(void)skelfit_role_from_name("LeftUpLeg");
+	(void)skelfit_convention_name(SKELFIT_CONVENTION_MIXAMO);
 	return (int)((uint32_t)status + (uint32_t)stage + (uint32_t)cue + (uint32_t)(skelfit_version() != SKELFIT_VERSION) +
 	             (joints[0].flags & flags) + (report.warnings & warnings) + (uint32_t)(limit > 0.0f) +
 	             (uint32_t)(limits != 0u) + point.valid + frame.up_cue + limb.slice_count + joint_count);

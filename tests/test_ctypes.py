@@ -85,9 +85,37 @@ class Report(ctypes.Structure):
 	]
 
 
+class UserJoint(ctypes.Structure):
+	_fields_ = [("name", ctypes.c_char_p), ("role", c_int32), ("parent", c_int32), ("position", c_float * 3)]
+
+
+class NameRole(ctypes.Structure):
+	_fields_ = [("name", ctypes.c_char_p), ("role", c_int32)]
+
+
+class AdaptedJoint(ctypes.Structure):
+	_fields_ = [("position", c_float * 3), ("role", c_int32), ("confidence", c_float), ("flags", c_uint32),
+	            ("anchor", c_int32), ("reserved", c_uint32)]
+
+
+class AdaptOptions(ctypes.Structure):
+	_fields_ = [("struct_size", c_uint32), ("flags", c_uint32), ("names", ctypes.POINTER(NameRole)),
+	            ("name_count", ctypes.c_size_t), ("allocator", Allocator), ("skeleton_up", c_float * 3),
+	            ("mesh_up", c_float * 3)]
+
+
+class AdaptReport(ctypes.Structure):
+	_fields_ = [("struct_size", c_uint32), ("status", c_int32), ("convention", c_int32), ("role_count", c_uint32),
+	            ("spine_count", c_uint32), ("rigid_count", c_uint32), ("global_count", c_uint32),
+	            ("scale", c_float), ("rotation", (c_float * 3) * 3), ("translation", c_float * 3),
+	            ("message", ctypes.c_char * 124), ("reserved", c_uint32 * 32)]
+
+
 MIRRORS = {"skelfit_joint": Joint, "skelfit_input_joint": InputJoint, "skelfit_allocator": Allocator,
            "skelfit_options": Options, "skelfit_point": Point, "skelfit_frame": Frame,
-           "skelfit_limb_report": LimbReport, "skelfit_slice": Slice, "skelfit_report": Report}
+           "skelfit_limb_report": LimbReport, "skelfit_slice": Slice, "skelfit_report": Report,
+           "skelfit_user_joint": UserJoint, "skelfit_name_role": NameRole, "skelfit_adapted_joint": AdaptedJoint,
+           "skelfit_adapt_options": AdaptOptions, "skelfit_adapt_report": AdaptReport}
 
 # Sizes and offsets as in tests/c99_check.c; the pointer-holding structs only for 64-bit pointers.
 LAYOUT = {
@@ -108,9 +136,18 @@ LAYOUT = {
 		"limbs": 1200, "front_votes": 1264, "limb_slices_stored": 1280, "limb_slices": 1296,
 		"reserved": 7440}),
 }
+LAYOUT["skelfit_adapted_joint"] = (32, {"position": 0, "role": 12, "confidence": 16, "flags": 20, "anchor": 24,
+                                         "reserved": 28})
+LAYOUT["skelfit_adapt_report"] = (332, {"struct_size": 0, "status": 4, "convention": 8, "role_count": 12,
+                                        "spine_count": 16, "rigid_count": 20, "global_count": 24, "scale": 28,
+                                        "rotation": 32, "translation": 68, "message": 80, "reserved": 204})
 LAYOUT_64 = {
 	"skelfit_allocator": (24, {"allocate": 0, "deallocate": 8, "user_data": 16}),
 	"skelfit_options": (56, {"struct_size": 0, "flags": 4, "up": 8, "front": 20, "allocator": 32}),
+	"skelfit_user_joint": (32, {"name": 0, "role": 8, "parent": 12, "position": 16}),
+	"skelfit_name_role": (16, {"name": 0, "role": 8}),
+	"skelfit_adapt_options": (72, {"struct_size": 0, "flags": 4, "names": 8, "name_count": 16, "allocator": 24,
+	                               "skeleton_up": 48, "mesh_up": 60}),
 }
 
 # [SECTION] A minimal test runner with doctest-like output.
@@ -241,6 +278,14 @@ def load_library():
 	lib.skelfit_joint_parent.argtypes = [c_int32]
 	lib.skelfit_joint_from_name.restype = c_int32
 	lib.skelfit_joint_from_name.argtypes = [ctypes.c_char_p]
+	lib.skelfit_role_from_name.restype = c_int32
+	lib.skelfit_role_from_name.argtypes = [ctypes.c_char_p]
+	lib.skelfit_convention_name.restype = ctypes.c_char_p
+	lib.skelfit_convention_name.argtypes = [c_int32]
+	lib.skelfit_adapt.restype = c_int32
+	lib.skelfit_adapt.argtypes = [ctypes.POINTER(AdaptedJoint), ctypes.POINTER(UserJoint), ctypes.c_size_t,
+	                              ctypes.POINTER(Joint), c_uint32, ctypes.POINTER(AdaptOptions),
+	                              ctypes.POINTER(AdaptReport)]
 	lib.skelfit_fit.restype = c_int32
 	lib.skelfit_fit.argtypes = [ctypes.POINTER(Joint), c_uint32, ctypes.POINTER(c_uint32),
 	                            ctypes.POINTER(c_uint32), ctypes.c_size_t, ctypes.POINTER(c_float), ctypes.c_size_t,
@@ -424,6 +469,42 @@ def _():
 
 
 # [SECTION] skelfit_fit boundary cases: each breaks one argument of an otherwise valid call.
+@case("adapt: a Mixamo-named rig in centimetres takes the fitted joints of its roles; names decide the roles")
+def _():
+	lib = need_library()
+	check_eq(lib.skelfit_role_from_name(b"mixamorig:LeftForeArm"), 39, "LeftForeArm is l_elbow")
+	check_eq(lib.skelfit_convention_name(5), b"Mixamo", "convention 5")
+	positions, indices = demo_mesh()
+	status, joints, count, report = fit(positions, indices)
+	check_eq(status, 0, "fit of the demo mesh")
+	rig = [(b"mixamorig:Hips", -1, 0), (b"mixamorig:Spine", 0, 5), (b"mixamorig:Neck", 1, 19),
+	       (b"mixamorig:Head", 2, 26), (b"mixamorig:LeftArm", 1, 38), (b"mixamorig:LeftForeArm", 4, 39),
+	       (b"mixamorig:LeftHand", 5, 40), (b"mixamorig:RightArm", 1, 43), (b"mixamorig:RightForeArm", 7, 44),
+	       (b"mixamorig:RightHand", 8, 45), (b"mixamorig:LeftUpLeg", 0, 28), (b"mixamorig:LeftLeg", 10, 29),
+	       (b"mixamorig:LeftFoot", 11, 30), (b"mixamorig:RightUpLeg", 0, 32), (b"mixamorig:RightLeg", 13, 33),
+	       (b"mixamorig:RightFoot", 14, 34)]
+	user = (UserJoint * len(rig))()
+	for i, (name, parent, joint) in enumerate(rig):
+		user[i].name = name
+		user[i].role = -2  # SKELFIT_ROLE_FROM_NAME
+		user[i].parent = parent
+		for k in range(3):
+			user[i].position[k] = joints[joint].position[k] * 100 + (50 if k == 0 else 0)
+	out = (AdaptedJoint * len(rig))()
+	adapt_report = AdaptReport()
+	status = lib.skelfit_adapt(out, user, len(rig), joints, JOINT_COUNT, None, ctypes.byref(adapt_report))
+	check_eq(status, 0, "skelfit_adapt")
+	check_eq(adapt_report.convention, 5, "Mixamo detected")
+	check(abs(adapt_report.scale - 0.01) < 1e-4, "scale %g is 1/100" % adapt_report.scale)
+	for i, (name, parent, joint) in enumerate(rig):
+		if joint in (5,):  # Spine: on the column by its level, not a role
+			check_eq(out[i].role, 64, "%s is a spine joint" % name)
+			continue
+		check_eq(out[i].role, joint, "role of %s" % name)
+		for k in range(3):
+			check(abs(out[i].position[k] - joints[joint].position[k]) < 1e-6, "%s at its fitted joint" % name)
+
+
 @case("fit: a NULL joints, joint_count, indices or vertex_positions pointer gives SKELFIT_ERROR_NULL_ARGUMENT (1)")
 def _():
 	check_failed_outputs(fit(joints=False), 1)
