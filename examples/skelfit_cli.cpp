@@ -48,7 +48,9 @@ const char* const usage_text =
     "  -s FILE.joints  your own skeleton (\"name x y z [parent]\", any names, unit and placement): the output is\n"
     "                  that skeleton adapted to the mesh, its joints, names and order in the mesh's frame; roles\n"
     "                  come from the names (Mixamo, Unreal, Unity, Godot, VRM, CMU, Biovision, MakeHuman, Rigify,\n"
-    "                  H-Anim, ...). A skeleton already placed on the mesh also guides the fit\n"
+    "                  H-Anim, ...)\n"
+    "  --seed          the -s skeleton stands on the mesh (its frame and unit): its joints with roles also seed\n"
+    "                  the fit, as the paper's rough skeleton\n"
     "  -s FILE.bvh     a mocap skeleton: the same, from its rest pose; with -o OUT.bvh its motion is written back\n"
     "                  onto the adapted skeleton, every bone keeping its world direction in every frame\n"
     "  --names FILE    your own name -> role table for -s: \"name role\" per line, role an H-Anim joint name\n"
@@ -109,6 +111,7 @@ struct Arguments {
 	std::string format = "joints"; // --format: the batch outputs' kind
 	float up[3] = {0, 0, 0}, front[3] = {0, 0, 0};
 	bool report = false, help = false, version = false;
+	bool seed = false; // --seed: the -s skeleton stands on the mesh and guides the fit
 };
 
 // Parses argv; on a usage error returns false with the message in `error`.
@@ -144,7 +147,8 @@ bool parse_arguments(int argc, char** argv, Arguments& args, std::string& error)
 			}
 			return true;
 		};
-		bool takes_no_value = arg == "-h" || arg == "--help" || arg == "--version" || arg == "--report";
+		bool takes_no_value =
+		    arg == "-h" || arg == "--help" || arg == "--version" || arg == "--report" || arg == "--seed";
 		if (has_inline && takes_no_value) {
 			error = "option " + arg + " takes no value";
 			return false;
@@ -157,6 +161,8 @@ bool parse_arguments(int argc, char** argv, Arguments& args, std::string& error)
 			args.report = true;
 		} else if (arg == "-s" || arg == "--skeleton") {
 			if (!value(args.rough)) return false;
+		} else if (arg == "--seed") {
+			args.seed = true;
 		} else if (arg == "--names") {
 			if (!value(args.names)) return false;
 		} else if (arg == "-o" || arg == "--output") {
@@ -358,28 +364,6 @@ bool read_names_table(const std::string& path, std::vector<std::string>& names, 
 		error = "out of memory reading " + path;
 		return false;
 	}
-}
-
-// Whether a skeleton already stands on the mesh (its frame and unit): its joints inside the mesh's bounding box
-// grown by a tenth of its diagonal, and spanning at least a quarter of that diagonal. Such a skeleton also guides
-// the fit (SKELFIT_ADAPT_SEED_FIT), as the rough skeleton of the paper's §3.
-bool skeleton_on_mesh(const std::vector<skelfit_user_joint>& skeleton, const std::vector<float>& positions) {
-	float lo[3] = {positions[0], positions[1], positions[2]}, hi[3] = {lo[0], lo[1], lo[2]};
-	for (size_t i = 0; i + 2 < positions.size(); i += 3)
-		for (size_t c = 0; c < 3; c++)
-			lo[c] = std::min(lo[c], positions[i + c]), hi[c] = std::max(hi[c], positions[i + c]);
-	double diagonal = std::sqrt(double(hi[0] - lo[0]) * (hi[0] - lo[0]) + double(hi[1] - lo[1]) * (hi[1] - lo[1]) +
-	                            double(hi[2] - lo[2]) * (hi[2] - lo[2]));
-	double slo[3] = {1e300, 1e300, 1e300}, shi[3] = {-1e300, -1e300, -1e300};
-	for (const skelfit_user_joint& j : skeleton)
-		for (int c = 0; c < 3; c++) {
-			double v = j.position[c];
-			if (v < lo[c] - 0.1 * diagonal || v > hi[c] + 0.1 * diagonal) return false;
-			slo[c] = std::min(slo[c], v), shi[c] = std::max(shi[c], v);
-		}
-	double span = std::sqrt((shi[0] - slo[0]) * (shi[0] - slo[0]) + (shi[1] - slo[1]) * (shi[1] - slo[1]) +
-	                        (shi[2] - slo[2]) * (shi[2] - slo[2]));
-	return span >= 0.25 * diagonal;
 }
 
 // [SECTION] Output files
@@ -1134,7 +1118,7 @@ int run_one(const Arguments& args, Output outputs[2]) {
 	} else {
 		skelfit_adapt_options adapt_options = {};
 		adapt_options.struct_size = sizeof(adapt_options);
-		adapt_options.flags = skeleton_on_mesh(user, mesh.positions) ? SKELFIT_ADAPT_SEED_FIT : 0u;
+		adapt_options.flags = args.seed ? SKELFIT_ADAPT_SEED_FIT : 0u;
 		adapt_options.names = table.empty() ? nullptr : table.data();
 		adapt_options.name_count = table.size();
 		adapted.skeleton = &named;
