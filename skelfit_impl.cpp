@@ -5366,6 +5366,26 @@ static bool up_from_rough(const skelfit_input_joint* rough, size_t count, Vec3& 
 	return true;
 }
 
+// The rough skeleton's left: from its right hip to its left hip, else between its shoulders.
+static bool left_from_rough(const skelfit_input_joint* rough, size_t count, Vec3& left) {
+	const float* p[4] = {nullptr, nullptr, nullptr, nullptr};
+	for (size_t i = 0; i < count; ++i) {
+		int id = rough[i].id;
+		if (id == SKELFIT_JOINT_L_HIP) p[0] = rough[i].position;
+		if (id == SKELFIT_JOINT_R_HIP) p[1] = rough[i].position;
+		if (id == SKELFIT_JOINT_L_SHOULDER) p[2] = rough[i].position;
+		if (id == SKELFIT_JOINT_R_SHOULDER) p[3] = rough[i].position;
+	}
+	for (int k = 0; k < 4; k += 2) {
+		if (!p[k] || !p[k + 1]) continue;
+		Vec3 v = Vec3(p[k][0], p[k][1], p[k][2]) - Vec3(p[k + 1][0], p[k + 1][1], p[k + 1][2]);
+		if (!(length(v) > 0)) continue;
+		left = normalize(v);
+		return true;
+	}
+	return false;
+}
+
 // The §3.3 stage: hips from the torso's characteristic points, then per limb the Plumber slices from the seeds
 // and the joints on them. Each joint keeps its seed (flag FALLBACK) where its feature is not found.
 static void fit_limbs(Arena& arena, const Mesh& mesh, const AxisIndex& index, GridIndex& grid, const Frame& frame,
@@ -6030,7 +6050,7 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 	Skeleton& sk = *sk_box;
 	sk = pa.seeds;
 	// Joints with a role in the rough skeleton replace the pre-aligned seeds.
-	if (rough_count) {
+	auto apply_rough = [&]() {
 		uint32_t known = 0;
 		for (size_t i = 0; i < rough_count; ++i) {
 			int id = rough[i].id;
@@ -6039,8 +6059,9 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 			       SKELFIT_JOINT_FLAG_FROM_ROUGH, 0.5f);
 			++known;
 		}
-		if (known < 13) warnings |= SKELFIT_WARNING_ROUGH_INCOMPLETE;
-	}
+		return known;
+	};
+	if (rough_count && apply_rough() < 13) warnings |= SKELFIT_WARNING_ROUGH_INCOMPLETE;
 	if (report) {
 		for (int j = 0; j < SKELFIT_JOINT_COUNT; ++j)
 			if (pa.seeds.valid(j)) {
@@ -6087,9 +6108,23 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 			fr.frame.height = crown;
 		}
 	}
+	// The rough skeleton names its sides: its left (its hips', else its shoulders') gives the front's sign where the
+	// caller gave no front. The feet and the face are weaker here: on lhp_male_basemesh, seeded with its Mixamo rig,
+	// the rig's toe joints voted the front backwards and every joint came out on the wrong side.
+	Vec3 rough_left;
+	if (!has_front && rough_count && left_from_rough(rough, rough_count, rough_left) &&
+	    dot(fr.frame.left, rough_left) < 0) {
+		fr.frame.front = -fr.frame.front;
+		fr.frame.left = -fr.frame.left;
+		fr.frame.front_cue = SKELFIT_CUE_ROUGH_SKELETON;
+	}
 	const Frame& frame = fr.frame;
-	// The head may overrule the feet on the front's sign: then left and right swap.
-	if (dot(frame.front, pa.frame.front) < 0 && !rough_count) mirror_sides(sk);
+	// The head (or the rough skeleton) may overrule the feet on the front's sign: then the pre-aligned left and right
+	// swap; the rough skeleton's own joints stay where it put them.
+	if (dot(frame.front, pa.frame.front) < 0) {
+		mirror_sides(sk);
+		if (rough_count) apply_rough();
+	}
 	if (fr.frame.front_cue != SKELFIT_CUE_HINT && fr.face_vote * fr.feet_vote < 0)
 		warnings |= SKELFIT_WARNING_FRONT_GUESSED;
 	if (report) {

@@ -959,3 +959,40 @@ TEST_CASE("adapt data: the artists' rigs of the characters get the roles their .
 	MESSAGE(rigs, " rigs, ", checked, " mapped joints checked");
 	if (rigs) CHECK(checked >= 12 * rigs);
 }
+
+TEST_CASE(
+    "adapt data: a rig standing on its mesh seeds the fit without turning it around (lhp_male_basemesh, Mixamo)") {
+	std::string dir = skelfit_test::data_dir();
+	if (dir.empty()) {
+		MESSAGE("skipped: ../shared/data is absent (characters)");
+		return;
+	}
+	dir += "/characters/";
+	skelfit_io::ObjMesh mesh;
+	std::vector<skelfit_io::NamedJoint> rig;
+	std::string error;
+	REQUIRE_MESSAGE(skelfit_io::read_obj_file((dir + "lhp_male_basemesh.obj").c_str(), mesh, error), error);
+	REQUIRE_MESSAGE(skelfit_io::read_joints_file((dir + "lhp_male_basemesh.joints").c_str(), rig, error), error);
+	std::vector<skelfit_user_joint> s;
+	for (const auto& j : rig) {
+		skelfit_user_joint u = {};
+		u.name = j.name.c_str();
+		u.role = SKELFIT_ROLE_FROM_NAME;
+		u.parent = -1;
+		for (int c = 0; c < 3; ++c) u.position[c] = float(j.position[c]);
+		s.push_back(u);
+	}
+	std::vector<skelfit_adapted_joint> out(s.size());
+	skelfit_joint fitted[SKELFIT_JOINT_COUNT];
+	skelfit_report fr;
+	skelfit_adapt_options o = {};
+	o.flags = SKELFIT_ADAPT_SEED_FIT;
+	// Its toe joints voted the front backwards: refused, "left and right limbs on the wrong sides". The rig's own
+	// left (its hips) now gives the front's sign.
+	int32_t st = skelfit_fit_adapt(out.data(), s.data(), s.size(), fitted, mesh.indices.data(), mesh.indices.size(),
+	                               mesh.positions.data(), mesh.positions.size() / 3, 12, nullptr, &o, &fr, nullptr);
+	REQUIRE(st == SKELFIT_OK);
+	CHECK(fr.frame.front[2] > 0.99f);
+	CHECK(fitted[SKELFIT_JOINT_L_SHOULDER].position[0] > 0.1f);
+	CHECK(fitted[SKELFIT_JOINT_R_HIP].position[0] < -0.05f);
+}
