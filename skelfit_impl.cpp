@@ -865,14 +865,17 @@ inline bool fit_circle(const Vec2* p, size_t n, Circle2& out) {
 // [SECTION] mesh
 namespace skelfit {
 
+struct CutIndex;
+
 // The prepared mesh: welded vertex positions and the triangles of the body parts only.
 struct Mesh {
 	Buf<Vec3> vertices;
 	Buf<uint32_t> triangles; // 3 indices per triangle
 	Vec3 bbox_min, bbox_max;
 	double diagonal = 0;
-	size_t first_fill = SIZE_MAX; // triangles from here on close small holes (fill_small_holes)
-	Buf<uint8_t> on_rim;          // per vertex: 1 on an open edge left after the hole filling (empty: none)
+	size_t first_fill = SIZE_MAX;        // triangles from here on close small holes (fill_small_holes)
+	Buf<uint8_t> on_rim;                 // per vertex: 1 on an open edge left after the hole filling (empty: none)
+	const CutIndex* cut_index = nullptr; // built for these triangles: plane sections visit only its cells they cross
 	size_t triangle_count() const {
 		return triangles.size() / 3;
 	}
@@ -1680,6 +1683,7 @@ struct SphereCut {
 struct CutSegment {
 	uint64_t key[2];
 	Vec3 p[2];
+	uint32_t t; // the triangle it crosses
 };
 struct KeyRef {
 	uint64_t key;
@@ -1745,34 +1749,40 @@ static void measure_loop(const Vec3* q, Loop& loop) {
 	loop.area = 0.5 * fabs(area);
 }
 
-// Cuts the triangles `tris` (all triangles when tris == nullptr) of `mesh` with the surface `cut` and links the
-// crossing segments by their shared mesh edges into loops (closed) or chains (open, at mesh holes).
-// Non-manifold edges (more than two triangles) pair up in a fixed order. Appends to `out`.
+// The segment where `cut` crosses triangle t of `mesh`; false where it does not.
 template <typename Cut>
-static bool section_mesh(Arena& arena, const Mesh& mesh, const uint32_t* tris, size_t tri_count, const Cut& cut,
-                         Section& out) {
-	Buf<CutSegment> segs(arena);
-	size_t n = tris ? tri_count : mesh.triangle_count();
-	for (size_t k = 0; k < n; ++k) {
-		size_t t = tris ? tris[k] : k;
-		uint32_t id[3] = {mesh.triangles[t * 3], mesh.triangles[t * 3 + 1], mesh.triangles[t * 3 + 2]};
-		Vec3 p[3] = {mesh.vertices[id[0]], mesh.vertices[id[1]], mesh.vertices[id[2]]};
-		double f[3] = {cut.value(p[0]), cut.value(p[1]), cut.value(p[2])};
-		bool pos[3] = {f[0] >= 0, f[1] >= 0, f[2] >= 0};
-		if (pos[0] == pos[1] && pos[1] == pos[2]) continue;
-		CutSegment s;
-		int e = 0;
-		for (int j = 0; j < 3 && e < 2; ++j) {
-			int a = j, b = (j + 1) % 3;
-			if (pos[a] == pos[b]) continue;
-			// Canonical edge direction (smaller vertex id first) so both triangles compute the same bits.
-			if (id[a] > id[b]) std::swap(a, b);
-			s.key[e] = (uint64_t(id[a]) << 32) | id[b];
-			s.p[e] = cut.crossing(p[a], f[a], p[b], f[b]);
-			++e;
-		}
-		if (!segs.push_back(s)) return false;
+inline bool cut_triangle(const Mesh& mesh, size_t t, const Cut& cut, CutSegment& s) {
+	uint32_t id[3] = {mesh.triangles[t * 3], mesh.triangles[t * 3 + 1], mesh.triangles[t * 3 + 2]};
+	Vec3 p[3] = {mesh.vertices[id[0]], mesh.vertices[id[1]], mesh.vertices[id[2]]};
+	double f[3] = {cut.value(p[0]), cut.value(p[1]), cut.value(p[2])};
+	bool pos[3] = {f[0] >= 0, f[1] >= 0, f[2] >= 0};
+	if (pos[0] == pos[1] && pos[1] == pos[2]) return false;
+	int e = 0;
+	for (int j = 0; j < 3 && e < 2; ++j) {
+		int a = j, b = (j + 1) % 3;
+		if (pos[a] == pos[b]) continue;
+		// Canonical edge direction (smaller vertex id first) so both triangles compute the same bits.
+		if (id[a] > id[b]) std::swap(a, b);
+		s.key[e] = (uint64_t(id[a]) << 32) | id[b];
+		s.p[e] = cut.crossing(p[a], f[a], p[b], f[b]);
+		++e;
 	}
+	s.t = uint32_t(t);
+	return true;
+}
+
+// The crossings of a plane with the triangles `keep` accepts, in triangle order, through mesh.cut_index (below).
+template <typename Keep>
+static bool indexed_crossings(const Mesh& mesh, const PlaneCut& cut, Keep keep, Buf<CutSegment>& segs);
+// Other surfaces have no index: every triangle is visited.
+template <typename Cut, typename Keep>
+static bool indexed_crossings(const Mesh&, const Cut&, Keep, Buf<CutSegment>&) {
+	return false;
+}
+
+// Links crossing segments, in triangle order, by their shared mesh edges into loops (closed) or chains (open, at
+// mesh holes). Non-manifold edges (more than two triangles) pair up in a fixed order. Appends to `out`.
+static bool link_segments(Arena& arena, const Buf<CutSegment>& segs, Section& out) {
 	size_t ns = segs.size();
 	if (ns == 0) return true;
 	Buf<KeyRef> refs(arena);
@@ -1837,6 +1847,39 @@ static bool section_mesh(Arena& arena, const Mesh& mesh, const uint32_t* tris, s
 		}
 	}
 	return !arena.failed;
+}
+
+// Cuts the triangles `tris` (all triangles when tris == nullptr) of `mesh` with the surface `cut` and links the
+// crossing segments into loops and chains (link_segments). A plane cut of all triangles visits only the cells of
+// mesh.cut_index it crosses, when there is one; the section is the same.
+template <typename Cut>
+static bool section_mesh(Arena& arena, const Mesh& mesh, const uint32_t* tris, size_t tri_count, const Cut& cut,
+                         Section& out) {
+	Buf<CutSegment> segs(arena);
+	auto all = [](size_t) { return true; };
+	if (tris || !mesh.cut_index || !indexed_crossings(mesh, cut, all, segs)) {
+		if (arena.failed) return false;
+		segs.clear();
+		size_t n = tris ? tri_count : mesh.triangle_count();
+		CutSegment s;
+		for (size_t k = 0; k < n; ++k)
+			if (cut_triangle(mesh, tris ? tris[k] : k, cut, s) && !segs.push_back(s)) return false;
+	}
+	return link_segments(arena, segs, out);
+}
+
+// A plane cut of the triangles `keep` accepts (keep(t) for triangle t), as section_mesh of their list would give.
+template <typename Keep>
+static bool section_mesh_where(Arena& arena, const Mesh& mesh, const PlaneCut& cut, Keep keep, Section& out) {
+	Buf<CutSegment> segs(arena);
+	if (!mesh.cut_index || !indexed_crossings(mesh, cut, keep, segs)) {
+		if (arena.failed) return false;
+		segs.clear();
+		CutSegment s;
+		for (size_t t = 0; t < mesh.triangle_count(); ++t)
+			if (keep(t) && cut_triangle(mesh, t, cut, s) && !segs.push_back(s)) return false;
+	}
+	return link_segments(arena, segs, out);
 }
 
 // Compressed bucket lists (CSR), shared by the slicing indices and cluster_loops: visit(t, emit) calls emit(b) for
@@ -2149,6 +2192,151 @@ struct AxisIndex {
 		return !arena.failed;
 	}
 };
+
+// Uniform grid of the triangles for plane sections in any direction: a plane visits the triangles of the cells it
+// crosses. Cells are three times the triangles' mean extent (a plane's cells hold a few times the triangles it
+// cuts), or larger where there would be more cells than triangles. A triangle is listed in every cell its bounding
+// box overlaps; one that would be listed in more than kMaxCells (a spike, a long sliver) is in `large`, which every
+// plane visits. Build O(n), a plane O(cells it crosses + their triangles).
+struct CutIndex {
+	static const int kMaxCells = 64;
+	Vec3 lo;
+	double cell = 1;
+	int n[3] = {1, 1, 1};
+	Buf<uint32_t> start, items, large; // CSR: triangles of cell c are items[start[c] .. start[c + 1])
+	explicit CutIndex(Arena& a) : start(a), items(a), large(a) {}
+
+	double inv_cell = 1;
+	int index(double v, int k) const {
+		double f = floor((v - lo[k]) * inv_cell);
+		return f < 0 ? 0 : f > n[k] - 1 ? n[k] - 1 : int(f);
+	}
+	size_t id(int x, int y, int z) const {
+		return (size_t(z) * size_t(n[1]) + size_t(y)) * size_t(n[0]) + size_t(x);
+	}
+	bool build(Arena& arena, const Mesh& m) {
+		const size_t nt = m.triangle_count();
+		lo = m.bbox_min;
+		Vec3 ext = m.bbox_max - m.bbox_min;
+		// The mean extent from up to 4096 triangles spread over the list (the cell size steers only the speed).
+		double mean = 0;
+		size_t samples = std::min<size_t>(nt, 4096);
+		for (size_t i = 0; i < samples; ++i) {
+			size_t t = i * nt / samples;
+			Vec3 a = m.corner(t, 0), b = m.corner(t, 1), c = m.corner(t, 2);
+			double e = 0;
+			for (int k = 0; k < 3; ++k)
+				e = std::max(e, std::max(a[k], std::max(b[k], c[k])) - std::min(a[k], std::min(b[k], c[k])));
+			mean += e;
+		}
+		mean = samples ? mean / double(samples) : 0;
+		double volume = std::max(ext.x, 1e-9 * m.diagonal) * std::max(ext.y, 1e-9 * m.diagonal) *
+		                std::max(ext.z, 1e-9 * m.diagonal);
+		cell = std::max({3 * mean, cbrt(volume / double(std::max<size_t>(nt, 1))), 1e-300});
+		// A flat, wide body could need more than 1024 cells along an axis: then the cells grow.
+		for (int k = 0; k < 3; ++k) cell = std::max(cell, ext[k] / 1023.5);
+		inv_cell = 1 / cell;
+		for (int k = 0; k < 3; ++k) n[k] = std::min(1024, int(floor(ext[k] * inv_cell)) + 1);
+		// Each triangle's cell range, 10 bits per bound, and the cells' counts.
+		const size_t cells = size_t(n[0]) * size_t(n[1]) * size_t(n[2]);
+		Buf<uint64_t> range(arena);
+		large.clear();
+		if (!range.resize(nt) || !start.resize(cells + 1)) return false;
+		memset(start.data, 0, start.size() * sizeof(uint32_t));
+		uint64_t listed = 0;
+		for (size_t t = 0; t < nt; ++t) {
+			Vec3 a = m.corner(t, 0), b = m.corner(t, 1), c = m.corner(t, 2);
+			int i0[3], i1[3];
+			size_t covered = 1;
+			uint64_t r = 0;
+			for (int k = 0; k < 3; ++k) {
+				i0[k] = index(std::min(a[k], std::min(b[k], c[k])), k);
+				i1[k] = index(std::max(a[k], std::max(b[k], c[k])), k);
+				covered *= size_t(i1[k] - i0[k] + 1);
+				r |= (uint64_t(i0[k]) | uint64_t(i1[k]) << 10) << (20 * k);
+			}
+			if (covered > size_t(kMaxCells) || listed + covered > UINT32_MAX) {
+				if (!large.push_back(uint32_t(t))) return false;
+				r = UINT64_MAX;
+			} else {
+				listed += covered;
+				for (int z = i0[2]; z <= i1[2]; ++z)
+					for (int y = i0[1]; y <= i1[1]; ++y)
+						for (int x = i0[0]; x <= i1[0]; ++x) ++start[id(x, y, z)];
+			}
+			range[t] = r;
+		}
+		uint32_t sum = 0;
+		for (size_t c = 0; c <= cells; ++c) {
+			uint32_t k = start[c];
+			start[c] = sum;
+			sum += k;
+		}
+		if (!items.resize(sum)) return false;
+		for (size_t t = 0; t < nt; ++t) {
+			uint64_t r = range[t];
+			if (r == UINT64_MAX) continue;
+			int x0 = int(r & 1023), x1 = int(r >> 10 & 1023), y0 = int(r >> 20 & 1023), y1 = int(r >> 30 & 1023),
+			    z0 = int(r >> 40 & 1023), z1 = int(r >> 50 & 1023);
+			for (int z = z0; z <= z1; ++z)
+				for (int y = y0; y <= y1; ++y)
+					for (int x = x0; x <= x1; ++x) items[start[id(x, y, z)]++] = uint32_t(t);
+		}
+		for (size_t c = cells; c > 0; --c) start[c] = start[c - 1];
+		start[0] = 0;
+		return true;
+	}
+
+	// The crossings of the plane with the triangles keep(t) accepts, in triangle order. A crossing triangle has a
+	// point within rounding of the plane inside its box, so in one of its cells; the cells within a margin of the
+	// plane (far above the rounding of the plane's values) are visited.
+	template <typename Keep>
+	bool crossings(const Mesh& m, const PlaneCut& cut, Keep keep, Buf<CutSegment>& out) const {
+		out.clear();
+		const Vec3 nrm = cut.normal;
+		// The columns run along the axis nearest the normal (c); a, b span the grid across it.
+		int c = 0;
+		for (int k = 1; k < 3; ++k)
+			if (fabs(nrm[k]) > fabs(nrm[c])) c = k;
+		const int a = (c + 1) % 3, b = (c + 2) % 3;
+		if (!(fabs(nrm[c]) > 0)) return false;
+		double scale = fabs(cut.offset);
+		for (int k = 0; k < 3; ++k) scale += fabs(nrm[k]) * (fabs(lo[k]) + cell * n[k]);
+		const double margin = 1e-9 * scale + 1e-6 * cell;
+		const double half = 0.5 * cell * (fabs(nrm[a]) + fabs(nrm[b])) + margin;
+		CutSegment s;
+		int at[3];
+		for (at[b] = 0; at[b] < n[b]; ++at[b])
+			for (at[a] = 0; at[a] < n[a]; ++at[a]) {
+				// Along c, the plane over this column's cross-section lies within [v0, v1].
+				double r = cut.offset - nrm[a] * (lo[a] + (at[a] + 0.5) * cell) - nrm[b] * (lo[b] + (at[b] + 0.5) * cell);
+				double v0 = (r - half) / nrm[c], v1 = (r + half) / nrm[c];
+				if (v0 > v1) std::swap(v0, v1);
+				double f0 = floor((v0 - lo[c]) * inv_cell), f1 = floor((v1 - lo[c]) * inv_cell);
+				if (f1 < 0 || f0 > n[c] - 1) continue;
+				int k0 = f0 < 0 ? 0 : int(f0), k1 = f1 > n[c] - 1 ? n[c] - 1 : int(f1);
+				for (at[c] = k0; at[c] <= k1; ++at[c]) {
+					size_t cid = id(at[0], at[1], at[2]);
+					for (uint32_t k = start[cid]; k < start[cid + 1]; ++k)
+						if (cut_triangle(m, items[k], cut, s) && keep(size_t(items[k])) && !out.push_back(s)) return false;
+				}
+			}
+		for (uint32_t t : large)
+			if (cut_triangle(m, t, cut, s) && keep(size_t(t)) && !out.push_back(s)) return false;
+		// Triangle order, each once (a triangle in several of the cells came once from each).
+		std::sort(out.begin(), out.end(), [](const CutSegment& x, const CutSegment& y) { return x.t < y.t; });
+		size_t w = 0;
+		for (size_t i = 0; i < out.size(); ++i)
+			if (w == 0 || out[i].t != out[w - 1].t) out[w++] = out[i];
+		out.count = w;
+		return true;
+	}
+};
+
+template <typename Keep>
+static bool indexed_crossings(const Mesh& mesh, const PlaneCut& cut, Keep keep, Buf<CutSegment>& segs) {
+	return mesh.cut_index->crossings(mesh, cut, keep, segs);
+}
 
 } // namespace skelfit
 
@@ -2549,10 +2737,7 @@ struct ArmTrace {
 static bool trace_arm(Arena& arena, const Mesh& m, const Frame& f, Vec3 tip, Vec3 toward, ArmTrace& out) {
 	const double H = f.height, step = kTraceStep * H;
 	// Triangles near the arm only: within 0.75 H of the tip.
-	Buf<uint32_t> tris(arena);
-	for (size_t t = 0; t < m.triangle_count(); ++t)
-		if (distance(m.corner(t, 0), tip) < 0.75 * H) tris.push_back(uint32_t(t));
-	if (arena.failed) return false;
+	auto near_arm = [&](size_t t) { return distance(m.corner(t, 0), tip) < 0.75 * H; };
 	Vec3 dir = normalize(toward - tip);
 	Vec3 pred = tip + dir * (1.2 * step);
 	Section s(arena);
@@ -2564,7 +2749,7 @@ static bool trace_arm(Arena& arena, const Mesh& m, const Frame& f, Vec3 tip, Vec
 	auto cut_at = [&](Vec3 p, Vec3 d, Vec3& c, double& per, double& largest) {
 		s.clear();
 		PlaneCut cut{d, dot(d, p)};
-		if (!section_mesh(arena, m, tris.data, tris.size(), cut, s)) return false;
+		if (!section_mesh_where(arena, m, cut, near_arm, s)) return false;
 		double radius = 0.06 * H;
 		Vec3 u = any_orthogonal(d), w = cross(d, u);
 		Vec2 pp = plane_coords(p, u, w);
@@ -5911,6 +6096,9 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 		return fail(st, SKELFIT_STAGE_PREPARE, report,
 		            "no two triangles share an edge (a triangle soup: weld the vertices, or export with shared ones)");
 	if (st != SKELFIT_OK) return fail(st, SKELFIT_STAGE_PREPARE, report, nullptr);
+	CutIndex cuts(arena);
+	if (!cuts.build(arena, mesh)) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_PREPARE, report, nullptr);
+	mesh.cut_index = &cuts;
 	uint32_t warnings = 0;
 	if (ps.parts_dropped) warnings |= SKELFIT_WARNING_PARTS_DROPPED;
 	if (ps.open_edges) warnings |= SKELFIT_WARNING_OPEN_SECTIONS;
@@ -5975,6 +6163,7 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 			return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_PREALIGN, report, nullptr);
 		if (dropped && dropped < mesh.triangle_count()) {
 			drop_triangles(mesh, drop);
+			if (!cuts.build(arena, mesh)) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_PREALIGN, report, nullptr);
 			ps.body_triangles = uint32_t(mesh.triangle_count());
 			warnings |= SKELFIT_WARNING_PARTS_DROPPED;
 			if (report) report->body_triangles = ps.body_triangles;
