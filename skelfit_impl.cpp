@@ -2147,47 +2147,99 @@ static void blobs_of(const Section& s, Blob* out, uint32_t capacity) {
 
 // Slicing index for many parallel planes along one axis: triangles bucketed by their extent along the axis,
 // so that a plane at height h only visits the triangles of h's bucket (each triangle is in every bucket its
-// extent touches). Build O(n), query O(bucket).
+// extent touches; one across more than kMaxBuckets is in `large`, which every plane visits). Build O(n), query
+// O(bucket).
 struct AxisIndex {
 	Vec3 axis;
 	double lo = 0, hi = 0, bucket_size = 1;
 	uint32_t buckets = 0;
 	Buf<uint32_t> start; // CSR: triangles of bucket b are items[start[b] .. start[b + 1])
 	Buf<uint32_t> items;
-	explicit AxisIndex(Arena& a) : start(a), items(a) {}
+	Buf<uint32_t> large; // triangles across more than kMaxBuckets buckets (spikes), visited by every plane
+	static const uint32_t kMaxBuckets = 64;
+	explicit AxisIndex(Arena& a) : start(a), items(a), large(a) {}
 
 	bool build(const Mesh& m, Vec3 axis_) {
 		axis = axis_;
-		size_t n = m.triangle_count();
+		const size_t n = m.triangle_count();
+		Arena& arena = *start.arena;
+		Buf<double> height(arena); // per vertex
+		Buf<uint64_t> range(arena); // per triangle: its first and last bucket
+		if (!height.resize(m.vertices.size()) || !range.resize(n)) return false;
+		for (size_t v = 0; v < m.vertices.size(); ++v) height[v] = dot(m.vertices[v], axis);
 		lo = DBL_MAX;
 		hi = -DBL_MAX;
 		// The range of the body's triangles (not of unused vertices or dropped parts).
 		for (size_t i = 0; i < m.triangles.size(); ++i) {
-			double h = dot(m.vertices[m.triangles[i]], axis);
+			double h = height[m.triangles[i]];
 			lo = std::min(lo, h);
 			hi = std::max(hi, h);
 		}
-		buckets = uint32_t(std::min<size_t>(4096, std::max<size_t>(16, n / 8)));
-		bucket_size = std::max((hi - lo) / buckets, 1e-300);
-		return build_buckets(
-		    buckets, n,
-		    [&](size_t t, auto emit) {
-			    double a = dot(m.corner(t, 0), axis), b = dot(m.corner(t, 1), axis), c = dot(m.corner(t, 2), axis);
-			    uint32_t b0 = bucket_of(std::min(a, std::min(b, c))), b1 = bucket_of(std::max(a, std::max(b, c)));
-			    for (uint32_t k = b0; k <= b1; ++k) emit(k);
-		    },
-		    start, items);
+		// Buckets half the triangles' mean extent along the axis (from up to 4096 spread over the list): a triangle
+		// lies in about three, and a plane visits about twice the triangles it cuts.
+		auto extent = [&](size_t t, double& a, double& b) {
+			double h0 = height[m.triangles[3 * t]], h1 = height[m.triangles[3 * t + 1]], h2 = height[m.triangles[3 * t + 2]];
+			a = std::min(h0, std::min(h1, h2));
+			b = std::max(h0, std::max(h1, h2));
+		};
+		double mean = 0, a, b;
+		size_t samples = std::min<size_t>(n, 4096);
+		for (size_t i = 0; i < samples; ++i) {
+			extent(i * n / samples, a, b);
+			mean += (b - a) / double(samples);
+		}
+		double span = n ? hi - lo : 0;
+		double size = std::max(0.5 * mean, span / 65536);
+		buckets = size > 0 ? uint32_t(std::min(65536.0, std::max(1.0, ceil(span / size)))) : 1;
+		bucket_size = std::max(span / buckets, 1e-300);
+		if (!start.resize(size_t(buckets) + 1)) return false;
+		memset(start.data, 0, start.size() * sizeof(uint32_t));
+		large.clear();
+		uint64_t sum = 0;
+		for (size_t t = 0; t < n; ++t) {
+			extent(t, a, b);
+			uint32_t b0 = bucket_of(a), b1 = bucket_of(b);
+			range[t] = uint64_t(b0) | uint64_t(b1) << 32;
+			if (b1 - b0 >= kMaxBuckets || sum + (b1 - b0 + 1) > UINT32_MAX) {
+				if (!large.push_back(uint32_t(t))) return false;
+				range[t] = 1; // first > last: in no bucket
+				continue;
+			}
+			sum += b1 - b0 + 1;
+			for (uint32_t k = b0; k <= b1; ++k) ++start[k];
+		}
+		sum = 0;
+		for (size_t k = 0; k <= buckets; ++k) {
+			uint32_t c = start[k];
+			start[k] = uint32_t(sum);
+			sum += c;
+		}
+		if (!items.resize(size_t(sum))) return false;
+		for (size_t t = 0; t < n; ++t)
+			for (uint32_t k = uint32_t(range[t]); k <= uint32_t(range[t] >> 32); ++k) items[start[k]++] = uint32_t(t);
+		for (size_t k = buckets; k > 0; --k) start[k] = start[k - 1];
+		start[0] = 0;
+		return true;
 	}
 	uint32_t bucket_of(double h) const {
 		double f = (h - lo) / bucket_size;
 		if (!(f > 0)) return 0;
 		return uint32_t(std::min<double>(f, buckets - 1));
 	}
-	// Plane section perpendicular to the axis at height h.
+	// Plane section perpendicular to the axis at height h: the triangles of h's bucket and the large ones, merged in
+	// triangle order.
 	bool section(Arena& arena, const Mesh& m, double h, Section& out) const {
 		uint32_t b = bucket_of(h);
 		PlaneCut cut{axis, h};
-		if (!section_mesh(arena, m, items.data + start[b], start[b + 1] - start[b], cut, out)) return false;
+		Buf<CutSegment> segs(arena);
+		CutSegment s;
+		const uint32_t *p = items.data + start[b], *p_end = items.data + start[b + 1];
+		const uint32_t *q = large.begin(), *q_end = large.end();
+		while (p != p_end || q != q_end) {
+			uint32_t t = q == q_end || (p != p_end && *p < *q) ? *p++ : *q++;
+			if (cut_triangle(m, t, cut, s) && !segs.push_back(s)) return false;
+		}
+		if (!link_segments(arena, segs, out)) return false;
 		cluster_loops(arena, out, axis);
 		return !arena.failed;
 	}
@@ -2204,6 +2256,7 @@ struct CutIndex {
 	double cell = 1;
 	int n[3] = {1, 1, 1};
 	Buf<uint32_t> start, items, large; // CSR: triangles of cell c are items[start[c] .. start[c + 1])
+	mutable size_t visited = 0;         // the triangles the last plane visited (its cost)
 	explicit CutIndex(Arena& a) : start(a), items(a), large(a) {}
 
 	double inv_cell = 1;
@@ -2293,6 +2346,7 @@ struct CutIndex {
 	template <typename Keep>
 	bool crossings(const Mesh& m, const PlaneCut& cut, Keep keep, Buf<CutSegment>& out) const {
 		out.clear();
+		visited = 0;
 		const Vec3 nrm = cut.normal;
 		// The columns run along the axis nearest the normal (c); a, b span the grid across it.
 		int c = 0;
@@ -2317,10 +2371,12 @@ struct CutIndex {
 				int k0 = f0 < 0 ? 0 : int(f0), k1 = f1 > n[c] - 1 ? n[c] - 1 : int(f1);
 				for (at[c] = k0; at[c] <= k1; ++at[c]) {
 					size_t cid = id(at[0], at[1], at[2]);
+					visited += start[cid + 1] - start[cid];
 					for (uint32_t k = start[cid]; k < start[cid + 1]; ++k)
 						if (cut_triangle(m, items[k], cut, s) && keep(size_t(items[k])) && !out.push_back(s)) return false;
 				}
 			}
+		visited += large.size();
 		for (uint32_t t : large)
 			if (cut_triangle(m, t, cut, s) && keep(size_t(t)) && !out.push_back(s)) return false;
 		// Triangle order, each once (a triangle in several of the cells came once from each).
@@ -2980,9 +3036,9 @@ struct Prealign {
 // Rough skeleton from the mesh alone (used when the caller gives none). Reads the transverse sweep from the
 // feet up: two legs -> crotch -> pelvis -> torso -> head, traces both arms from their tips, and places the
 // joints the later stages refine. Needs the up axis (hint or detected) and a front (hint or the feet).
-// Input contract: a prepared mesh. Output: frame (up/front/left, extent along up) and seeds.
-static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const Vec3* front_hint, Prealign& out,
-                        char* message, size_t message_size) {
+// Input contract: a prepared mesh. Output: frame (up/front/left, extent along up) and seeds; `index` built along up.
+static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const Vec3* front_hint, AxisIndex& index,
+                        Prealign& out, char* message, size_t message_size) {
 	Frame& f = out.frame;
 	if (up_hint) {
 		f.up = *up_hint;
@@ -3000,7 +3056,6 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 	extent_along(m, f.up, f.h_min, f.h_max);
 	f.height = f.h_max - f.h_min;
 	const double H = f.height;
-	AxisIndex index(arena);
 	if (!index.build(m, f.up)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	Sweep sw(arena);
 	if (!run_sweep(arena, m, index, f, sw)) return SKELFIT_ERROR_OUT_OF_MEMORY;
@@ -6146,7 +6201,8 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 		return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_PREALIGN, report, nullptr);
 	Prealign& pa = *pa_box;
 	char message[124] = {0};
-	st = prealign(arena, mesh, has_up ? &up_hint : nullptr, has_front ? &front_hint : nullptr, pa, message,
+	AxisIndex index(arena); // along the prealign's up, which the later stages keep
+	st = prealign(arena, mesh, has_up ? &up_hint : nullptr, has_front ? &front_hint : nullptr, index, pa, message,
 	              sizeof(message));
 	if (st != SKELFIT_OK) return fail(st, SKELFIT_STAGE_PREALIGN, report, message);
 	// Parts covering the skull (hats, helmets, hoods) are dropped and the pre-alignment run again without them:
@@ -6169,7 +6225,7 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 			if (report) report->body_triangles = ps.body_triangles;
 			Prealign again;
 			Vec3 up = pa.frame.up;
-			st = prealign(arena, mesh, &up, has_front ? &front_hint : nullptr, again, message, sizeof(message));
+			st = prealign(arena, mesh, &up, has_front ? &front_hint : nullptr, index, again, message, sizeof(message));
 			if (st != SKELFIT_OK) return fail(st, SKELFIT_STAGE_PREALIGN, report, message);
 			again.frame.up_cue = pa.frame.up_cue;
 			again.warnings |= pa.warnings;
@@ -6204,8 +6260,6 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 	}
 
 	// Body frame and head (§3.1). Up stays the prealign's (hint, rough skeleton's legs, or the loop structure).
-	AxisIndex index(arena);
-	if (!index.build(mesh, pa.frame.up)) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_FRAME, report, nullptr);
 	HeadResult head(arena);
 	if (!extract_head(arena, mesh, index, pa.frame, head)) {
 		if (arena.failed) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_FRAME, report, nullptr);

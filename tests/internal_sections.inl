@@ -480,9 +480,8 @@ TEST_CASE("sections: measure_loop of an exact square and of an open chain") {
 inline void check_index_matches(Arena& arena, const Mesh& m, Vec3 axis, const std::vector<double>& heights) {
 	AxisIndex index(arena);
 	REQUIRE(index.build(m, axis));
-	CHECK(index.buckets >= 16);
-	CHECK(index.buckets <= 4096);
-	CHECK(index.items.size() >= m.triangle_count());
+	CHECK(index.buckets >= 1);
+	CHECK(index.items.size() + index.large.size() >= m.triangle_count());
 	int mismatched = 0, loops = 0;
 	double worst = 0;
 	for (double h : heights) {
@@ -546,7 +545,9 @@ TEST_CASE("index: every triangle crossing a height is in that height's bucket") 
 	REQUIRE(p.status == SKELFIT_OK);
 	AxisIndex index(p.arena);
 	REQUIRE(index.build(p.mesh, Vec3(0, 0, 1)));
-	CHECK(index.buckets == uint32_t(std::max<size_t>(16, p.mesh.triangle_count() / 8)));
+	// Buckets matched to the triangles: each in at most a few (in 10 on average with n / 8 buckets).
+	CHECK(index.items.size() <= 4 * p.mesh.triangle_count());
+	CHECK(index.large.size() == 0);
 	CHECK(index.lo == doctest::Approx(1).epsilon(1e-7));
 	CHECK(index.hi == doctest::Approx(3).epsilon(1e-7));
 	CHECK(index.start[0] == 0);
@@ -569,6 +570,96 @@ TEST_CASE("index: every triangle crossing a height is in that height's bucket") 
 		}
 	}
 	CHECK(missing == 0);
+}
+
+// Bit-identical sections: same loops, same points in the same order.
+inline bool same_section(const Section& a, const Section& b) {
+	if (a.loops.size() != b.loops.size() || a.points.size() != b.points.size()) return false;
+	for (size_t k = 0; k < a.loops.size(); ++k)
+		if (a.loops[k].closed != b.loops[k].closed || a.loops[k].count != b.loops[k].count ||
+		    a.loops[k].first != b.loops[k].first || a.loops[k].perimeter != b.loops[k].perimeter)
+			return false;
+	for (size_t i = 0; i < a.points.size(); ++i)
+		if (a.points[i].x != b.points[i].x || a.points[i].y != b.points[i].y || a.points[i].z != b.points[i].z)
+			return false;
+	return true;
+}
+
+TEST_CASE("index: a spike across the height range is in the large list, and the sections still cut it") {
+	Soup s = uv_sphere(1, 40, 20);
+	// Two long triangles from the north pole (vertex 0) and its ring's first vertex up to z = 6, sharing an edge.
+	uint32_t c = s.add_vertex(0.05, 0, 6), d = s.add_vertex(-0.05, 0, 6);
+	s.add_triangle(0, 1, c);
+	s.add_triangle(1, 0, d);
+	Prepared p(s);
+	REQUIRE(p.status == SKELFIT_OK);
+	AxisIndex index(p.arena);
+	REQUIRE(index.build(p.mesh, Vec3(0, 0, 1)));
+	CHECK(index.large.size() == 2);
+	for (double h : {-0.5, 0.0, 0.7, 2.0, 5.0}) {
+		Section x(p.arena), y(p.arena);
+		REQUIRE(index.section(p.arena, p.mesh, h, x));
+		REQUIRE(plane_section(p.arena, p.mesh, Vec3(0, 0, 1), h, y));
+		CHECK(same_section(x, y));
+		CHECK(x.loops.size() == (h < 1 ? 1u : 2u)); // the sphere's ring, or the spike's two open chains
+	}
+}
+
+TEST_CASE("index: plane sections through the grid index equal full-pass sections and visit a few of the triangles") {
+	Soup s = uv_sphere(1, 128, 64);
+	s.append(uv_sphere(0.5, 64, 32, Vec3(0.3, 0.2, 1.6)));
+	// A spike from the north pole (vertex 0) and its ring's first vertex, two long triangles that go into the large
+	// list.
+	uint32_t c = s.add_vertex(1.5, 1.2, 3.5), d = s.add_vertex(1.52, 1.2, 3.5);
+	s.add_triangle(0, 1, c);
+	s.add_triangle(1, 0, d);
+	Prepared p(s);
+	REQUIRE(p.status == SKELFIT_OK);
+	CutIndex grid(p.arena);
+	REQUIRE(grid.build(p.arena, p.mesh));
+	CHECK(grid.large.size() == 2);
+	Rng rng(77);
+	size_t worst_visited = 0;
+	int compared = 0;
+	for (int k = 0; k < 60; ++k) {
+		Vec3 n = k < 3 ? Vec3(k == 0, k == 1, k == 2) : normalize(Vec3(rng.normal(), rng.normal(), rng.normal()));
+		// Planes through vertices (a ring of the sphere, its pole) and at random offsets.
+		double offset = k % 4 == 0 ? dot(n, p.mesh.vertices[size_t(rng.integer(0, int(p.mesh.vertices.size()) - 1))])
+		                           : rng.uniform(-1.2, 1.2);
+		Section full(p.arena), fast(p.arena);
+		p.mesh.cut_index = nullptr;
+		REQUIRE(section_mesh(p.arena, p.mesh, nullptr, 0, PlaneCut{n, offset}, full));
+		p.mesh.cut_index = &grid;
+		REQUIRE(section_mesh(p.arena, p.mesh, nullptr, 0, PlaneCut{n, offset}, fast));
+		CHECK(same_section(full, fast));
+		compared += full.loops.size() > 0;
+		worst_visited = std::max(worst_visited, grid.visited);
+		// A filter applies to the crossing triangles as to a list of the accepted ones.
+		auto upper = [&](size_t t) { return p.mesh.corner(t, 0).z > 0.2; };
+		Section kept_full(p.arena), kept_fast(p.arena);
+		p.mesh.cut_index = nullptr;
+		REQUIRE(section_mesh_where(p.arena, p.mesh, PlaneCut{n, offset}, upper, kept_full));
+		p.mesh.cut_index = &grid;
+		REQUIRE(section_mesh_where(p.arena, p.mesh, PlaneCut{n, offset}, upper, kept_fast));
+		CHECK(same_section(kept_full, kept_fast));
+	}
+	CHECK(compared > 40);
+	// A plane visits the cells it crosses: under a third of the 20k triangles of these round bodies (a plane through
+	// the centre of a sphere crosses the most cells), not all of them.
+	CHECK(worst_visited < p.mesh.triangle_count() / 3);
+	// Along a limb-like cylinder of 25.6k triangles, a plane across it visits under 5% of them.
+	Prepared q(cylinder(0.1, -2, 2, 64, 200));
+	REQUIRE(q.status == SKELFIT_OK);
+	CutIndex tube(q.arena);
+	REQUIRE(tube.build(q.arena, q.mesh));
+	q.mesh.cut_index = &tube;
+	for (int k = 0; k < 20; ++k) {
+		Vec3 n = normalize(Vec3(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), 1));
+		Section x(q.arena);
+		REQUIRE(section_mesh(q.arena, q.mesh, nullptr, 0, PlaneCut{n, rng.uniform(-1.5, 1.5)}, x));
+		CHECK(x.loops.size() == 1);
+		CHECK(tube.visited < q.mesh.triangle_count() / 20);
+	}
 }
 
 TEST_CASE("sections: section_mesh and cluster_loops fail cleanly when the allocator runs out") {
