@@ -969,6 +969,79 @@ inline void sort3(uint32_t& a, uint32_t& b, uint32_t& c) {
 	if (a > b) std::swap(a, b);
 }
 
+// Records grouped by vertex: make(i, r) fills record i (of `count`) and returns its vertex (< nv); afterwards the
+// records of vertex v are out[start[v] .. start[v + 1]), sorted by `less`, which must order any two of them (no
+// ties: the order is then the same whatever sorts it). A counting sort, then a sort of each vertex's records:
+// linear on a mesh (a vertex has a few), n log n where one vertex has very many (a fan). (No std::stable_sort: it
+// allocates with operator new, which a C program linking the library does not have.)
+template <typename T, typename Make, typename Less>
+static bool group_by_vertex(size_t nv, size_t count, Make make, Less less, Buf<uint32_t>& start, Buf<T>& out) {
+	if (!start.resize(nv + 1) || !out.resize(count)) return false;
+	memset(start.data, 0, start.size() * sizeof(uint32_t));
+	T r;
+	for (size_t i = 0; i < count; ++i) ++start[make(i, r) + 1];
+	for (size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+	for (size_t i = 0; i < count; ++i) {
+		uint32_t v = make(i, r);
+		out[start[v]++] = r;
+	}
+	for (size_t v = nv; v > 0; --v) start[v] = start[v - 1];
+	start[0] = 0;
+	for (size_t v = 0; v < nv; ++v) {
+		T *first = out.data + start[v], *last = out.data + start[v + 1];
+		if (last - first > 16) {
+			std::sort(first, last, less);
+			continue;
+		}
+		for (T* i = first + 1; i < last; ++i)
+			for (T* j = i; j > first && less(*j, j[-1]); --j) std::swap(*j, j[-1]);
+	}
+	return true;
+}
+
+// The edges of `n` triangles (3 corners each), grouped by their lower vertex and sorted by the upper one: the
+// copies of an edge are neighbours, in triangle order. `ref` is triangle * 3 + k for the edge from corner k to
+// corner k + 1.
+struct EdgeRef {
+	uint32_t upper, ref;
+};
+static bool group_edges(const uint32_t* tris, size_t n, size_t nv, Buf<uint32_t>& start, Buf<EdgeRef>& edges) {
+	return group_by_vertex(
+	    nv, 3 * n,
+	    [&](size_t i, EdgeRef& e) {
+		    uint32_t a = tris[i], b = tris[i % 3 == 2 ? i - 2 : i + 1];
+		    e = EdgeRef{std::max(a, b), uint32_t(i)};
+		    return std::min(a, b);
+	    },
+	    [](const EdgeRef& x, const EdgeRef& y) { return x.upper != y.upper ? x.upper < y.upper : x.ref < y.ref; },
+	    start, edges);
+}
+
+// A triangle's edge that no other triangle has, as that triangle's half-edge.
+struct OpenEdge {
+	uint32_t from, to, triangle;
+};
+
+// The open edges of the mesh's triangles (each used by one triangle), in the order of their (lower, upper) corners.
+static bool open_edges_of(Arena& arena, const Mesh& mesh, Buf<OpenEdge>& open) {
+	Buf<uint32_t> start(arena);
+	Buf<EdgeRef> edges(arena);
+	open.clear();
+	const uint32_t* tris = mesh.triangles.data;
+	if (!group_edges(tris, mesh.triangle_count(), mesh.vertices.size(), start, edges)) return false;
+	for (size_t v = 0; v < mesh.vertices.size(); ++v)
+		for (uint32_t i = start[v]; i < start[v + 1];) {
+			uint32_t j = i + 1;
+			while (j < start[v + 1] && edges[j].upper == edges[i].upper) ++j;
+			if (j - i == 1) {
+				uint32_t r = edges[i].ref;
+				if (!open.push_back(OpenEdge{tris[r], tris[r % 3 == 2 ? r - 2 : r + 1], r / 3})) return false;
+			}
+			i = j;
+		}
+	return true;
+}
+
 // Welds equal positions, drops degenerate triangles, finds connected components and keeps the body parts.
 // Input: validated positions/indices. Output: `mesh` with the body triangles; stats for the report.
 // Body parts: every component with at least 2% of the total surface area (game characters come as several
@@ -985,58 +1058,32 @@ inline void sort3(uint32_t& a, uint32_t& b, uint32_t& c) {
 // open, none since. Eyes, mouth and larger openings stay open. No loop passes through a vertex with more than 8
 // open edges out (a junction of many parts, a fan of spikes: no scattered hole), which keeps the search's work
 // a constant per open edge.
-static bool fill_small_holes(Arena& arena, Mesh& mesh, double diag, PrepareStats& stats) {
+static bool fill_small_holes(Arena& arena, Mesh& mesh, const Buf<OpenEdge>& open, double diag, PrepareStats& stats) {
 	const size_t kMaxEdges = 16;
 	const uint32_t kMaxBranches = 8;
-	size_t nt = mesh.triangle_count(), nv = mesh.vertices.size();
-	struct HalfEdge {
-		uint64_t key; // undirected edge
-		uint32_t from, to;
+	size_t nv = mesh.vertices.size();
+	// The open half-edges as lists per start vertex, each in the order of the end vertices, with their triangles.
+	struct Out {
+		uint32_t to, triangle;
 	};
-	Buf<HalfEdge> he(arena);
-	if (!he.resize(nt * 3)) return false;
-	for (size_t t = 0; t < nt; ++t)
-		for (int k = 0; k < 3; ++k) {
-			uint32_t a = mesh.triangles[t * 3 + size_t(k)], b = mesh.triangles[t * 3 + size_t((k + 1) % 3)];
-			he[t * 3 + size_t(k)] = HalfEdge{(uint64_t(std::min(a, b)) << 32) | std::max(a, b), a, b};
-		}
-	std::sort(he.begin(), he.end(), [](const HalfEdge& x, const HalfEdge& y) { return x.key < y.key; });
-	// Boundary half-edges (a triangle's edge no other triangle shares), as lists per start vertex.
-	Buf<uint32_t> first(arena), to(arena);
+	Buf<Out> out(arena);
+	Buf<uint32_t> first(arena), to(arena), owner(arena);
 	Buf<uint8_t> used(arena);
-	if (!first.resize(nv + 1)) return false;
-	for (size_t v = 0; v <= nv; ++v) first[v] = 0;
-	for (int pass = 0; pass < 2; ++pass) {
-		for (size_t i = 0; i < he.size();) {
-			size_t j = i;
-			while (j < he.size() && he[j].key == he[i].key) ++j;
-			if (j - i == 1) {
-				if (pass == 0) ++first[he[i].from + 1];
-				else to[first[he[i].from]++] = he[i].to;
-			}
-			i = j;
-		}
-		if (pass == 0) {
-			for (size_t v = 0; v < nv; ++v) first[v + 1] += first[v];
-			if (!to.resize(first[nv]) || !used.resize(first[nv])) return false;
-			memset(used.data, 0, used.size());
-		} else {
-			for (size_t v = nv; v > 0; --v) first[v] = first[v - 1];
-			first[0] = 0;
-		}
+	if (!group_by_vertex(
+	        nv, open.size(),
+	        [&](size_t i, Out& o) {
+		        o = Out{open[i].to, open[i].triangle};
+		        return open[i].from;
+	        },
+	        [](const Out& x, const Out& y) { return x.to != y.to ? x.to < y.to : x.triangle < y.triangle; }, first,
+	        out) ||
+	    !to.resize(out.size()) || !owner.resize(out.size()) || !used.resize(out.size()))
+		return false;
+	for (size_t k = 0; k < out.size(); ++k) {
+		to[k] = out[k].to;
+		owner[k] = out[k].triangle;
 	}
-	// Sorted corner triples of the triangles: a three-edge "hole" whose corners already form a triangle is that
-	// triangle standing alone (a sliver left by decimation or clustering), not a missing one. (Hashed: a collision
-	// only leaves a hole open.)
-	Buf<uint64_t> tri_keys(arena);
-	if (!tri_keys.resize(nt)) return false;
-	auto triple = [](uint32_t a, uint32_t b, uint32_t c) {
-		sort3(a, b, c);
-		return (uint64_t(a) * 0x9E3779B97F4A7C15ull) ^ (uint64_t(b) << 21) ^ uint64_t(c) ^ (uint64_t(c) << 42);
-	};
-	for (size_t t = 0; t < nt; ++t)
-		tri_keys[t] = triple(mesh.triangles[t * 3], mesh.triangles[t * 3 + 1], mesh.triangles[t * 3 + 2]);
-	std::sort(tri_keys.begin(), tri_keys.end());
+	memset(used.data, 0, used.size());
 	// Each unused boundary half-edge starts a search for the shortest closed loop of unused ones back to its
 	// start, at most 16 edges, visiting no vertex twice: where holes touch at a vertex (two or more outgoing
 	// boundary edges there), each hole is still found as its own simple loop. Depth-first with a cap on the
@@ -1102,9 +1149,9 @@ static bool fill_small_holes(Arena& arena, Mesh& mesh, double diag, PrepareStats
 				continue;
 			}
 			for (size_t d = 0; d < best.size(); ++d) used[best[d]] = 1;
-			if (loop.size() == 3 &&
-			    std::binary_search(tri_keys.begin(), tri_keys.end(), triple(loop[0], loop[1], loop[2])))
-				continue;
+			// A three-edge "hole" whose three edges are one triangle's is that triangle standing alone (a sliver left
+			// by decimation or clustering), not a missing one.
+			if (loop.size() == 3 && owner[best[0]] == owner[best[1]] && owner[best[1]] == owner[best[2]]) continue;
 			for (size_t i = 1; i + 1 < loop.size(); ++i) {
 				added.push_back(loop[0]);
 				added.push_back(loop[i + 1]);
@@ -1118,28 +1165,24 @@ static bool fill_small_holes(Arena& arena, Mesh& mesh, double diag, PrepareStats
 	return !arena.failed;
 }
 
-// Removes from `tris` (3 corners per triangle) the triangles none of whose edges another triangle shares
-// (sorted edge keys), counting them in stats.lone_triangles and degenerate_triangles. Order of the others kept.
-static bool drop_lone_triangles(Arena& arena, Buf<uint32_t>& tris, PrepareStats& stats) {
+// Removes from `tris` (3 corners per triangle, corners below nv) the triangles none of whose edges another triangle
+// shares (edges grouped by vertex), counting them in stats.lone_triangles and degenerate_triangles. Order of the
+// others kept.
+static bool drop_lone_triangles(Arena& arena, Buf<uint32_t>& tris, size_t nv, PrepareStats& stats) {
 	size_t n = tris.size() / 3;
-	Buf<uint64_t> keys(arena);
+	Buf<uint32_t> start(arena);
+	Buf<EdgeRef> edges(arena);
 	Buf<uint8_t> shared(arena);
-	if (!keys.resize(n * 3) || !shared.resize(n)) return false;
-	for (size_t t = 0; t < n; ++t)
-		for (size_t k = 0; k < 3; ++k) {
-			uint32_t a = tris[t * 3 + k], b = tris[t * 3 + (k + 1) % 3];
-			keys[t * 3 + k] = (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+	if (!group_edges(tris.data, n, nv, start, edges) || !shared.resize(n)) return false;
+	for (size_t t = 0; t < n; ++t) shared[t] = 0;
+	for (size_t v = 0; v < nv; ++v)
+		for (uint32_t i = start[v]; i < start[v + 1];) {
+			uint32_t j = i + 1;
+			while (j < start[v + 1] && edges[j].upper == edges[i].upper) ++j;
+			if (j - i > 1)
+				for (uint32_t k = i; k < j; ++k) shared[edges[k].ref / 3] = 1;
+			i = j;
 		}
-	std::sort(keys.begin(), keys.end());
-	for (size_t t = 0; t < n; ++t) {
-		shared[t] = 0;
-		for (size_t k = 0; k < 3 && !shared[t]; ++k) {
-			uint32_t a = tris[t * 3 + k], b = tris[t * 3 + (k + 1) % 3];
-			uint64_t key = (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
-			const uint64_t* hit = std::lower_bound(keys.begin(), keys.end(), key);
-			shared[t] = hit + 1 < keys.end() && hit[1] == key;
-		}
-	}
 	size_t w = 0;
 	for (size_t t = 0; t < n; ++t) {
 		if (!shared[t]) {
@@ -1233,32 +1276,38 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 	// skull base by 17 mm).
 	{
 		size_t n = tris.size() / 3;
-		struct TriKey {
-			uint32_t k[3], t;
+		// Triangles grouped by their lowest corner, sorted by the other two: copies are neighbours, the first the
+		// earliest.
+		struct Corners {
+			uint32_t mid, high, t;
 		};
-		Buf<TriKey> ord(arena);
+		Buf<uint32_t> start(arena);
+		Buf<Corners> ord(arena);
 		Buf<uint8_t> drop(arena);
-		if (!ord.resize(n) || !drop.resize(n)) return SKELFIT_ERROR_OUT_OF_MEMORY;
-		for (size_t t = 0; t < n; ++t) {
-			uint32_t k0 = tris[t * 3], k1 = tris[t * 3 + 1], k2 = tris[t * 3 + 2];
-			sort3(k0, k1, k2);
-			ord[t] = TriKey{{k0, k1, k2}, uint32_t(t)};
-			drop[t] = 0;
-		}
-		std::sort(ord.begin(), ord.end(), [](const TriKey& x, const TriKey& y) {
-			if (x.k[0] != y.k[0]) return x.k[0] < y.k[0];
-			if (x.k[1] != y.k[1]) return x.k[1] < y.k[1];
-			if (x.k[2] != y.k[2]) return x.k[2] < y.k[2];
-			return x.t < y.t;
-		});
+		if (!drop.resize(n) ||
+		    !group_by_vertex(
+		        mesh.vertices.size(), n,
+		        [&](size_t t, Corners& c) {
+			        uint32_t k0 = tris[t * 3], k1 = tris[t * 3 + 1], k2 = tris[t * 3 + 2];
+			        sort3(k0, k1, k2);
+			        c = Corners{k1, k2, uint32_t(t)};
+			        return k0;
+		        },
+		        [](const Corners& x, const Corners& y) {
+			        return x.mid != y.mid ? x.mid < y.mid : x.high != y.high ? x.high < y.high : x.t < y.t;
+		        },
+		        start, ord))
+			return SKELFIT_ERROR_OUT_OF_MEMORY;
+		for (size_t t = 0; t < n; ++t) drop[t] = 0;
 		size_t repeats = 0;
-		for (size_t i = 1; i < n; ++i) {
-			const TriKey &ka = ord[i - 1], &kb = ord[i];
-			if (ka.k[0] == kb.k[0] && ka.k[1] == kb.k[1] && ka.k[2] == kb.k[2]) {
-				drop[kb.t] = 1;
-				++repeats;
+		for (size_t v = 0; v < mesh.vertices.size(); ++v)
+			for (uint32_t i = start[v] + 1; i < start[v + 1]; ++i) {
+				const Corners &ka = ord[i - 1], &kb = ord[i];
+				if (ka.mid == kb.mid && ka.high == kb.high) {
+					drop[kb.t] = 1;
+					++repeats;
+				}
 			}
-		}
 		bool doubled = 4 * repeats > n; // at least half the triangles are copies of the other half
 		size_t w = 0;
 		for (size_t t = 0; t < n; ++t) {
@@ -1274,7 +1323,7 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 	// Lone triangles: a triangle that shares no edge with another bounds no surface, and every plane through it
 	// adds an isolated segment to the section. Many long ones (a fan of spikes on a vertex) made each of the
 	// hundreds of sections cost a pass over them. Dropped.
-	if (!drop_lone_triangles(arena, tris, stats)) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	if (!drop_lone_triangles(arena, tris, mesh.vertices.size(), stats)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	size_t tri_count = tris.size() / 3;
 	if (tri_count == 0) return SKELFIT_ERROR_EMPTY_MESH;
 
@@ -1560,50 +1609,30 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 	// Bounding box of the body; open edges (used by one triangle) of the body.
 	mesh.bbox_min = Vec3(DBL_MAX, DBL_MAX, DBL_MAX);
 	mesh.bbox_max = -mesh.bbox_min;
-	Buf<uint64_t> edges(arena);
-	if (!edges.reserve(mesh.triangles.size())) return SKELFIT_ERROR_OUT_OF_MEMORY;
-	for (size_t t = 0; t < mesh.triangle_count(); ++t)
-		for (int k = 0; k < 3; ++k) {
-			uint32_t a = mesh.triangles[t * 3 + size_t(k)], b = mesh.triangles[t * 3 + size_t((k + 1) % 3)];
-			edges.push_back((uint64_t(std::min(a, b)) << 32) | std::max(a, b));
-			Vec3 p = mesh.vertices[a];
-			for (int ax = 0; ax < 3; ++ax) {
-				mesh.bbox_min[ax] = std::min(mesh.bbox_min[ax], p[ax]);
-				mesh.bbox_max[ax] = std::max(mesh.bbox_max[ax], p[ax]);
-			}
+	for (size_t i = 0; i < mesh.triangles.size(); ++i) {
+		Vec3 p = mesh.vertices[mesh.triangles[i]];
+		for (int ax = 0; ax < 3; ++ax) {
+			mesh.bbox_min[ax] = std::min(mesh.bbox_min[ax], p[ax]);
+			mesh.bbox_max[ax] = std::max(mesh.bbox_max[ax], p[ax]);
 		}
+	}
+	Buf<OpenEdge> open(arena);
 	auto count_open = [&]() {
-		std::sort(edges.begin(), edges.end());
-		stats.open_edges = 0;
+		if (!open_edges_of(arena, mesh, open)) return false;
+		stats.open_edges = uint32_t(open.size());
 		mesh.on_rim = Buf<uint8_t>(arena);
-		for (size_t i = 0; i < edges.size();) {
-			size_t j = i;
-			while (j < edges.size() && edges[j] == edges[i]) ++j;
-			if (j - i == 1) {
-				++stats.open_edges;
-				if (mesh.on_rim.empty()) {
-					if (!mesh.on_rim.resize(mesh.vertices.size())) return;
-					for (size_t v = 0; v < mesh.on_rim.size(); ++v) mesh.on_rim[v] = 0;
-				}
-				mesh.on_rim[size_t(edges[i] >> 32)] = mesh.on_rim[size_t(edges[i] & 0xffffffffu)] = 1;
-			}
-			i = j;
-		}
+		if (open.empty()) return true;
+		if (!mesh.on_rim.resize(mesh.vertices.size())) return false;
+		memset(mesh.on_rim.data, 0, mesh.on_rim.size());
+		for (const OpenEdge& e : open) mesh.on_rim[e.from] = mesh.on_rim[e.to] = 1;
+		return true;
 	};
-	count_open();
-	if (arena.failed) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	if (!count_open()) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	// Holes: the small ones are closed (closed meshes skip this), then the open edges counted again.
 	if (stats.open_edges > 0) {
 		size_t before = mesh.triangle_count();
-		if (!fill_small_holes(arena, mesh, diag, stats)) return SKELFIT_ERROR_OUT_OF_MEMORY;
-		for (size_t t = before; t < mesh.triangle_count(); ++t)
-			for (int k = 0; k < 3; ++k) {
-				uint32_t a = mesh.triangles[t * 3 + size_t(k)], b = mesh.triangles[t * 3 + size_t((k + 1) % 3)];
-				edges.push_back((uint64_t(std::min(a, b)) << 32) | std::max(a, b));
-			}
-		if (arena.failed) return SKELFIT_ERROR_OUT_OF_MEMORY;
-		if (mesh.triangle_count() > before) count_open();
-		if (arena.failed) return SKELFIT_ERROR_OUT_OF_MEMORY;
+		if (!fill_small_holes(arena, mesh, open, diag, stats)) return SKELFIT_ERROR_OUT_OF_MEMORY;
+		if (mesh.triangle_count() > before && !count_open()) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	}
 	mesh.diagonal = length(mesh.bbox_max - mesh.bbox_min);
 	if (!(mesh.diagonal > 0)) return SKELFIT_ERROR_EMPTY_MESH;
