@@ -867,9 +867,31 @@ namespace skelfit {
 
 struct CutIndex;
 
+// Vertex positions kept as floats and read as Vec3. Every vertex is an input position (single precision), so nothing
+// is rounded: the fit computes as with doubles, and the whole-mesh passes, bound by these loads, read half the bytes.
+struct Positions {
+	Buf<float> xyz;
+	Positions() = default;
+	explicit Positions(Arena& a) : xyz(a) {}
+	size_t size() const {
+		return xyz.size() / 3;
+	}
+	Vec3 operator[](size_t i) const {
+		const float* p = xyz.data + 3 * i;
+		return Vec3(p[0], p[1], p[2]);
+	}
+	bool push_back(Vec3 p) {
+		if (!xyz.reserve(xyz.size() + 3)) return false;
+		float* q = xyz.data + xyz.count;
+		q[0] = float(p.x), q[1] = float(p.y), q[2] = float(p.z);
+		xyz.count += 3;
+		return true;
+	}
+};
+
 // The prepared mesh: welded vertex positions and the triangles of the body parts only.
 struct Mesh {
-	Buf<Vec3> vertices;
+	Positions vertices;
 	Buf<uint32_t> triangles; // 3 indices per triangle
 	Vec3 bbox_min, bbox_max;
 	double diagonal = 0;
@@ -1214,7 +1236,8 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 	Buf<uint8_t> used(arena);
 	if (!used.resize(vertex_count)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	for (size_t i = 0; i < index_count; ++i) used[indices[i]] = 1;
-	mesh.vertices = Buf<Vec3>(arena);
+	mesh.vertices = Positions(arena);
+	if (!mesh.vertices.xyz.reserve(3 * vertex_count)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	Vec3 prev;
 	bool have_prev = false;
 	for (size_t k = 0; k < vertex_count; ++k) {
