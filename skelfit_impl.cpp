@@ -192,6 +192,12 @@ struct Buf {
 		count = n;
 		return true;
 	}
+	// resize without zeroing the new elements, for a buffer written in full next.
+	bool grow(size_t n) {
+		if (!reserve(n)) return false;
+		count = n;
+		return true;
+	}
 	bool push_back(const T& v) {
 		if (count == capacity && !reserve(count + 1)) return false;
 		data[count++] = v;
@@ -922,7 +928,7 @@ struct UnionFind {
 	Buf<uint32_t> parent;
 	explicit UnionFind(Arena& a) : parent(a) {}
 	bool init(size_t n) {
-		if (!parent.resize(n)) return false;
+		if (!parent.grow(n)) return false;
 		for (size_t i = 0; i < n; ++i) parent[i] = uint32_t(i);
 		return true;
 	}
@@ -998,7 +1004,7 @@ inline void sort3(uint32_t& a, uint32_t& b, uint32_t& c) {
 // allocates with operator new, which a C program linking the library does not have.)
 template <typename T, typename Make, typename Less>
 static bool group_by_vertex(size_t nv, size_t count, Make make, Less less, Buf<uint32_t>& start, Buf<T>& out) {
-	if (!start.resize(nv + 1) || !out.resize(count)) return false;
+	if (!start.grow(nv + 1) || !out.grow(count)) return false;
 	memset(start.data, 0, start.size() * sizeof(uint32_t));
 	T r;
 	for (size_t i = 0; i < count; ++i) ++start[make(i, r) + 1];
@@ -1044,14 +1050,12 @@ struct OpenEdge {
 	uint32_t from, to, triangle;
 };
 
-// The open edges of the mesh's triangles (each used by one triangle), in the order of their (lower, upper) corners.
-static bool open_edges_of(Arena& arena, const Mesh& mesh, Buf<OpenEdge>& open) {
-	Buf<uint32_t> start(arena);
-	Buf<EdgeRef> edges(arena);
+// The open edges of triangles `tris` (each used by one triangle), in the order of their (lower, upper) corners,
+// from their grouped edges (group_edges).
+static bool open_edges_of(const uint32_t* tris, size_t nv, const Buf<uint32_t>& start, const Buf<EdgeRef>& edges,
+                          Buf<OpenEdge>& open) {
 	open.clear();
-	const uint32_t* tris = mesh.triangles.data;
-	if (!group_edges(tris, mesh.triangle_count(), mesh.vertices.size(), start, edges)) return false;
-	for (size_t v = 0; v < mesh.vertices.size(); ++v)
+	for (size_t v = 0; v < nv; ++v)
 		for (uint32_t i = start[v]; i < start[v + 1];) {
 			uint32_t j = i + 1;
 			while (j < start[v + 1] && edges[j].upper == edges[i].upper) ++j;
@@ -1099,7 +1103,7 @@ static bool fill_small_holes(Arena& arena, Mesh& mesh, const Buf<OpenEdge>& open
 	        },
 	        [](const Out& x, const Out& y) { return x.to != y.to ? x.to < y.to : x.triangle < y.triangle; }, first,
 	        out) ||
-	    !to.resize(out.size()) || !owner.resize(out.size()) || !used.resize(out.size()))
+	    !to.grow(out.size()) || !owner.grow(out.size()) || !used.resize(out.size()))
 		return false;
 	for (size_t k = 0; k < out.size(); ++k) {
 		to[k] = out[k].to;
@@ -1188,15 +1192,13 @@ static bool fill_small_holes(Arena& arena, Mesh& mesh, const Buf<OpenEdge>& open
 }
 
 // Removes from `tris` (3 corners per triangle, corners below nv) the triangles none of whose edges another triangle
-// shares (edges grouped by vertex), counting them in stats.lone_triangles and degenerate_triangles. Order of the
-// others kept.
-static bool drop_lone_triangles(Arena& arena, Buf<uint32_t>& tris, size_t nv, PrepareStats& stats) {
+// shares, counting them in stats.lone_triangles and degenerate_triangles. Order of the others kept. `start` and
+// `edges` keep the grouped edges (group_edges) of the triangles as they came.
+static bool drop_lone_triangles(Arena& arena, Buf<uint32_t>& tris, size_t nv, PrepareStats& stats,
+                                Buf<uint32_t>& start, Buf<EdgeRef>& edges) {
 	size_t n = tris.size() / 3;
-	Buf<uint32_t> start(arena);
-	Buf<EdgeRef> edges(arena);
 	Buf<uint8_t> shared(arena);
 	if (!group_edges(tris.data, n, nv, start, edges) || !shared.resize(n)) return false;
-	for (size_t t = 0; t < n; ++t) shared[t] = 0;
 	for (size_t v = 0; v < nv; ++v)
 		for (uint32_t i = start[v]; i < start[v + 1];) {
 			uint32_t j = i + 1;
@@ -1221,17 +1223,37 @@ static bool drop_lone_triangles(Arena& arena, Buf<uint32_t>& tris, size_t nv, Pr
 
 static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_count, const float* positions,
                             size_t vertex_count, size_t stride, Mesh& mesh, PrepareStats& stats) {
-	// Weld: sort vertex ids by position (ties by id: deterministic), map each to its first equal.
-	Buf<uint32_t> order(arena), remap(arena);
-	if (!order.resize(vertex_count) || !remap.resize(vertex_count)) return SKELFIT_ERROR_OUT_OF_MEMORY;
-	for (size_t i = 0; i < vertex_count; ++i) order[i] = uint32_t(i);
-	std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
-		Vec3 pa = load_position(positions, stride, a), pb = load_position(positions, stride, b);
-		if (pa.x != pb.x) return pa.x < pb.x;
-		if (pa.y != pb.y) return pa.y < pb.y;
-		if (pa.z != pb.z) return pa.z < pb.z;
-		return a < b;
-	});
+	// Weld: sort vertex ids by position (ties by id: deterministic), map each to its first equal. Sorted as ids
+	// grouped by buckets of x (a bucket index that never decreases with x), then each bucket's few ids sorted.
+	Buf<uint32_t> order(arena), remap(arena), buckets(arena);
+	if (!remap.grow(vertex_count)) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	{
+		double x0 = DBL_MAX, x1 = -DBL_MAX;
+		for (size_t i = 0; i < vertex_count; ++i) {
+			double x = load_position(positions, stride, i).x;
+			x0 = std::min(x0, x);
+			x1 = std::max(x1, x);
+		}
+		const size_t nb = std::max<size_t>(1, vertex_count / 2);
+		double scale = x1 > x0 ? double(nb) / (x1 - x0) : 0;
+		if (!(scale < DBL_MAX)) scale = 0;
+		if (!group_by_vertex(
+		        nb, vertex_count,
+		        [&](size_t i, uint32_t& id) {
+			        id = uint32_t(i);
+			        double f = (load_position(positions, stride, i).x - x0) * scale;
+			        return uint32_t(f < double(nb - 1) ? size_t(f) : nb - 1);
+		        },
+		        [&](uint32_t a, uint32_t b) {
+			        Vec3 pa = load_position(positions, stride, a), pb = load_position(positions, stride, b);
+			        if (pa.x != pb.x) return pa.x < pb.x;
+			        if (pa.y != pb.y) return pa.y < pb.y;
+			        if (pa.z != pb.z) return pa.z < pb.z;
+			        return a < b;
+		        },
+		        buckets, order))
+			return SKELFIT_ERROR_OUT_OF_MEMORY;
+	}
 	// Only vertices that triangles use count (an OBJ may carry unused vertices far away).
 	Buf<uint8_t> used(arena);
 	if (!used.resize(vertex_count)) return SKELFIT_ERROR_OUT_OF_MEMORY;
@@ -1321,7 +1343,6 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 		        },
 		        start, ord))
 			return SKELFIT_ERROR_OUT_OF_MEMORY;
-		for (size_t t = 0; t < n; ++t) drop[t] = 0;
 		size_t repeats = 0;
 		for (size_t v = 0; v < mesh.vertices.size(); ++v)
 			for (uint32_t i = start[v] + 1; i < start[v + 1]; ++i) {
@@ -1346,7 +1367,11 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 	// Lone triangles: a triangle that shares no edge with another bounds no surface, and every plane through it
 	// adds an isolated segment to the section. Many long ones (a fan of spikes on a vertex) made each of the
 	// hundreds of sections cost a pass over them. Dropped.
-	if (!drop_lone_triangles(arena, tris, mesh.vertices.size(), stats)) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	Buf<uint32_t> edge_start(arena);
+	Buf<EdgeRef> edges(arena);
+	const size_t grouped = tris.size() / 3; // the triangles whose edges are grouped
+	if (!drop_lone_triangles(arena, tris, mesh.vertices.size(), stats, edge_start, edges))
+		return SKELFIT_ERROR_OUT_OF_MEMORY;
 	size_t tri_count = tris.size() / 3;
 	if (tri_count == 0) return SKELFIT_ERROR_EMPTY_MESH;
 
@@ -1359,7 +1384,7 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 	}
 	// Per component (keyed by root vertex): area, bbox, triangle list.
 	Buf<uint32_t> comp_of_root(arena);
-	if (!comp_of_root.resize(mesh.vertices.size())) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	if (!comp_of_root.grow(mesh.vertices.size())) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	for (size_t i = 0; i < comp_of_root.size(); ++i) comp_of_root[i] = UINT32_MAX;
 	struct Comp {
 		double area;
@@ -1373,7 +1398,7 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 	};
 	Buf<Comp> comps(arena);
 	Buf<uint32_t> tri_comp(arena);
-	if (!tri_comp.resize(tri_count)) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	if (!tri_comp.grow(tri_count)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	double total_area = 0;
 	for (size_t t = 0; t < tri_count; ++t) {
 		uint32_t root = uf.find(tris[t * 3]);
@@ -1545,6 +1570,7 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 	}
 	// Large parts' triangles, for the enclosure test of the small ones.
 	Buf<uint32_t> big_tris(arena);
+	if (!big_tris.reserve(tri_count)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	for (size_t t = 0; t < tri_count; ++t)
 		if (comps[tri_comp[t]].keep) big_tris.push_back(uint32_t(t));
 	// Temporarily expose all triangles through mesh for ray_inside.
@@ -1618,6 +1644,7 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 	}
 	// Final triangle list: kept components only.
 	Buf<uint32_t> body(arena);
+	if (!body.reserve(3 * tri_count)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	for (size_t t = 0; t < tri_count; ++t) {
 		if (!comps[tri_comp[t]].keep) continue;
 		body.push_back(mesh.triangles[t * 3]);
@@ -1640,8 +1667,14 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 		}
 	}
 	Buf<OpenEdge> open(arena);
+	// The edges grouped before serve while the body has all those triangles (in the same order): nothing dropped.
+	bool regroup = mesh.triangle_count() != grouped;
 	auto count_open = [&]() {
-		if (!open_edges_of(arena, mesh, open)) return false;
+		const uint32_t* t = mesh.triangles.data;
+		if ((regroup && !group_edges(t, mesh.triangle_count(), mesh.vertices.size(), edge_start, edges)) ||
+		    !open_edges_of(t, mesh.vertices.size(), edge_start, edges, open))
+			return false;
+		regroup = true;
 		stats.open_edges = uint32_t(open.size());
 		mesh.on_rim = Buf<uint8_t>(arena);
 		if (open.empty()) return true;
@@ -1840,7 +1873,7 @@ static bool link_segments(Arena& arena, const Buf<CutSegment>& segs, Section& ou
 	Buf<KeyRef> refs(arena);
 	Buf<uint32_t> partner(arena);
 	Buf<uint8_t> visited(arena);
-	if (!refs.resize(ns * 2) || !partner.resize(ns * 2) || !visited.resize(ns)) return false;
+	if (!refs.grow(ns * 2) || !partner.grow(ns * 2) || !visited.resize(ns)) return false;
 	for (size_t i = 0; i < ns; ++i)
 		for (int e = 0; e < 2; ++e) {
 			refs[i * 2 + size_t(e)].key = segs[i].key[e];
@@ -1938,7 +1971,7 @@ static bool section_mesh_where(Arena& arena, const Mesh& mesh, const PlaneCut& c
 // every bucket b that item t belongs to; afterwards the items of bucket b are items[start[b] .. start[b + 1]).
 template <typename Visit>
 static bool build_buckets(size_t buckets, size_t item_count, Visit visit, Buf<uint32_t>& start, Buf<uint32_t>& items) {
-	if (!start.resize(buckets + 1)) return false;
+	if (!start.grow(buckets + 1)) return false;
 	memset(start.data, 0, start.size() * sizeof(uint32_t));
 	for (size_t t = 0; t < item_count; ++t) visit(t, [&](size_t b) { start[b]++; });
 	uint32_t sum = 0;
@@ -1947,7 +1980,7 @@ static bool build_buckets(size_t buckets, size_t item_count, Visit visit, Buf<ui
 		start[b] = sum;
 		sum += c;
 	}
-	if (!items.resize(sum)) return false;
+	if (!items.grow(sum)) return false;
 	for (size_t t = 0; t < item_count; ++t) visit(t, [&](size_t b) { items[start[b]++] = uint32_t(t); });
 	for (size_t b = buckets; b > 0; --b) start[b] = start[b - 1];
 	start[0] = 0;
@@ -2217,7 +2250,7 @@ struct AxisIndex {
 		Arena& arena = *start.arena;
 		Buf<double> height(arena); // per vertex
 		Buf<uint64_t> range(arena); // per triangle: its first and last bucket
-		if (!height.resize(m.vertices.size()) || !range.resize(n)) return false;
+		if (!height.grow(m.vertices.size()) || !range.grow(n)) return false;
 		for (size_t v = 0; v < m.vertices.size(); ++v) height[v] = dot(m.vertices[v], axis);
 		lo = DBL_MAX;
 		hi = -DBL_MAX;
@@ -2244,7 +2277,7 @@ struct AxisIndex {
 		double size = std::max(0.5 * mean, span / 65536);
 		buckets = size > 0 ? uint32_t(std::min(65536.0, std::max(1.0, ceil(span / size)))) : 1;
 		bucket_size = std::max(span / buckets, 1e-300);
-		if (!start.resize(size_t(buckets) + 1)) return false;
+		if (!start.grow(size_t(buckets) + 1)) return false;
 		memset(start.data, 0, start.size() * sizeof(uint32_t));
 		large.clear();
 		uint64_t sum = 0;
@@ -2266,7 +2299,7 @@ struct AxisIndex {
 			start[k] = uint32_t(sum);
 			sum += c;
 		}
-		if (!items.resize(size_t(sum))) return false;
+		if (!items.grow(size_t(sum))) return false;
 		for (size_t t = 0; t < n; ++t)
 			for (uint32_t k = uint32_t(range[t]); k <= uint32_t(range[t] >> 32); ++k) items[start[k]++] = uint32_t(t);
 		for (size_t k = buckets; k > 0; --k) start[k] = start[k - 1];
@@ -2346,7 +2379,7 @@ struct CutIndex {
 		const size_t cells = size_t(n[0]) * size_t(n[1]) * size_t(n[2]);
 		Buf<uint64_t> range(arena);
 		large.clear();
-		if (!range.resize(nt) || !start.resize(cells + 1)) return false;
+		if (!range.grow(nt) || !start.grow(cells + 1)) return false;
 		memset(start.data, 0, start.size() * sizeof(uint32_t));
 		uint64_t listed = 0;
 		for (size_t t = 0; t < nt; ++t) {
@@ -2377,7 +2410,7 @@ struct CutIndex {
 			start[c] = sum;
 			sum += k;
 		}
-		if (!items.resize(sum)) return false;
+		if (!items.grow(sum)) return false;
 		for (size_t t = 0; t < nt; ++t) {
 			uint64_t r = range[t];
 			if (r == UINT64_MAX) continue;
