@@ -903,6 +903,7 @@ struct Mesh {
 	double diagonal = 0;
 	size_t first_fill = SIZE_MAX;        // triangles from here on close small holes (fill_small_holes)
 	Buf<uint8_t> on_rim;                 // per vertex: 1 on an open edge left after the hole filling (empty: none)
+	Buf<uint32_t> used;                  // the vertices the triangles use, ascending (list_used_vertices)
 	const CutIndex* cut_index = nullptr; // built for these triangles: plane sections visit only its cells they cross
 	size_t triangle_count() const {
 		return triangles.size() / 3;
@@ -918,6 +919,23 @@ struct PrepareStats {
 	size_t hole_search_work = 0; // open edges examined by the hole search (fill_small_holes), a measure of its cost
 	bool parts_dropped = false;
 };
+
+// Lists in m.used the vertices m's triangles use; false when out of memory.
+static bool list_used_vertices(Mesh& m) {
+	Arena& arena = *m.triangles.arena;
+	Buf<uint8_t> flag(arena);
+	if (!flag.resize(m.vertices.size())) return false;
+	size_t count = 0;
+	for (size_t i = 0; i < m.triangles.size(); ++i) {
+		count += flag[m.triangles[i]] ^ 1;
+		flag[m.triangles[i]] = 1;
+	}
+	m.used = Buf<uint32_t>(arena);
+	if (!m.used.reserve(count)) return false;
+	for (size_t v = 0; v < flag.size(); ++v)
+		if (flag[v]) m.used.data[m.used.count++] = uint32_t(v);
+	return true;
+}
 
 inline Vec3 load_position(const float* base, size_t stride, size_t i) {
 	const float* p = reinterpret_cast<const float*>(reinterpret_cast<const char*>(base) + i * stride);
@@ -1692,6 +1710,7 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 	}
 	mesh.diagonal = length(mesh.bbox_max - mesh.bbox_min);
 	if (!(mesh.diagonal > 0)) return SKELFIT_ERROR_EMPTY_MESH;
+	if (!list_used_vertices(mesh)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	return SKELFIT_OK;
 }
 
@@ -1834,12 +1853,9 @@ static void measure_loop(const Vec3* q, Loop& loop) {
 	loop.area = 0.5 * fabs(area);
 }
 
-// The segment where `cut` crosses triangle t of `mesh`; false where it does not.
+// The segment where `cut` crosses triangle t of `mesh`, from its values f at the corners id; false where it does not.
 template <typename Cut>
-inline bool cut_triangle(const Mesh& mesh, size_t t, const Cut& cut, CutSegment& s) {
-	uint32_t id[3] = {mesh.triangles[t * 3], mesh.triangles[t * 3 + 1], mesh.triangles[t * 3 + 2]};
-	Vec3 p[3] = {mesh.vertices[id[0]], mesh.vertices[id[1]], mesh.vertices[id[2]]};
-	double f[3] = {cut.value(p[0]), cut.value(p[1]), cut.value(p[2])};
+inline bool segment_of(const Mesh& mesh, size_t t, const uint32_t* id, const double* f, const Cut& cut, CutSegment& s) {
 	bool pos[3] = {f[0] >= 0, f[1] >= 0, f[2] >= 0};
 	if (pos[0] == pos[1] && pos[1] == pos[2]) return false;
 	int e = 0;
@@ -1849,11 +1865,19 @@ inline bool cut_triangle(const Mesh& mesh, size_t t, const Cut& cut, CutSegment&
 		// Canonical edge direction (smaller vertex id first) so both triangles compute the same bits.
 		if (id[a] > id[b]) std::swap(a, b);
 		s.key[e] = (uint64_t(id[a]) << 32) | id[b];
-		s.p[e] = cut.crossing(p[a], f[a], p[b], f[b]);
+		s.p[e] = cut.crossing(mesh.vertices[id[a]], f[a], mesh.vertices[id[b]], f[b]);
 		++e;
 	}
 	s.t = uint32_t(t);
 	return true;
+}
+
+// The segment where `cut` crosses triangle t of `mesh`; false where it does not.
+template <typename Cut>
+inline bool cut_triangle(const Mesh& mesh, size_t t, const Cut& cut, CutSegment& s) {
+	uint32_t id[3] = {mesh.triangles[t * 3], mesh.triangles[t * 3 + 1], mesh.triangles[t * 3 + 2]};
+	double f[3] = {cut.value(mesh.vertices[id[0]]), cut.value(mesh.vertices[id[1]]), cut.value(mesh.vertices[id[2]])};
+	return segment_of(mesh, t, id, f, cut, s);
 }
 
 // The crossings of a plane with the triangles `keep` accepts, in triangle order, through mesh.cut_index (below).
@@ -2240,25 +2264,24 @@ struct AxisIndex {
 	uint32_t buckets = 0;
 	Buf<uint32_t> start; // CSR: triangles of bucket b are items[start[b] .. start[b + 1])
 	Buf<uint32_t> items;
-	Buf<uint32_t> large; // triangles across more than kMaxBuckets buckets (spikes), visited by every plane
+	Buf<uint32_t> large;   // triangles across more than kMaxBuckets buckets (spikes), visited by every plane
+	Buf<double> height;    // per vertex, dot(vertex, axis): a plane's values at the corners without their positions
 	static const uint32_t kMaxBuckets = 64;
-	explicit AxisIndex(Arena& a) : start(a), items(a), large(a) {}
+	explicit AxisIndex(Arena& a) : start(a), items(a), large(a), height(a) {}
 
 	bool build(const Mesh& m, Vec3 axis_) {
 		axis = axis_;
 		const size_t n = m.triangle_count();
 		Arena& arena = *start.arena;
-		Buf<double> height(arena); // per vertex
 		Buf<uint64_t> range(arena); // per triangle: its first and last bucket
 		if (!height.grow(m.vertices.size()) || !range.grow(n)) return false;
 		for (size_t v = 0; v < m.vertices.size(); ++v) height[v] = dot(m.vertices[v], axis);
 		lo = DBL_MAX;
 		hi = -DBL_MAX;
 		// The range of the body's triangles (not of unused vertices or dropped parts).
-		for (size_t i = 0; i < m.triangles.size(); ++i) {
-			double h = height[m.triangles[i]];
-			lo = std::min(lo, h);
-			hi = std::max(hi, h);
+		for (uint32_t v : m.used) {
+			lo = std::min(lo, height[v]);
+			hi = std::max(hi, height[v]);
 		}
 		// Buckets half the triangles' mean extent along the axis (from up to 4096 spread over the list): a triangle
 		// lies in about three, and a plane visits about twice the triangles it cuts.
@@ -2322,7 +2345,10 @@ struct AxisIndex {
 		const uint32_t *q = large.begin(), *q_end = large.end();
 		while (p != p_end || q != q_end) {
 			uint32_t t = q == q_end || (p != p_end && *p < *q) ? *p++ : *q++;
-			if (cut_triangle(m, t, cut, s) && !segs.push_back(s)) return false;
+			// The plane's values dot(axis, p) - h, as cut.value gives them.
+			const uint32_t* id = m.triangles.data + 3 * size_t(t);
+			double f[3] = {height[id[0]] - h, height[id[1]] - h, height[id[2]] - h};
+			if (segment_of(m, t, id, f, cut, s) && !segs.push_back(s)) return false;
 		}
 		if (!link_segments(arena, segs, out)) return false;
 		cluster_loops(arena, out, axis);
@@ -2375,21 +2401,28 @@ struct CutIndex {
 		for (int k = 0; k < 3; ++k) cell = std::max(cell, ext[k] / 1023.5);
 		inv_cell = 1 / cell;
 		for (int k = 0; k < 3; ++k) n[k] = std::min(1024, int(floor(ext[k] * inv_cell)) + 1);
-		// Each triangle's cell range, 10 bits per bound, and the cells' counts.
+		// Each vertex's cell, 10 bits per axis (index never decreases, so a triangle's cells run from the least to the
+		// greatest of its corners' cells along each axis); each triangle's range, 10 bits per bound; the cells' counts.
 		const size_t cells = size_t(n[0]) * size_t(n[1]) * size_t(n[2]);
+		Buf<uint32_t> at(arena);
 		Buf<uint64_t> range(arena);
 		large.clear();
-		if (!range.grow(nt) || !start.grow(cells + 1)) return false;
+		if (!at.grow(m.vertices.size()) || !range.grow(nt) || !start.grow(cells + 1)) return false;
+		for (size_t v = 0; v < m.vertices.size(); ++v) {
+			Vec3 p = m.vertices[v];
+			at[v] = uint32_t(index(p.x, 0)) | uint32_t(index(p.y, 1)) << 10 | uint32_t(index(p.z, 2)) << 20;
+		}
 		memset(start.data, 0, start.size() * sizeof(uint32_t));
 		uint64_t listed = 0;
 		for (size_t t = 0; t < nt; ++t) {
-			Vec3 a = m.corner(t, 0), b = m.corner(t, 1), c = m.corner(t, 2);
+			uint32_t a = at[m.triangles[3 * t]], b = at[m.triangles[3 * t + 1]], c = at[m.triangles[3 * t + 2]];
 			int i0[3], i1[3];
 			size_t covered = 1;
 			uint64_t r = 0;
 			for (int k = 0; k < 3; ++k) {
-				i0[k] = index(std::min(a[k], std::min(b[k], c[k])), k);
-				i1[k] = index(std::max(a[k], std::max(b[k], c[k])), k);
+				int ia = int(a >> (10 * k) & 1023), ib = int(b >> (10 * k) & 1023), ic = int(c >> (10 * k) & 1023);
+				i0[k] = std::min(ia, std::min(ib, ic));
+				i1[k] = std::max(ia, std::max(ib, ic));
 				covered *= size_t(i1[k] - i0[k] + 1);
 				r |= (uint64_t(i0[k]) | uint64_t(i1[k]) << 10) << (20 * k);
 			}
@@ -2525,11 +2558,12 @@ static Pca3 surface_pca(Arena& arena, const Mesh& m) {
 	return pca3(c.data, w.data, n);
 }
 
+// The range of dot(p, axis) over the vertices of the triangles.
 static void extent_along(const Mesh& m, Vec3 axis, double& lo, double& hi) {
 	lo = DBL_MAX;
 	hi = -DBL_MAX;
-	for (size_t t = 0; t < m.triangles.size(); ++t) {
-		double h = dot(m.vertices[m.triangles[t]], axis);
+	for (uint32_t v : m.used) {
+		double h = dot(m.vertices[v], axis);
 		lo = std::min(lo, h);
 		hi = std::max(hi, h);
 	}
@@ -2672,14 +2706,9 @@ static bool resting_plane_up_once(Arena& arena, const Mesh& m, Vec3 com, Vec3& u
 	if (!(H > 0)) return false;
 	Vec3 e1 = normalize(any_orthogonal(up)), e2 = cross(up, e1);
 	Buf<Vec3> q(arena); // (x, y, h) of the low points, each vertex once
-	Buf<uint8_t> seen(arena);
-	if (!seen.resize(m.vertices.size())) return false; // zeroed
 	// The low region: the vertices within 5% of H of the lowest (feet and ankles); its horizontal span bounds
 	// the distance between two points of the resting face.
-	for (size_t i = 0; i < m.triangles.size(); ++i) {
-		uint32_t k = m.triangles[i];
-		if (seen[k]) continue;
-		seen[k] = 1;
+	for (uint32_t k : m.used) {
 		Vec3 v = m.vertices[k];
 		double h = dot(v, up);
 		if (h < lo + 0.05 * H && !q.push_back(Vec3(dot(v - com, e1), dot(v - com, e2), h))) return false;
@@ -3197,8 +3226,8 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 		double fmin = DBL_MAX, fmax = -DBL_MAX;
 		double f_centre = dot(fb.centroid, f.front), l_centre = dot(fb.centroid, f.left);
 		Buf<Vec2> low(arena); // (front, left) of the corners below 3% of H around this foot, for both passes
-		for (size_t q = 0; q < m.triangles.size(); ++q) {
-			Vec3 p = m.vertices[m.triangles[q]];
+		for (uint32_t v : m.used) {
+			Vec3 p = m.vertices[v];
 			if (dot(p, f.up) - f.h_min > 0.03 * H || fabs(dot(p, f.left) - l_centre) > 0.06 * H) continue;
 			double e = dot(p, f.front);
 			if (!low.push_back(Vec2(e, dot(p, f.left)))) return SKELFIT_ERROR_OUT_OF_MEMORY;
@@ -3260,14 +3289,23 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 		double sgn = k == 0 ? 1.0 : -1.0;
 		Vec3 tip;
 		double best = -DBL_MAX;
-		for (size_t t = 0; t < m.triangles.size(); ++t) {
-			Vec3 v = m.vertices[m.triangles[t]];
-			double h = dot(v, f.up) - f.h_min;
-			if (h < h_crotch) continue; // hands hang above the crotch from A- to T-pose
-			double lat = sgn * dot(v - pc, f.left);
-			if (lat > best) {
-				best = lat;
-				tip = v;
+		// The most lateral vertex above the crotch; of several as lateral, the first corner in triangle order.
+		int tied = 0;
+		for (int pass = 0; pass < 2 && tied != 1; ++pass) {
+			const size_t n = pass == 0 ? m.used.size() : m.triangles.size();
+			best = -DBL_MAX;
+			for (size_t i = 0; i < n; ++i) {
+				Vec3 v = m.vertices[pass == 0 ? m.used[i] : m.triangles[i]];
+				double h = dot(v, f.up) - f.h_min;
+				if (h < h_crotch) continue; // hands hang above the crotch from A- to T-pose
+				double lat = sgn * dot(v - pc, f.left);
+				if (lat > best) {
+					best = lat;
+					tip = v;
+					tied = 1;
+				} else if (lat == best) {
+					++tied;
+				}
 			}
 		}
 		ArmTrace& tr = traces[0];
@@ -3524,8 +3562,9 @@ static bool head_covers(Arena& arena, const Mesh& m, const Frame& f, Vec3 neck, 
 	return !arena.failed;
 }
 
-// Removes the triangles marked in `drop` from the mesh (order kept) and updates its bounding box.
-static void drop_triangles(Mesh& m, const Buf<uint8_t>& drop) {
+// Removes the triangles marked in `drop` from the mesh (order kept) and updates its bounding box and used vertices;
+// false when out of memory.
+static bool drop_triangles(Mesh& m, const Buf<uint8_t>& drop) {
 	size_t kept = 0, fill = m.first_fill;
 	m.bbox_min = Vec3(DBL_MAX, DBL_MAX, DBL_MAX);
 	m.bbox_max = -m.bbox_min;
@@ -3545,6 +3584,7 @@ static void drop_triangles(Mesh& m, const Buf<uint8_t>& drop) {
 	if (m.first_fill != SIZE_MAX) m.first_fill = fill;
 	m.triangles.count = 3 * kept;
 	m.diagonal = length(m.bbox_max - m.bbox_min);
+	return list_used_vertices(m);
 }
 } // namespace skelfit
 
@@ -4501,14 +4541,23 @@ struct GridIndex {
 			n[k] = std::min(256, std::max(1, int(ceil((m.bbox_max[k] - m.bbox_min[k]) / cell)) + 1));
 		size_t cells = size_t(n[0]) * size_t(n[1]) * size_t(n[2]);
 		if (!stamp.resize(m.triangle_count())) return false;
+		// Each vertex's cell, 8 bits per axis: clampi never decreases, so a triangle's cells run from the least to
+		// the greatest of its corners' cells along each axis.
+		Buf<uint32_t> at(*start.arena);
+		if (!at.grow(m.vertices.size())) return false;
+		for (size_t v = 0; v < m.vertices.size(); ++v) {
+			Vec3 p = m.vertices[v];
+			at[v] = uint32_t(clampi(p.x, 0)) | uint32_t(clampi(p.y, 1)) << 8 | uint32_t(clampi(p.z, 2)) << 16;
+		}
 		return build_buckets(
 		    cells, m.triangle_count(),
 		    [&](size_t t, auto emit) {
-			    Vec3 a = m.corner(t, 0), b = m.corner(t, 1), c = m.corner(t, 2);
+			    uint32_t a = at[m.triangles[3 * t]], b = at[m.triangles[3 * t + 1]], c = at[m.triangles[3 * t + 2]];
 			    int i0[3], i1[3];
 			    for (int k = 0; k < 3; ++k) {
-				    i0[k] = clampi(std::min(a[k], std::min(b[k], c[k])), k);
-				    i1[k] = clampi(std::max(a[k], std::max(b[k], c[k])), k);
+				    int ia = int(a >> (8 * k) & 255), ib = int(b >> (8 * k) & 255), ic = int(c >> (8 * k) & 255);
+				    i0[k] = std::min(ia, std::min(ib, ic));
+				    i1[k] = std::max(ia, std::max(ib, ic));
 			    }
 			    for (int z = i0[2]; z <= i1[2]; ++z)
 				    for (int y = i0[1]; y <= i1[1]; ++y)
@@ -6303,8 +6352,8 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 		if (!head_covers(arena, mesh, pa.frame, s0.p[SKELFIT_JOINT_VC7], h_sh, drop, dropped))
 			return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_PREALIGN, report, nullptr);
 		if (dropped && dropped < mesh.triangle_count()) {
-			drop_triangles(mesh, drop);
-			if (!cuts.build(arena, mesh)) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_PREALIGN, report, nullptr);
+			if (!drop_triangles(mesh, drop) || !cuts.build(arena, mesh))
+				return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_PREALIGN, report, nullptr);
 			ps.body_triangles = uint32_t(mesh.triangle_count());
 			warnings |= SKELFIT_WARNING_PARTS_DROPPED;
 			if (report) report->body_triangles = ps.body_triangles;
