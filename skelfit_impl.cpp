@@ -904,6 +904,8 @@ struct Mesh {
 	size_t first_fill = SIZE_MAX;        // triangles from here on close small holes (fill_small_holes)
 	Buf<uint8_t> on_rim;                 // per vertex: 1 on an open edge left after the hole filling (empty: none)
 	Buf<uint32_t> used;                  // the vertices the triangles use, ascending (list_used_vertices)
+	Buf<uint32_t> part_root;             // per vertex: the least vertex of its connected part, itself where unused
+	                                     // (empty: not known, label_parts finds the parts)
 	const CutIndex* cut_index = nullptr; // built for these triangles: plane sections visit only its cells they cross
 	size_t triangle_count() const {
 		return triangles.size() / 3;
@@ -971,10 +973,16 @@ struct UnionFind {
 // corner's root), `size_of[root]` counts each part's triangles; `largest` is the root of the part with the most.
 static bool label_parts(const Mesh& m, UnionFind& uf, Buf<uint32_t>& size_of, uint32_t& largest) {
 	const size_t n = m.triangle_count(), nv = m.vertices.size();
-	if (!uf.init(nv) || !size_of.resize(nv)) return false;
-	for (size_t t = 0; t < n; ++t) {
-		uf.unite(m.triangles[3 * t], m.triangles[3 * t + 1]);
-		uf.unite(m.triangles[3 * t], m.triangles[3 * t + 2]);
+	if (m.part_root.size() == nv) {
+		// The parts prepare_mesh found: each vertex's root directly (the roots unite would give).
+		if (!uf.parent.grow(nv) || !size_of.resize(nv)) return false;
+		if (nv) memcpy(uf.parent.data, m.part_root.data, nv * sizeof(uint32_t));
+	} else {
+		if (!uf.init(nv) || !size_of.resize(nv)) return false;
+		for (size_t t = 0; t < n; ++t) {
+			uf.unite(m.triangles[3 * t], m.triangles[3 * t + 1]);
+			uf.unite(m.triangles[3 * t], m.triangles[3 * t + 2]);
+		}
 	}
 	memset(size_of.data, 0, nv * sizeof(uint32_t));
 	largest = 0;
@@ -1711,6 +1719,12 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 	mesh.diagonal = length(mesh.bbox_max - mesh.bbox_min);
 	if (!(mesh.diagonal > 0)) return SKELFIT_ERROR_EMPTY_MESH;
 	if (!list_used_vertices(mesh)) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	// The body's parts are whole components (the hole fills close loops within one): their roots, the least vertex of
+	// each as unite makes it, are those of the components.
+	mesh.part_root = Buf<uint32_t>(arena);
+	if (!mesh.part_root.grow(mesh.vertices.size())) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	for (size_t v = 0; v < mesh.vertices.size(); ++v) mesh.part_root[v] = uint32_t(v);
+	for (uint32_t v : mesh.used) mesh.part_root[v] = uf.find(v);
 	return SKELFIT_OK;
 }
 
@@ -2356,6 +2370,16 @@ struct AxisIndex {
 	}
 };
 
+// Whether the ray o + s d (s > 0) meets triangle t of `m` (Moller-Trumbore).
+inline bool ray_meets(const Mesh& m, size_t t, Vec3 o, Vec3 d) {
+	Vec3 a = m.corner(t, 0), e1 = m.corner(t, 1) - a, e2 = m.corner(t, 2) - a, q = cross(d, e2);
+	double det = dot(e1, q);
+	if (fabs(det) < 1e-300) return false;
+	Vec3 sa = o - a, r = cross(sa, e1);
+	double u = dot(sa, q) / det, v = dot(d, r) / det;
+	return u >= 0 && v >= 0 && u + v <= 1 && dot(e2, r) / det > 0;
+}
+
 // Uniform grid of the triangles for plane sections in any direction: a plane visits the triangles of the cells it
 // crosses. Cells are three times the triangles' mean extent (a plane's cells hold a few times the triangles it
 // cuts), or larger where there would be more cells than triangles. A triangle is listed in every cell its bounding
@@ -2456,6 +2480,32 @@ struct CutIndex {
 		for (size_t c = cells; c > 0; --c) start[c] = start[c - 1];
 		start[0] = 0;
 		return true;
+	}
+
+	// Whether the ray o + s d (s > 0) meets a triangle: the large ones, then the cells along the ray (3D DDA) until a
+	// hit or the ray leaves the grid. `o` must lie in the mesh's box. A triangle the ray meets is listed in the
+	// cell where it does, so the answer is that of a test of every triangle.
+	bool ray_hits(const Mesh& m, Vec3 o, Vec3 d) const {
+		for (uint32_t t : large)
+			if (ray_meets(m, t, o, d)) return true;
+		int c[3], step[3];
+		double next[3], delta[3];
+		for (int k = 0; k < 3; ++k) {
+			c[k] = index(o[k], k);
+			step[k] = d[k] > 0 ? 1 : -1;
+			double edge = lo[k] + cell * (c[k] + (d[k] > 0 ? 1 : 0));
+			next[k] = d[k] != 0 ? (edge - o[k]) / d[k] : DBL_MAX;
+			delta[k] = d[k] != 0 ? cell / fabs(d[k]) : DBL_MAX;
+		}
+		for (;;) {
+			size_t cid = id(c[0], c[1], c[2]);
+			for (uint32_t k = start[cid]; k < start[cid + 1]; ++k)
+				if (ray_meets(m, items[k], o, d)) return true;
+			int k = next[0] < next[1] ? (next[0] < next[2] ? 0 : 2) : (next[1] < next[2] ? 1 : 2);
+			c[k] += step[k];
+			if (c[k] < 0 || c[k] >= n[k]) return false;
+			next[k] += delta[k];
+		}
 	}
 
 	// The crossings of the plane with the triangles keep(t) accepts, in triangle order. A crossing triangle has a
@@ -3455,36 +3505,33 @@ static bool head_covers(Arena& arena, const Mesh& m, const Frame& f, Vec3 neck, 
 		covering[v] = crossed[v] = 0;
 		lowest[v] = DBL_MAX;
 	}
-	for (size_t t = 0; t < n; ++t) {
-		uint32_t r = uf.find(m.triangles[3 * t]);
-		for (int k = 0; k < 3; ++k) lowest[r] = std::min(lowest[r], dot(m.corner(t, k), f.up));
+	// Each part's lowest point, over its vertices (a triangle's corners are in its part).
+	for (uint32_t v : m.used) {
+		uint32_t r = uf.find(v);
+		lowest[r] = std::min(lowest[r], dot(m.vertices[v], f.up));
 	}
 	const double reach = 0.02 * f.height, nu = dot(neck, f.left), nw = dot(neck, f.front);
-	// The triangles above the shoulders near the bundle.
-	Buf<uint32_t> near(arena);
+	// The triangles above the shoulders near the bundle (`near`), and those within 0.15 H of the neck's axis
+	// (`around`, the head's surroundings, not the arms): how far from the axis a part reaches at height h comes
+	// from its triangles there that cross that height.
+	Buf<uint32_t> near(arena), around(arena);
 	for (size_t t = 0; t < n; ++t) {
-		double ulo = DBL_MAX, uhi = -DBL_MAX, wlo = DBL_MAX, whi = -DBL_MAX, hhi = -DBL_MAX;
+		double ulo = DBL_MAX, uhi = -DBL_MAX, wlo = DBL_MAX, whi = -DBL_MAX, hhi = -DBL_MAX, r = DBL_MAX;
+		for (int k = 0; k < 3; ++k) {
+			Vec3 c = m.corner(t, k);
+			hhi = std::max(hhi, dot(c, f.up));
+		}
+		if (!(hhi > h_shoulders)) continue;
 		for (int k = 0; k < 3; ++k) {
 			Vec3 c = m.corner(t, k);
 			double u = dot(c, f.left) - nu, w = dot(c, f.front) - nw;
 			ulo = std::min(ulo, u), uhi = std::max(uhi, u), wlo = std::min(wlo, w), whi = std::max(whi, w);
-			hhi = std::max(hhi, dot(c, f.up));
-		}
-		if (hhi > h_shoulders && uhi >= -1.01 * reach && ulo <= 1.01 * reach && whi >= -1.01 * reach &&
-		    wlo <= 1.01 * reach && !near.push_back(uint32_t(t)))
-			return false;
-	}
-	// How far from the neck's axis a part reaches at height h (within 0.15 H of the axis: the head's
-	// surroundings, not the arms), from the part's triangles that cross that height.
-	Buf<uint32_t> around(arena);
-	for (size_t t = 0; t < n; ++t) {
-		double hhi = -DBL_MAX, r = DBL_MAX;
-		for (int k = 0; k < 3; ++k) {
-			Vec3 c = m.corner(t, k);
-			hhi = std::max(hhi, dot(c, f.up));
 			r = std::min(r, length(reject(c - neck, f.up)));
 		}
-		if (hhi > h_shoulders && r < 0.15 * f.height && !around.push_back(uint32_t(t))) return false;
+		if (uhi >= -1.01 * reach && ulo <= 1.01 * reach && whi >= -1.01 * reach && wlo <= 1.01 * reach &&
+		    !near.push_back(uint32_t(t)))
+			return false;
+		if (r < 0.15 * f.height && !around.push_back(uint32_t(t))) return false;
 	}
 	auto reach_of = [&](uint32_t part, double h) {
 		double reach_max = 0;
@@ -3584,6 +3631,7 @@ static bool drop_triangles(Mesh& m, const Buf<uint8_t>& drop) {
 	if (m.first_fill != SIZE_MAX) m.first_fill = fill;
 	m.triangles.count = 3 * kept;
 	m.diagonal = length(m.bbox_max - m.bbox_min);
+	m.part_root.clear(); // found again by label_parts
 	return list_used_vertices(m);
 }
 } // namespace skelfit
@@ -4594,7 +4642,8 @@ struct GridIndex {
 };
 
 // Whether the ray o + s d (s > 0) meets a triangle of `m` listed in `g`: the cells along the ray (3D DDA),
-// nearest first, until a hit or the ray leaves the grid. `o` must lie in the grid's box.
+// nearest first, until a hit or the ray leaves the grid. `o` must lie in the grid's box. (outside_joint walks the
+// finer cells of mesh.cut_index where there is one: CutIndex::ray_hits.)
 static bool ray_hits(const Mesh& m, GridIndex& g, Vec3 o, Vec3 d) {
 	if (++g.epoch == 0) {
 		memset(g.stamp.data, 0, g.stamp.size() * sizeof(uint32_t));
@@ -4615,12 +4664,7 @@ static bool ray_hits(const Mesh& m, GridIndex& g, Vec3 o, Vec3 d) {
 			uint32_t t = g.items[k];
 			if (g.stamp[t] == g.epoch) continue;
 			g.stamp[t] = g.epoch;
-			Vec3 a = m.corner(t, 0), e1 = m.corner(t, 1) - a, e2 = m.corner(t, 2) - a, q = cross(d, e2);
-			double det = dot(e1, q);
-			if (fabs(det) < 1e-300) continue;
-			Vec3 sa = o - a, r = cross(sa, e1);
-			double u = dot(sa, q) / det, v = dot(d, r) / det;
-			if (u >= 0 && v >= 0 && u + v <= 1 && dot(e2, r) / det > 0) return true;
+			if (ray_meets(m, t, o, d)) return true;
 		}
 		int k = next[0] < next[1] ? (next[0] < next[2] ? 0 : 2) : (next[1] < next[2] ? 1 : 2);
 		c[k] += step[k];
@@ -6249,8 +6293,10 @@ static bool outside_joint(Arena& arena, const Mesh& mesh, GridIndex& grid, const
 		hits = 0;
 		for (int d = 0; d < 27 && in_box; ++d) {
 			int dx = d % 3 - 1, dy = d / 3 % 3 - 1, dz = d / 9 - 1;
-			if (dx || dy || dz)
-				hits += ray_hits(mesh, grid, p, normalize(frame.left * dx + frame.up * dy + frame.front * dz)) ? 1 : 0;
+			if (dx || dy || dz) {
+				Vec3 dir = normalize(frame.left * dx + frame.up * dy + frame.front * dz);
+				hits += (mesh.cut_index ? mesh.cut_index->ray_hits(mesh, p, dir) : ray_hits(mesh, grid, p, dir)) ? 1 : 0;
+			}
 		}
 		if (hits >= 13) continue;
 		double tol = 0.1 * frame.height, nearest = DBL_MAX;
