@@ -1219,12 +1219,12 @@ static bool fill_small_holes(Arena& arena, Mesh& mesh, const Buf<OpenEdge>& open
 
 // Removes from `tris` (3 corners per triangle, corners below nv) the triangles none of whose edges another triangle
 // shares, counting them in stats.lone_triangles and degenerate_triangles. Order of the others kept. `start` and
-// `edges` keep the grouped edges (group_edges) of the triangles as they came.
+// `edges` are the triangles' grouped edges (group_edges), left as they were.
 static bool drop_lone_triangles(Arena& arena, Buf<uint32_t>& tris, size_t nv, PrepareStats& stats,
-                                Buf<uint32_t>& start, Buf<EdgeRef>& edges) {
+                                const Buf<uint32_t>& start, const Buf<EdgeRef>& edges) {
 	size_t n = tris.size() / 3;
 	Buf<uint8_t> shared(arena);
-	if (!group_edges(tris.data, n, nv, start, edges) || !shared.resize(n)) return false;
+	if (!shared.resize(n)) return false;
 	for (size_t v = 0; v < nv; ++v)
 		for (uint32_t i = start[v]; i < start[v + 1];) {
 			uint32_t j = i + 1;
@@ -1345,38 +1345,39 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 	// left alone: they are slivers of no thickness where decimation or vertex clustering collapsed a thin part,
 	// and the sections read them as closed curves as they are (dropping them moved the clustered corpus meshes'
 	// skull base by 17 mm).
+	// The edges are grouped once here for the repeats, the lone triangles and the open edges (again only where
+	// triangles were dropped in between).
+	const size_t nv = mesh.vertices.size();
+	Buf<uint32_t> edge_start(arena);
+	Buf<EdgeRef> edges(arena);
+	if (!group_edges(tris.data, tris.size() / 3, nv, edge_start, edges)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	{
 		size_t n = tris.size() / 3;
-		// Triangles grouped by their lowest corner, sorted by the other two: copies are neighbours, the first the
-		// earliest.
-		struct Corners {
-			uint32_t mid, high, t;
-		};
-		Buf<uint32_t> start(arena);
-		Buf<Corners> ord(arena);
+		// Copies share the edge of their two lowest corners: in that edge's run, the triangles whose third corner
+		// lies above it, sorted by that corner (then by triangle): copies are neighbours, the first the earliest.
 		Buf<uint8_t> drop(arena);
-		if (!drop.resize(n) ||
-		    !group_by_vertex(
-		        mesh.vertices.size(), n,
-		        [&](size_t t, Corners& c) {
-			        uint32_t k0 = tris[t * 3], k1 = tris[t * 3 + 1], k2 = tris[t * 3 + 2];
-			        sort3(k0, k1, k2);
-			        c = Corners{k1, k2, uint32_t(t)};
-			        return k0;
-		        },
-		        [](const Corners& x, const Corners& y) {
-			        return x.mid != y.mid ? x.mid < y.mid : x.high != y.high ? x.high < y.high : x.t < y.t;
-		        },
-		        start, ord))
-			return SKELFIT_ERROR_OUT_OF_MEMORY;
+		Buf<uint64_t> run(arena); // third corner << 32 | triangle
+		if (!drop.resize(n)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 		size_t repeats = 0;
-		for (size_t v = 0; v < mesh.vertices.size(); ++v)
-			for (uint32_t i = start[v] + 1; i < start[v + 1]; ++i) {
-				const Corners &ka = ord[i - 1], &kb = ord[i];
-				if (ka.mid == kb.mid && ka.high == kb.high) {
-					drop[kb.t] = 1;
-					++repeats;
+		for (size_t v = 0; v < nv; ++v)
+			for (uint32_t i = edge_start[v]; i < edge_start[v + 1];) {
+				uint32_t j = i + 1;
+				while (j < edge_start[v + 1] && edges[j].upper == edges[i].upper) ++j;
+				if (j - i > 1) {
+					run.clear();
+					for (uint32_t k = i; k < j; ++k) {
+						uint32_t r = edges[k].ref, t = r / 3, third = tris[3 * t + (r % 3 + 2) % 3];
+						if (third > edges[k].upper && !run.push_back(uint64_t(third) << 32 | t))
+							return SKELFIT_ERROR_OUT_OF_MEMORY;
+					}
+					if (run.size() > 2) std::sort(run.begin(), run.end());
+					for (size_t k = 1; k < run.size(); ++k)
+						if (run[k] >> 32 == run[k - 1] >> 32) {
+							drop[uint32_t(run[k])] = 1;
+							++repeats;
+						}
 				}
+				i = j;
 			}
 		bool doubled = 4 * repeats > n; // at least half the triangles are copies of the other half
 		size_t w = 0;
@@ -1389,15 +1390,13 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 			++w;
 		}
 		tris.resize(w * 3);
+		if (w < n && !group_edges(tris.data, w, nv, edge_start, edges)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	}
 	// Lone triangles: a triangle that shares no edge with another bounds no surface, and every plane through it
 	// adds an isolated segment to the section. Many long ones (a fan of spikes on a vertex) made each of the
 	// hundreds of sections cost a pass over them. Dropped.
-	Buf<uint32_t> edge_start(arena);
-	Buf<EdgeRef> edges(arena);
 	const size_t grouped = tris.size() / 3; // the triangles whose edges are grouped
-	if (!drop_lone_triangles(arena, tris, mesh.vertices.size(), stats, edge_start, edges))
-		return SKELFIT_ERROR_OUT_OF_MEMORY;
+	if (!drop_lone_triangles(arena, tris, nv, stats, edge_start, edges)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	size_t tri_count = tris.size() / 3;
 	if (tri_count == 0) return SKELFIT_ERROR_EMPTY_MESH;
 
@@ -1668,25 +1667,24 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 			stats.parts_dropped = true;
 		}
 	}
-	// Final triangle list: kept components only.
-	Buf<uint32_t> body(arena);
-	if (!body.reserve(3 * tri_count)) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	// Final triangle list: kept components only (in place, order kept).
+	size_t kept = 0;
 	for (size_t t = 0; t < tri_count; ++t) {
 		if (!comps[tri_comp[t]].keep) continue;
-		body.push_back(mesh.triangles[t * 3]);
-		body.push_back(mesh.triangles[t * 3 + 1]);
-		body.push_back(mesh.triangles[t * 3 + 2]);
+		for (size_t k = 0; k < 3; ++k) mesh.triangles[kept * 3 + k] = mesh.triangles[t * 3 + k];
+		++kept;
 	}
-	if (arena.failed) return SKELFIT_ERROR_OUT_OF_MEMORY;
-	mesh.triangles = static_cast<Buf<uint32_t>&&>(body);
+	mesh.triangles.resize(3 * kept);
 	for (size_t i = 0; i < comps.size(); ++i) stats.body_component_count += comps[i].keep;
 	stats.body_triangles = uint32_t(mesh.triangle_count());
 
-	// Bounding box of the body; open edges (used by one triangle) of the body.
+	// Bounding box of the body (over its vertices: the hole fills below add none); open edges (used by one triangle)
+	// of the body.
+	if (!list_used_vertices(mesh)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	mesh.bbox_min = Vec3(DBL_MAX, DBL_MAX, DBL_MAX);
 	mesh.bbox_max = -mesh.bbox_min;
-	for (size_t i = 0; i < mesh.triangles.size(); ++i) {
-		Vec3 p = mesh.vertices[mesh.triangles[i]];
+	for (uint32_t v : mesh.used) {
+		Vec3 p = mesh.vertices[v];
 		for (int ax = 0; ax < 3; ++ax) {
 			mesh.bbox_min[ax] = std::min(mesh.bbox_min[ax], p[ax]);
 			mesh.bbox_max[ax] = std::max(mesh.bbox_max[ax], p[ax]);
@@ -1718,7 +1716,6 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 	}
 	mesh.diagonal = length(mesh.bbox_max - mesh.bbox_min);
 	if (!(mesh.diagonal > 0)) return SKELFIT_ERROR_EMPTY_MESH;
-	if (!list_used_vertices(mesh)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	// The body's parts are whole components (the hole fills close loops within one): their roots, the least vertex of
 	// each as unite makes it, are those of the components.
 	mesh.part_root = Buf<uint32_t>(arena);
