@@ -450,13 +450,16 @@ struct Pca3 {
 	Eigen3 eigen;
 	double weight = 0;
 };
-static Pca3 pca3(const Vec3* points, const double* weights, size_t n) {
+// Weighted PCA of n points that point(i, p, w) gives (twice each, the same both times: mean, then covariance).
+template <typename Point>
+static Pca3 pca3_of(size_t n, Point point) {
 	Pca3 r;
 	double w = 0;
-	Vec3 m;
+	Vec3 m, p;
+	double wi;
 	for (size_t i = 0; i < n; ++i) {
-		double wi = weights ? weights[i] : 1.0;
-		m += points[i] * wi;
+		point(i, p, wi);
+		m += p * wi;
 		w += wi;
 	}
 	if (w <= 0) {
@@ -466,8 +469,9 @@ static Pca3 pca3(const Vec3* points, const double* weights, size_t n) {
 	m = m * (1.0 / w);
 	Mat3 c;
 	for (size_t i = 0; i < n; ++i) {
-		double wi = (weights ? weights[i] : 1.0) / w;
-		Vec3 d = points[i] - m;
+		point(i, p, wi);
+		wi = wi / w;
+		Vec3 d = p - m;
 		for (int a = 0; a < 3; ++a)
 			for (int b = 0; b < 3; ++b) c.m[a][b] += wi * d[a] * d[b];
 	}
@@ -475,6 +479,12 @@ static Pca3 pca3(const Vec3* points, const double* weights, size_t n) {
 	r.eigen = eigen_symmetric3(c);
 	r.weight = w;
 	return r;
+}
+static Pca3 pca3(const Vec3* points, const double* weights, size_t n) {
+	return pca3_of(n, [&](size_t i, Vec3& p, double& w) {
+		p = points[i];
+		w = weights ? weights[i] : 1.0;
+	});
 }
 
 } // namespace skelfit
@@ -1334,11 +1344,10 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 			++stats.degenerate_triangles;
 			continue;
 		}
-		tris.push_back(a);
-		tris.push_back(b);
-		tris.push_back(c);
+		uint32_t* out = tris.data + tris.count; // reserved above
+		out[0] = a, out[1] = b, out[2] = c;
+		tris.count += 3;
 	}
-	if (arena.failed) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	// Repeats: triangles with the same three corners as an earlier one, in either orientation. Where they pair
 	// up a large part of the mesh (a double-sided export, the whole mesh merged twice) every section through them
 	// doubles — a flipped copy cancels inside and outside — and the later copies are dropped. A few repeats are
@@ -1363,7 +1372,15 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 			for (uint32_t i = edge_start[v]; i < edge_start[v + 1];) {
 				uint32_t j = i + 1;
 				while (j < edge_start[v + 1] && edges[j].upper == edges[i].upper) ++j;
-				if (j - i > 1) {
+				if (j - i == 2) {
+					// A run of two (an edge of a closed surface): copies when both thirds lie above and are equal.
+					uint32_t r0 = edges[i].ref, r1 = edges[i + 1].ref;
+					uint32_t c0 = tris[r0 - r0 % 3 + (r0 % 3 + 2) % 3], c1 = tris[r1 - r1 % 3 + (r1 % 3 + 2) % 3];
+					if (c0 == c1 && c0 > edges[i].upper) {
+						drop[r1 / 3] = 1;
+						++repeats;
+					}
+				} else if (j - i > 2) {
 					run.clear();
 					for (uint32_t k = i; k < j; ++k) {
 						uint32_t r = edges[k].ref, t = r / 3, third = tris[3 * t + (r % 3 + 2) % 3];
@@ -1425,6 +1442,10 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 	Buf<uint32_t> tri_comp(arena);
 	if (!tri_comp.grow(tri_count)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	double total_area = 0;
+	// A component's sums build up in a copy while consecutive triangles stay in it (the same sums, in triangle
+	// order), written back where the component changes.
+	Comp acc;
+	uint32_t acc_id = UINT32_MAX;
 	for (size_t t = 0; t < tri_count; ++t) {
 		uint32_t root = uf.find(tris[t * 3]);
 		if (comp_of_root[root] == UINT32_MAX) {
@@ -1441,8 +1462,13 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 			comp_of_root[root] = uint32_t(comps.size());
 			if (!comps.push_back(c)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 		}
-		Comp& c = comps[comp_of_root[root]];
-		tri_comp[t] = comp_of_root[root];
+		if (comp_of_root[root] != acc_id) {
+			if (acc_id != UINT32_MAX) comps[acc_id] = acc;
+			acc_id = comp_of_root[root];
+			acc = comps[acc_id];
+		}
+		Comp& c = acc;
+		tri_comp[t] = acc_id;
 		Vec3 a = mesh.vertices[tris[t * 3]], b = mesh.vertices[tris[t * 3 + 1]], d = mesh.vertices[tris[t * 3 + 2]];
 		double area = 0.5 * length(cross(b - a, d - a));
 		c.area += area;
@@ -1462,6 +1488,7 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 			}
 		}
 	}
+	if (acc_id != UINT32_MAX) comps[acc_id] = acc;
 	stats.component_count = uint32_t(comps.size());
 
 	// Flat parts are no part of a body, however large: a ground plane under the feet (a scan's floor, 9 m^2 in
@@ -2592,17 +2619,12 @@ struct Skeleton {
 };
 
 // Area-weighted PCA of the surface (triangle centroids weighted by area): tessellation independent.
-static Pca3 surface_pca(Arena& arena, const Mesh& m) {
-	Buf<Vec3> c(arena);
-	Buf<double> w(arena);
-	size_t n = m.triangle_count();
-	if (!c.resize(n) || !w.resize(n)) return Pca3();
-	for (size_t t = 0; t < n; ++t) {
+static Pca3 surface_pca(Arena&, const Mesh& m) {
+	return pca3_of(m.triangle_count(), [&](size_t t, Vec3& c, double& w) {
 		Vec3 a = m.corner(t, 0), b = m.corner(t, 1), d = m.corner(t, 2);
-		c[t] = (a + b + d) * (1.0 / 3);
-		w[t] = 0.5 * length(cross(b - a, d - a));
-	}
-	return pca3(c.data, w.data, n);
+		c = (a + b + d) * (1.0 / 3);
+		w = 0.5 * length(cross(b - a, d - a));
+	});
 }
 
 // The range of dot(p, axis) over the vertices of the triangles.
