@@ -1777,6 +1777,7 @@ struct Section {
 	Buf<Loop> loops;
 	uint32_t blob_count = 0;
 	size_t cluster_work = 0; // candidates, loop edges and edge pairs cluster_loops looked at (its cost)
+	bool shapes = true;      // false: the loops' axes, diameters and areas are not measured (a stage that reads none)
 	explicit Section(Arena& a) : points(a), loops(a) {}
 	void clear() {
 		points.clear();
@@ -1827,15 +1828,9 @@ struct CutSegment {
 	Vec3 p[2];
 	uint32_t t; // the triangle it crosses
 };
-struct KeyRef {
-	uint64_t key;
-	uint32_t ref; // segment * 2 + end
-	bool operator<(const KeyRef& o) const {
-		return key != o.key ? key < o.key : ref < o.ref;
-	}
-};
 
-static void measure_loop(const Vec3* q, Loop& loop) {
+// Measures a loop: box, perimeter and centroid; with `shape`, also its principal axes, diameters and area.
+static void measure_loop(const Vec3* q, Loop& loop, bool shape = true) {
 	size_t m = loop.count;
 	size_t segs = loop.closed ? m : (m > 0 ? m - 1 : 0);
 	double total = 0;
@@ -1865,15 +1860,19 @@ static void measure_loop(const Vec3* q, Loop& loop) {
 	}
 	c = c * (1 / total);
 	loop.centroid = c;
+	if (!shape) return;
 	// Second moment of the wire: for a segment a->b, integral of p p^T = L ((aa' + bb') / 3 + (ab' + ba') / 6).
 	Mat3 cov;
 	for (size_t i = 0; i < segs; ++i) {
 		Vec3 a = q[i] - c, b = q[(i + 1) % m] - c;
 		double l = distance(a, b) / total;
 		for (int u = 0; u < 3; ++u)
-			for (int v = 0; v < 3; ++v)
+			for (int v = u; v < 3; ++v)
 				cov.m[u][v] += l * ((a[u] * a[v] + b[u] * b[v]) / 3 + (a[u] * b[v] + b[u] * a[v]) / 6);
 	}
+	// The lower half equals the upper bit for bit (the same products and sums, commuted).
+	for (int u = 1; u < 3; ++u)
+		for (int v = 0; v < u; ++v) cov.m[u][v] = cov.m[v][u];
 	Eigen3 e = eigen_symmetric3(cov);
 	for (int k = 0; k < 3; ++k) loop.axis[k] = e.vectors[k];
 	for (int k = 0; k < 2; ++k) {
@@ -1932,25 +1931,36 @@ static bool indexed_crossings(const Mesh&, const Cut&, Keep, Buf<CutSegment>&) {
 static bool link_segments(Arena& arena, const Buf<CutSegment>& segs, Section& out) {
 	size_t ns = segs.size();
 	if (ns == 0) return true;
-	Buf<KeyRef> refs(arena);
+	// The segments' ends (ref = segment * 2 + end) pair up by mesh edge in ref order: an edge's first end with its
+	// second, its third with its fourth (a non-manifold edge). A table of the edge keys + 1 (open addressing, at least
+	// twice as many slots as ends, 0 an empty slot) holds each edge's end still unpaired.
+	struct Slot {
+		uint64_t key;
+		uint32_t open;
+	};
+	size_t bits = 4;
+	while ((size_t(1) << bits) < 4 * ns) ++bits;
+	const size_t mask = (size_t(1) << bits) - 1;
+	Buf<Slot> table(arena);
 	Buf<uint32_t> partner(arena);
 	Buf<uint8_t> visited(arena);
-	if (!refs.grow(ns * 2) || !partner.grow(ns * 2) || !visited.resize(ns)) return false;
-	for (size_t i = 0; i < ns; ++i)
-		for (int e = 0; e < 2; ++e) {
-			refs[i * 2 + size_t(e)].key = segs[i].key[e];
-			refs[i * 2 + size_t(e)].ref = uint32_t(i * 2 + size_t(e));
+	if (!table.resize(mask + 1) || !partner.grow(ns * 2) || !visited.resize(ns)) return false;
+	for (size_t r = 0; r < ns * 2; ++r) {
+		partner[r] = UINT32_MAX;
+		uint64_t key = segs[r / 2].key[r % 2] + 1; // below 2^64 - 1: the lower vertex is less than the upper
+		size_t h = size_t((key * 0x9E3779B97F4A7C15ull) >> (64 - bits));
+		while (table[h].key != 0 && table[h].key != key) h = (h + 1) & mask;
+		Slot& slot = table[h];
+		if (slot.key == 0) {
+			slot.key = key;
+			slot.open = uint32_t(r);
+		} else if (slot.open == UINT32_MAX) {
+			slot.open = uint32_t(r);
+		} else {
+			partner[r] = slot.open;
+			partner[slot.open] = uint32_t(r);
+			slot.open = UINT32_MAX;
 		}
-	std::sort(refs.begin(), refs.end());
-	for (size_t i = 0; i < ns * 2; ++i) partner[i] = UINT32_MAX;
-	for (size_t i = 0; i < refs.size();) {
-		size_t j = i;
-		while (j < refs.size() && refs[j].key == refs[i].key) ++j;
-		for (size_t k = i; k + 1 < j; k += 2) {
-			partner[refs[k].ref] = refs[k + 1].ref;
-			partner[refs[k + 1].ref] = refs[k].ref;
-		}
-		i = j;
 	}
 	// Walk open chains first (they start at an unpaired end), then the closed loops.
 	for (int pass = 0; pass < 2; ++pass) {
@@ -1989,7 +1999,7 @@ static bool link_segments(Arena& arena, const Buf<CutSegment>& segs, Section& ou
 			if (arena.failed) return false;
 			loop.count = uint32_t(out.points.size() - loop.first);
 			loop.closed = closed;
-			measure_loop(out.points.data + loop.first, loop);
+			measure_loop(out.points.data + loop.first, loop, out.shapes);
 			if (!out.loops.push_back(loop)) return false;
 		}
 	}
@@ -2641,6 +2651,7 @@ static void extent_along(const Mesh& m, Vec3 axis, double& lo, double& hi) {
 // Number of blobs of a full-pass plane section, and the perimeters of the two largest.
 static uint32_t count_blobs(Arena& arena, const Mesh& m, Vec3 axis, double h, double* p0, double* p1) {
 	Section s(arena);
+	s.shapes = false; // blobs and perimeters only
 	PlaneCut cut{axis, h};
 	if (!section_mesh(arena, m, nullptr, 0, cut, s)) return 0;
 	cluster_loops(arena, s, axis);
@@ -2980,6 +2991,7 @@ static bool trace_arm(Arena& arena, const Mesh& m, const Frame& f, Vec3 tip, Vec
 	Vec3 dir = normalize(toward - tip);
 	Vec3 pred = tip + dir * (1.2 * step);
 	Section s(arena);
+	s.shapes = false; // closed loops, perimeters and centroids only
 	out.count = 0;
 	double travelled = 0;
 	int gaps = 0;
