@@ -2862,6 +2862,7 @@ struct Sweep {
 static bool run_sweep(Arena& arena, const Mesh& m, const AxisIndex& index, const Frame& f, Sweep& sweep) {
 	if (!sweep.levels.resize(kSweepLevels)) return false;
 	Section s(arena);
+	s.shapes = false; // the levels keep the blobs' centroids and perimeters only
 	ArenaBox<Blob> box(arena, 64);
 	if (!box.ok) return false;
 	Blob* tmp = box.get();
@@ -4674,7 +4675,7 @@ struct GridIndex {
 
 // Whether the ray o + s d (s > 0) meets a triangle of `m` listed in `g`: the cells along the ray (3D DDA),
 // nearest first, until a hit or the ray leaves the grid. `o` must lie in the grid's box. (outside_joint walks the
-// finer cells of mesh.cut_index where there is one: CutIndex::ray_hits.)
+// cells of mesh.cut_index where they are finer: CutIndex::ray_hits.)
 static bool ray_hits(const Mesh& m, GridIndex& g, Vec3 o, Vec3 d) {
 	if (++g.epoch == 0) {
 		memset(g.stamp.data, 0, g.stamp.size() * sizeof(uint32_t));
@@ -6326,7 +6327,9 @@ static bool outside_joint(Arena& arena, const Mesh& mesh, GridIndex& grid, const
 			int dx = d % 3 - 1, dy = d / 3 % 3 - 1, dz = d / 9 - 1;
 			if (dx || dy || dz) {
 				Vec3 dir = normalize(frame.left * dx + frame.up * dy + frame.front * dz);
-				hits += (mesh.cut_index ? mesh.cut_index->ray_hits(mesh, p, dir) : ray_hits(mesh, grid, p, dir)) ? 1 : 0;
+				// Either grid gives the same answer: the one of smaller cells.
+				bool fine = mesh.cut_index && mesh.cut_index->cell < grid.cell;
+				hits += (fine ? mesh.cut_index->ray_hits(mesh, p, dir) : ray_hits(mesh, grid, p, dir)) ? 1 : 0;
 			}
 		}
 		if (hits >= 13) continue;
