@@ -2415,7 +2415,7 @@ inline bool ray_meets(const Mesh& m, size_t t, Vec3 o, Vec3 d) {
 }
 
 // Uniform grid of the triangles for plane sections in any direction: a plane visits the triangles of the cells it
-// crosses. Cells are three times the triangles' mean extent (a plane's cells hold a few times the triangles it
+// crosses. Cells are four times the triangles' mean extent (a plane's cells hold a few times the triangles it
 // cuts), or larger where there would be more cells than triangles. A triangle is listed in every cell its bounding
 // box overlaps; one that would be listed in more than kMaxCells (a spike, a long sliver) is in `large`, which every
 // plane visits. Build O(n), a plane O(cells it crosses + their triangles).
@@ -2454,7 +2454,7 @@ struct CutIndex {
 		mean = samples ? mean / double(samples) : 0;
 		double volume = std::max(ext.x, 1e-9 * m.diagonal) * std::max(ext.y, 1e-9 * m.diagonal) *
 		                std::max(ext.z, 1e-9 * m.diagonal);
-		cell = std::max({3 * mean, cbrt(volume / double(std::max<size_t>(nt, 1))), 1e-300});
+		cell = std::max({4 * mean, cbrt(volume / double(std::max<size_t>(nt, 1))), 1e-300});
 		// A flat, wide body could need more than 1024 cells along an axis: then the cells grow.
 		for (int k = 0; k < 3; ++k) cell = std::max(cell, ext[k] / 1023.5);
 		inv_cell = 1 / cell;

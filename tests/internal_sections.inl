@@ -644,9 +644,9 @@ TEST_CASE("index: plane sections through the grid index equal full-pass sections
 		CHECK(same_section(kept_full, kept_fast));
 	}
 	CHECK(compared > 40);
-	// A plane visits the cells it crosses: under a third of the 20k triangles of these round bodies (a plane through
+	// A plane visits the cells it crosses: under 40% of the 20k triangles of these round bodies (a plane through
 	// the centre of a sphere crosses the most cells), not all of them.
-	CHECK(worst_visited < p.mesh.triangle_count() / 3);
+	CHECK(worst_visited < 2 * p.mesh.triangle_count() / 5);
 	// Along a limb-like cylinder of 25.6k triangles, a plane across it visits under 5% of them.
 	Prepared q(cylinder(0.1, -2, 2, 64, 200));
 	REQUIRE(q.status == SKELFIT_OK);
