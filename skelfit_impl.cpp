@@ -2804,6 +2804,45 @@ static bool resting_plane_up_once(Arena& arena, const Mesh& m, Vec3 com, Vec3& u
 	for (size_t i = 0; i < q.size(); ++i)
 		if (q[i].z < lo + band) q[kept++] = q[i];
 	if (kept < 3 || !q.resize(kept)) return false;
+	// The searches below take f at tilts |a|, |b| <= 1.2 tan(3 degrees) only. There, a point i lies higher than a
+	// point j at every tilt when z_i - z_j > reach (|x_i - x_j| + |y_i - y_j|) (reach a little more than that bound,
+	// plus a margin far above rounding): i is never the lowest, and is left out; f stays the same. Each point is
+	// compared with the lowest points of its and the eight neighbouring cells of a grid over (x, y).
+	{
+		const double reach = 1.25 * tan(3 * kPi / 180), s = 0.005 * H;
+		double scale = 0;
+		for (size_t i = 0; i < q.size(); ++i) scale = std::max(scale, fabs(q[i].z) + reach * (fabs(q[i].x) + fabs(q[i].y)));
+		const double margin = 1e-9 * scale;
+		const int gx = std::max(1, std::min(1024, int((x1 - x0) / s) + 1)), gy = std::max(1, std::min(1024, int((y1 - y0) / s) + 1));
+		const double sx = (x1 - x0) / gx, sy = (y1 - y0) / gy;
+		auto cell_of = [&](const Vec3& p, int& cx, int& cy) {
+			cx = sx > 0 ? std::min(gx - 1, std::max(0, int((p.x - x0) / sx))) : 0;
+			cy = sy > 0 ? std::min(gy - 1, std::max(0, int((p.y - y0) / sy))) : 0;
+		};
+		Buf<uint32_t> lowest(arena); // per cell: its lowest point + 1, 0 for none
+		if (!lowest.resize(size_t(gx) * size_t(gy))) return false;
+		for (size_t i = 0; i < q.size(); ++i) {
+			int cx, cy;
+			cell_of(q[i], cx, cy);
+			uint32_t& l = lowest[size_t(cy) * size_t(gx) + size_t(cx)];
+			if (l == 0 || q[i].z < q[l - 1].z) l = uint32_t(i + 1);
+		}
+		size_t w = 0;
+		for (size_t i = 0; i < q.size(); ++i) {
+			int cx, cy;
+			cell_of(q[i], cx, cy);
+			bool below = false;
+			for (int y = std::max(0, cy - 1); y <= std::min(gy - 1, cy + 1) && !below; ++y)
+				for (int x = std::max(0, cx - 1); x <= std::min(gx - 1, cx + 1) && !below; ++x) {
+					uint32_t l = lowest[size_t(y) * size_t(gx) + size_t(x)];
+					if (l == 0 || l - 1 == i) continue;
+					const Vec3& j = q[l - 1];
+					below = q[i].z - j.z > reach * (fabs(q[i].x - j.x) + fabs(q[i].y - j.y)) + margin;
+				}
+			if (!below) q[w++] = q[i];
+		}
+		q.resize(w);
+	}
 	auto f = [&](double a, double b) {
 		double r = DBL_MAX;
 		for (size_t i = 0; i < q.size(); ++i) r = std::min(r, q[i].z - a * q[i].x - b * q[i].y);
