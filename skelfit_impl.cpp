@@ -2312,8 +2312,8 @@ struct AxisIndex {
 	uint32_t buckets = 0;
 	Buf<uint32_t> start; // CSR: triangles of bucket b are items[start[b] .. start[b + 1])
 	Buf<uint32_t> items;
-	Buf<uint32_t> large;   // triangles across more than kMaxBuckets buckets (spikes), visited by every plane
-	Buf<double> height;    // per vertex, dot(vertex, axis): a plane's values at the corners without their positions
+	Buf<uint32_t> large; // triangles across more than kMaxBuckets buckets (spikes), visited by every plane
+	Buf<double> height;  // per vertex, dot(vertex, axis): a plane's values at the corners without their positions
 	static const uint32_t kMaxBuckets = 64;
 	explicit AxisIndex(Arena& a) : start(a), items(a), large(a), height(a) {}
 
@@ -2334,7 +2334,8 @@ struct AxisIndex {
 		// Buckets half the triangles' mean extent along the axis (from up to 4096 spread over the list): a triangle
 		// lies in about three, and a plane visits about twice the triangles it cuts.
 		auto extent = [&](size_t t, double& a, double& b) {
-			double h0 = height[m.triangles[3 * t]], h1 = height[m.triangles[3 * t + 1]], h2 = height[m.triangles[3 * t + 2]];
+			double h0 = height[m.triangles[3 * t]], h1 = height[m.triangles[3 * t + 1]],
+			       h2 = height[m.triangles[3 * t + 2]];
 			a = std::min(h0, std::min(h1, h2));
 			b = std::max(h0, std::max(h1, h2));
 		};
@@ -2425,7 +2426,7 @@ struct CutIndex {
 	double cell = 1;
 	int n[3] = {1, 1, 1};
 	Buf<uint32_t> start, items, large; // CSR: triangles of cell c are items[start[c] .. start[c + 1])
-	mutable size_t visited = 0;         // the triangles the last plane visited (its cost)
+	mutable size_t visited = 0;        // the triangles the last plane visited (its cost)
 	explicit CutIndex(Arena& a) : start(a), items(a), large(a) {}
 
 	double inv_cell = 1;
@@ -2565,7 +2566,8 @@ struct CutIndex {
 		for (at[b] = 0; at[b] < n[b]; ++at[b])
 			for (at[a] = 0; at[a] < n[a]; ++at[a]) {
 				// Along c, the plane over this column's cross-section lies within [v0, v1].
-				double r = cut.offset - nrm[a] * (lo[a] + (at[a] + 0.5) * cell) - nrm[b] * (lo[b] + (at[b] + 0.5) * cell);
+				double r =
+				    cut.offset - nrm[a] * (lo[a] + (at[a] + 0.5) * cell) - nrm[b] * (lo[b] + (at[b] + 0.5) * cell);
 				double v0 = (r - half) / nrm[c], v1 = (r + half) / nrm[c];
 				if (v0 > v1) std::swap(v0, v1);
 				double f0 = floor((v0 - lo[c]) * inv_cell), f1 = floor((v1 - lo[c]) * inv_cell);
@@ -2575,7 +2577,8 @@ struct CutIndex {
 					size_t cid = id(at[0], at[1], at[2]);
 					visited += start[cid + 1] - start[cid];
 					for (uint32_t k = start[cid]; k < start[cid + 1]; ++k)
-						if (cut_triangle(m, items[k], cut, s) && keep(size_t(items[k])) && !out.push_back(s)) return false;
+						if (cut_triangle(m, items[k], cut, s) && keep(size_t(items[k])) && !out.push_back(s))
+							return false;
 				}
 			}
 		visited += large.size();
@@ -2811,9 +2814,11 @@ static bool resting_plane_up_once(Arena& arena, const Mesh& m, Vec3 com, Vec3& u
 	{
 		const double reach = 1.25 * tan(3 * kPi / 180), s = 0.005 * H;
 		double scale = 0;
-		for (size_t i = 0; i < q.size(); ++i) scale = std::max(scale, fabs(q[i].z) + reach * (fabs(q[i].x) + fabs(q[i].y)));
+		for (size_t i = 0; i < q.size(); ++i)
+			scale = std::max(scale, fabs(q[i].z) + reach * (fabs(q[i].x) + fabs(q[i].y)));
 		const double margin = 1e-9 * scale;
-		const int gx = std::max(1, std::min(1024, int((x1 - x0) / s) + 1)), gy = std::max(1, std::min(1024, int((y1 - y0) / s) + 1));
+		const int gx = std::max(1, std::min(1024, int((x1 - x0) / s) + 1)),
+		          gy = std::max(1, std::min(1024, int((y1 - y0) / s) + 1));
 		const double sx = (x1 - x0) / gx, sy = (y1 - y0) / gy;
 		auto cell_of = [&](const Vec3& p, int& cx, int& cy) {
 			cx = sx > 0 ? std::min(gx - 1, std::max(0, int((p.x - x0) / sx))) : 0;
