@@ -1,5 +1,8 @@
 // Mesh preparation: welding, degenerate triangles, components, body parts, open edges, out of memory.
 
+#include <array>
+#include <map>
+
 namespace skelfit_itest {
 
 using namespace skelfit;
@@ -387,6 +390,119 @@ TEST_CASE("prepare: the welded mesh does not depend on the order of the input ve
 	bool tris = a.triangles.size() == b.triangles.size();
 	for (size_t i = 0; tris && i < a.triangles.size(); ++i) tris = a.triangles[i] == b.triangles[i];
 	CHECK(tris);
+}
+
+TEST_CASE("prepare: welded vertices come in the order of their positions (x, y, z), many sharing an x") {
+	// Points on a few planes x = const (a symmetric body's midline, a scan's slices), shuffled, some repeated.
+	Soup s = uv_sphere(1, 24, 12);
+	Rng rng(5);
+	for (int i = 0; i < 600; ++i) {
+		double x = 0.25 * rng.integer(-3, 3), y = rng.uniform(-1, 1),
+		       z = rng.integer(0, 4) == 0 ? 0.5 : rng.uniform(-1, 1);
+		uint32_t a = s.add_vertex(x, y, z), b = s.add_vertex(x, y + 0.01, z), c = s.add_vertex(x + 0.01, y, z);
+		if (i % 7 == 0) s.add_vertex(x, y, z); // the same position again, unused
+		s.add_triangle(a, b, c);
+	}
+	Arena arena(nullptr);
+	Mesh m;
+	PrepareStats st;
+	REQUIRE(prepare(arena, s, m, st) == SKELFIT_OK);
+	bool ascending = true;
+	for (size_t i = 1; i < m.vertices.size() && ascending; ++i) {
+		Vec3 p = m.vertices[i - 1], q = m.vertices[i];
+		ascending = p.x != q.x ? p.x < q.x : p.y != q.y ? p.y < q.y : p.z < q.z;
+	}
+	CHECK(ascending); // strictly: equal positions are one vertex
+	CHECK(m.vertices.size() == st.welded_vertices);
+	// The used list holds exactly the vertices the triangles use, ascending.
+	std::vector<uint8_t> flag(m.vertices.size(), 0);
+	for (size_t i = 0; i < m.triangles.size(); ++i) flag[m.triangles[i]] = 1;
+	std::vector<uint32_t> used;
+	for (size_t v = 0; v < flag.size(); ++v)
+		if (flag[v]) used.push_back(uint32_t(v));
+	CHECK(std::vector<uint32_t>(m.used.begin(), m.used.end()) == used);
+}
+
+// The triangles of a prepared mesh as sorted corner triples, with their multiplicity.
+inline std::map<std::array<uint32_t, 3>, int> corner_sets(const Mesh& m) {
+	std::map<std::array<uint32_t, 3>, int> out;
+	for (size_t t = 0; t < m.triangle_count(); ++t) {
+		std::array<uint32_t, 3> k = {m.triangles[3 * t], m.triangles[3 * t + 1], m.triangles[3 * t + 2]};
+		std::sort(k.begin(), k.end());
+		++out[k];
+	}
+	return out;
+}
+
+TEST_CASE("prepare: copies of triangles (same corners, any orientation) are dropped only where they double the mesh") {
+	Soup sphere = uv_sphere(1, 24, 12);
+	const size_t n = sphere.idx.size() / 3;
+	// A few copies, some flipped, one triangle three times more (an edge of five triangles): all kept.
+	Soup few = sphere;
+	for (size_t t : {size_t(3), size_t(40), size_t(41), size_t(300)}) {
+		uint32_t a = sphere.idx[3 * t], b = sphere.idx[3 * t + 1], c = sphere.idx[3 * t + 2];
+		if (t % 2) few.add_triangle(a, c, b);
+		else few.add_triangle(a, b, c);
+	}
+	for (int k = 0; k < 3; ++k) few.add_triangle(sphere.idx[30], sphere.idx[31], sphere.idx[32]);
+	Arena arena(nullptr);
+	Mesh m;
+	PrepareStats st;
+	REQUIRE(prepare(arena, few, m, st) == SKELFIT_OK);
+	CHECK(st.degenerate_triangles == 0);
+	CHECK(m.triangle_count() == n + 7);
+	CHECK(corner_sets(m).size() == n);
+	CHECK(st.open_edges == 0);
+	// The whole sphere twice (the second copy flipped: a double-sided export): the copies go, the first of each stays.
+	Soup twice = sphere;
+	for (size_t t = 0; t < n; ++t) twice.add_triangle(sphere.idx[3 * t], sphere.idx[3 * t + 2], sphere.idx[3 * t + 1]);
+	Mesh d;
+	PrepareStats sd;
+	REQUIRE(prepare(arena, twice, d, sd) == SKELFIT_OK);
+	CHECK(sd.degenerate_triangles == n);
+	REQUIRE(d.triangle_count() == n);
+	Mesh once;
+	PrepareStats so;
+	REQUIRE(prepare(arena, sphere, once, so) == SKELFIT_OK);
+	bool same = true;
+	for (size_t i = 0; i < once.triangles.size() && same; ++i) same = once.triangles[i] == d.triangles[i];
+	CHECK(same); // the original orientation, in the original order
+	CHECK(sd.open_edges == 0);
+	CHECK(sd.lone_triangles == 0);
+	// An open tube twice: the copies of the rims' triangles share their rim edges with nothing else.
+	Soup tube = cylinder(0.3, 0, 2, 24, 10, Vec3(), false);
+	const size_t nt = tube.idx.size() / 3;
+	for (size_t t = 0; t < nt; ++t) tube.add_triangle(tube.idx[3 * t], tube.idx[3 * t + 1], tube.idx[3 * t + 2]);
+	Mesh u;
+	PrepareStats su;
+	REQUIRE(prepare(arena, tube, u, su) == SKELFIT_OK);
+	CHECK(su.degenerate_triangles == nt);
+	CHECK(u.triangle_count() == nt);
+	CHECK(su.open_edges == 2 * 24);
+}
+
+TEST_CASE("prepare: the prepared parts (part roots) are those label_parts finds from the triangles") {
+	Soup s = uv_sphere(1, 24, 12);
+	s.append(uv_sphere(0.6, 16, 8, Vec3(1.4, 0, 0)));     // a second part touching the first's box: kept
+	s.append(uv_sphere(0.05, 8, 4, Vec3(0.2, 0.1, 0.2))); // a detail inside: dropped
+	Arena arena(nullptr);
+	Mesh m;
+	PrepareStats st;
+	REQUIRE(prepare(arena, s, m, st) == SKELFIT_OK);
+	REQUIRE(st.body_component_count == 2);
+	REQUIRE(m.part_root.size() == m.vertices.size());
+	UnionFind a(arena), b(arena);
+	Buf<uint32_t> size_a(arena), size_b(arena);
+	uint32_t largest_a = 0, largest_b = 0;
+	REQUIRE(label_parts(m, a, size_a, largest_a));
+	Buf<uint32_t> roots = static_cast<Buf<uint32_t>&&>(m.part_root);
+	m.part_root = Buf<uint32_t>(arena); // unknown: label_parts unites the triangles' corners
+	REQUIRE(label_parts(m, b, size_b, largest_b));
+	CHECK(largest_a == largest_b);
+	bool same = true;
+	for (size_t v = 0; v < m.vertices.size() && same; ++v)
+		same = a.find(uint32_t(v)) == b.find(uint32_t(v)) && size_a[v] == size_b[v] && roots[v] == b.find(uint32_t(v));
+	CHECK(same);
 }
 
 } // namespace skelfit_itest

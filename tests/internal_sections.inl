@@ -585,6 +585,130 @@ inline bool same_section(const Section& a, const Section& b) {
 	return true;
 }
 
+// A crossing segment between two mesh edges (keys) at two points, as a cut gives it.
+inline CutSegment segment(uint64_t key0, Vec3 p0, uint64_t key1, Vec3 p1) {
+	CutSegment s;
+	s.key[0] = key0;
+	s.key[1] = key1;
+	s.p[0] = p0;
+	s.p[1] = p1;
+	s.t = 0;
+	return s;
+}
+
+TEST_CASE("sections: segment ends pair up by mesh edge in segment order, also where more than two share an edge") {
+	Arena arena(nullptr);
+	// Two squares touching at one crossing X (an edge of four triangles): A's segments, then B's. The ends at X
+	// pair as the segments come, A's two with each other and B's two: two closed loops, not one figure eight.
+	const uint64_t X = 7;
+	Buf<CutSegment> segs(arena);
+	segs.push_back(segment(1, Vec3(0, 0, 0), 2, Vec3(1, 0, 0)));
+	segs.push_back(segment(2, Vec3(1, 0, 0), 3, Vec3(1, 1, 0)));
+	segs.push_back(segment(3, Vec3(1, 1, 0), X, Vec3(2, 2, 0)));
+	segs.push_back(segment(X, Vec3(2, 2, 0), 1, Vec3(0, 0, 0)));
+	segs.push_back(segment(4, Vec3(3, 3, 0), 5, Vec3(4, 3, 0)));
+	segs.push_back(segment(5, Vec3(4, 3, 0), X, Vec3(2, 2, 0)));
+	segs.push_back(segment(X, Vec3(2, 2, 0), 6, Vec3(3, 4, 0)));
+	segs.push_back(segment(6, Vec3(3, 4, 0), 4, Vec3(3, 3, 0)));
+	Section out(arena);
+	REQUIRE(link_segments(arena, segs, out));
+	REQUIRE(out.loops.size() == 2);
+	for (const Loop& l : out.loops) {
+		CHECK(l.closed);
+		CHECK(l.count == 4);
+	}
+	CHECK(out.points[0].x == 0); // the first loop starts at the first segment's first end
+	CHECK(out.points[4].x == 3);
+	// A third segment end at X (an odd edge) stays unpaired: the last square is an open chain from it.
+	Buf<CutSegment> odd(arena);
+	for (size_t i = 0; i < 4; ++i) odd.push_back(segs[i]);
+	odd.push_back(segment(X, Vec3(2, 2, 0), 9, Vec3(2, 3, 0)));
+	odd.push_back(segment(9, Vec3(2, 3, 0), 10, Vec3(1, 3, 0)));
+	Section chain(arena);
+	REQUIRE(link_segments(arena, odd, chain));
+	REQUIRE(chain.loops.size() == 2);
+	CHECK_FALSE(chain.loops[0].closed); // open chains are walked first
+	CHECK(chain.loops[0].count == 3);
+	CHECK(chain.loops[1].closed);
+	CHECK(chain.loops[1].count == 4);
+}
+
+TEST_CASE("sections: a loop measured without its shape has the same box, perimeter and centroid") {
+	Soup sph = uv_sphere(1, 48, 24);
+	Prepared p(sph);
+	REQUIRE(p.status == SKELFIT_OK);
+	Section full(p.arena), cheap(p.arena);
+	cheap.shapes = false;
+	Vec3 n = normalize(Vec3(0.2, 0.3, 1));
+	REQUIRE(section_mesh(p.arena, p.mesh, nullptr, 0, PlaneCut{n, 0.3}, full));
+	REQUIRE(section_mesh(p.arena, p.mesh, nullptr, 0, PlaneCut{n, 0.3}, cheap));
+	REQUIRE(full.loops.size() == 1);
+	REQUIRE(cheap.loops.size() == 1);
+	const Loop &a = full.loops[0], &b = cheap.loops[0];
+	CHECK(a.perimeter == b.perimeter);
+	CHECK(distance(a.centroid, b.centroid) == 0);
+	CHECK(distance(a.lo, b.lo) == 0);
+	CHECK(distance(a.hi, b.hi) == 0);
+	CHECK(a.area > 0);
+	CHECK(b.area == 0); // not measured
+}
+
+TEST_CASE("kit: the surface PCA from a function of the triangles equals pca3 over their arrays, bit for bit") {
+	Prepared p(cylinder(0.3, -1, 2, 20, 9));
+	REQUIRE(p.status == SKELFIT_OK);
+	const size_t n = p.mesh.triangle_count();
+	std::vector<Vec3> c(n);
+	std::vector<double> w(n);
+	for (size_t t = 0; t < n; ++t) {
+		Vec3 a = p.mesh.corner(t, 0), b = p.mesh.corner(t, 1), d = p.mesh.corner(t, 2);
+		c[t] = (a + b + d) * (1.0 / 3);
+		w[t] = 0.5 * length(cross(b - a, d - a));
+	}
+	Pca3 x = pca3(c.data(), w.data(), n), y = surface_pca(p.arena, p.mesh);
+	CHECK(x.weight == y.weight);
+	CHECK(distance(x.mean, y.mean) == 0);
+	for (int k = 0; k < 3; ++k) {
+		CHECK(x.eigen.values[k] == y.eigen.values[k]);
+		CHECK(distance(x.eigen.vectors[k], y.eigen.vectors[k]) == 0);
+	}
+	// The extent along an axis over the used vertices is that over the triangles' corners.
+	Vec3 axis = normalize(Vec3(0.3, 1, -0.2));
+	double lo, hi, clo = DBL_MAX, chi = -DBL_MAX;
+	extent_along(p.mesh, axis, lo, hi);
+	for (size_t i = 0; i < p.mesh.triangles.size(); ++i) {
+		clo = std::min(clo, dot(p.mesh.vertices[p.mesh.triangles[i]], axis));
+		chi = std::max(chi, dot(p.mesh.vertices[p.mesh.triangles[i]], axis));
+	}
+	CHECK(lo == clo);
+	CHECK(hi == chi);
+}
+
+TEST_CASE("index: rays through the cut index's cells meet the triangles the coarse grid's rays meet") {
+	Soup s = uv_sphere(1, 64, 32);
+	s.append(cylinder(0.2, -2.5, -0.8, 32, 20));
+	Prepared p(s);
+	REQUIRE(p.status == SKELFIT_OK);
+	CutIndex fine(p.arena);
+	GridIndex coarse(p.arena);
+	REQUIRE(fine.build(p.arena, p.mesh));
+	REQUIRE(coarse.build(p.mesh));
+	Rng rng(11);
+	int hits = 0, misses = 0, differ = 0;
+	for (int k = 0; k < 2000; ++k) {
+		// Origins anywhere in the mesh's box (inside the bodies and between them), directions all round.
+		Vec3 o;
+		for (int a = 0; a < 3; ++a) o[a] = rng.uniform(p.mesh.bbox_min[a], p.mesh.bbox_max[a]);
+		Vec3 d = normalize(Vec3(rng.normal(), rng.normal(), rng.normal()));
+		bool a = fine.ray_hits(p.mesh, o, d), b = ray_hits(p.mesh, coarse, o, d);
+		differ += a != b;
+		hits += a;
+		misses += !a;
+	}
+	CHECK(differ == 0);
+	CHECK(hits > 500);
+	CHECK(misses > 200);
+}
+
 TEST_CASE("index: a spike across the height range is in the large list, and the sections still cut it") {
 	Soup s = uv_sphere(1, 40, 20);
 	// Two long triangles from the north pole (vertex 0) and its ring's first vertex up to z = 6, sharing an edge.
