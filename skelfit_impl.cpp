@@ -193,6 +193,12 @@ struct Buf {
 		count = n;
 		return true;
 	}
+	// resize without zeroing the new elements, for a buffer written in full next.
+	bool grow(size_t n) {
+		if (!reserve(n)) return false;
+		count = n;
+		return true;
+	}
 	bool push_back(const T& v) {
 		if (count == capacity && !reserve(count + 1)) return false;
 		data[count++] = v;
@@ -445,13 +451,16 @@ struct Pca3 {
 	Eigen3 eigen;
 	double weight = 0;
 };
-static Pca3 pca3(const Vec3* points, const double* weights, size_t n) {
+// Weighted PCA of n points that point(i, p, w) gives (twice each, the same both times: mean, then covariance).
+template <typename Point>
+static Pca3 pca3_of(size_t n, Point point) {
 	Pca3 r;
 	double w = 0;
-	Vec3 m;
+	Vec3 m, p;
+	double wi;
 	for (size_t i = 0; i < n; ++i) {
-		double wi = weights ? weights[i] : 1.0;
-		m += points[i] * wi;
+		point(i, p, wi);
+		m += p * wi;
 		w += wi;
 	}
 	if (w <= 0) {
@@ -461,8 +470,9 @@ static Pca3 pca3(const Vec3* points, const double* weights, size_t n) {
 	m = m * (1.0 / w);
 	Mat3 c;
 	for (size_t i = 0; i < n; ++i) {
-		double wi = (weights ? weights[i] : 1.0) / w;
-		Vec3 d = points[i] - m;
+		point(i, p, wi);
+		wi = wi / w;
+		Vec3 d = p - m;
 		for (int a = 0; a < 3; ++a)
 			for (int b = 0; b < 3; ++b) c.m[a][b] += wi * d[a] * d[b];
 	}
@@ -470,6 +480,12 @@ static Pca3 pca3(const Vec3* points, const double* weights, size_t n) {
 	r.eigen = eigen_symmetric3(c);
 	r.weight = w;
 	return r;
+}
+static Pca3 pca3(const Vec3* points, const double* weights, size_t n) {
+	return pca3_of(n, [&](size_t i, Vec3& p, double& w) {
+		p = points[i];
+		w = weights ? weights[i] : 1.0;
+	});
 }
 
 } // namespace skelfit
@@ -866,14 +882,42 @@ inline bool fit_circle(const Vec2* p, size_t n, Circle2& out) {
 // [SECTION] mesh
 namespace skelfit {
 
+struct CutIndex;
+
+// Vertex positions kept as floats and read as Vec3. Every vertex is an input position (single precision), so nothing
+// is rounded: the fit computes as with doubles, and the whole-mesh passes, bound by these loads, read half the bytes.
+struct Positions {
+	Buf<float> xyz;
+	Positions() = default;
+	explicit Positions(Arena& a) : xyz(a) {}
+	size_t size() const {
+		return xyz.size() / 3;
+	}
+	Vec3 operator[](size_t i) const {
+		const float* p = xyz.data + 3 * i;
+		return Vec3(p[0], p[1], p[2]);
+	}
+	bool push_back(Vec3 p) {
+		if (!xyz.reserve(xyz.size() + 3)) return false;
+		float* q = xyz.data + xyz.count;
+		q[0] = float(p.x), q[1] = float(p.y), q[2] = float(p.z);
+		xyz.count += 3;
+		return true;
+	}
+};
+
 // The prepared mesh: welded vertex positions and the triangles of the body parts only.
 struct Mesh {
-	Buf<Vec3> vertices;
+	Positions vertices;
 	Buf<uint32_t> triangles; // 3 indices per triangle
 	Vec3 bbox_min, bbox_max;
 	double diagonal = 0;
-	size_t first_fill = SIZE_MAX; // triangles from here on close small holes (fill_small_holes)
-	Buf<uint8_t> on_rim;          // per vertex: 1 on an open edge left after the hole filling (empty: none)
+	size_t first_fill = SIZE_MAX;        // triangles from here on close small holes (fill_small_holes)
+	Buf<uint8_t> on_rim;                 // per vertex: 1 on an open edge left after the hole filling (empty: none)
+	Buf<uint32_t> used;                  // the vertices the triangles use, ascending (list_used_vertices)
+	Buf<uint32_t> part_root;             // per vertex: the least vertex of its connected part, itself where unused
+	                                     // (empty: not known, label_parts finds the parts)
+	const CutIndex* cut_index = nullptr; // built for these triangles: plane sections visit only its cells they cross
 	size_t triangle_count() const {
 		return triangles.size() / 3;
 	}
@@ -889,6 +933,23 @@ struct PrepareStats {
 	bool parts_dropped = false;
 };
 
+// Lists in m.used the vertices m's triangles use; false when out of memory.
+static bool list_used_vertices(Mesh& m) {
+	Arena& arena = *m.triangles.arena;
+	Buf<uint8_t> flag(arena);
+	if (!flag.resize(m.vertices.size())) return false;
+	size_t count = 0;
+	for (size_t i = 0; i < m.triangles.size(); ++i) {
+		count += flag[m.triangles[i]] ^ 1;
+		flag[m.triangles[i]] = 1;
+	}
+	m.used = Buf<uint32_t>(arena);
+	if (!m.used.reserve(count)) return false;
+	for (size_t v = 0; v < flag.size(); ++v)
+		if (flag[v]) m.used.data[m.used.count++] = uint32_t(v);
+	return true;
+}
+
 inline Vec3 load_position(const float* base, size_t stride, size_t i) {
 	const float* p = reinterpret_cast<const float*>(reinterpret_cast<const char*>(base) + i * stride);
 	return Vec3(p[0], p[1], p[2]);
@@ -898,7 +959,7 @@ struct UnionFind {
 	Buf<uint32_t> parent;
 	explicit UnionFind(Arena& a) : parent(a) {}
 	bool init(size_t n) {
-		if (!parent.resize(n)) return false;
+		if (!parent.grow(n)) return false;
 		for (size_t i = 0; i < n; ++i) parent[i] = uint32_t(i);
 		return true;
 	}
@@ -923,10 +984,16 @@ struct UnionFind {
 // corner's root), `size_of[root]` counts each part's triangles; `largest` is the root of the part with the most.
 static bool label_parts(const Mesh& m, UnionFind& uf, Buf<uint32_t>& size_of, uint32_t& largest) {
 	const size_t n = m.triangle_count(), nv = m.vertices.size();
-	if (!uf.init(nv) || !size_of.resize(nv)) return false;
-	for (size_t t = 0; t < n; ++t) {
-		uf.unite(m.triangles[3 * t], m.triangles[3 * t + 1]);
-		uf.unite(m.triangles[3 * t], m.triangles[3 * t + 2]);
+	if (m.part_root.size() == nv) {
+		// The parts prepare_mesh found: each vertex's root directly (the roots unite would give).
+		if (!uf.parent.grow(nv) || !size_of.resize(nv)) return false;
+		if (nv) memcpy(uf.parent.data, m.part_root.data, nv * sizeof(uint32_t));
+	} else {
+		if (!uf.init(nv) || !size_of.resize(nv)) return false;
+		for (size_t t = 0; t < n; ++t) {
+			uf.unite(m.triangles[3 * t], m.triangles[3 * t + 1]);
+			uf.unite(m.triangles[3 * t], m.triangles[3 * t + 2]);
+		}
 	}
 	memset(size_of.data, 0, nv * sizeof(uint32_t));
 	largest = 0;
@@ -967,6 +1034,77 @@ inline void sort3(uint32_t& a, uint32_t& b, uint32_t& c) {
 	if (a > b) std::swap(a, b);
 }
 
+// Records grouped by vertex: make(i, r) fills record i (of `count`) and returns its vertex (< nv); afterwards the
+// records of vertex v are out[start[v] .. start[v + 1]), sorted by `less`, which must order any two of them (no
+// ties: the order is then the same whatever sorts it). A counting sort, then a sort of each vertex's records:
+// linear on a mesh (a vertex has a few), n log n where one vertex has very many (a fan). (No std::stable_sort: it
+// allocates with operator new, which a C program linking the library does not have.)
+template <typename T, typename Make, typename Less>
+static bool group_by_vertex(size_t nv, size_t count, Make make, Less less, Buf<uint32_t>& start, Buf<T>& out) {
+	if (!start.grow(nv + 1) || !out.grow(count)) return false;
+	memset(start.data, 0, start.size() * sizeof(uint32_t));
+	T r;
+	for (size_t i = 0; i < count; ++i) ++start[make(i, r) + 1];
+	for (size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+	for (size_t i = 0; i < count; ++i) {
+		uint32_t v = make(i, r);
+		out[start[v]++] = r;
+	}
+	for (size_t v = nv; v > 0; --v) start[v] = start[v - 1];
+	start[0] = 0;
+	for (size_t v = 0; v < nv; ++v) {
+		T *first = out.data + start[v], *last = out.data + start[v + 1];
+		if (last - first > 16) {
+			std::sort(first, last, less);
+			continue;
+		}
+		for (T* i = first + 1; i < last; ++i)
+			for (T* j = i; j > first && less(*j, j[-1]); --j) std::swap(*j, j[-1]);
+	}
+	return true;
+}
+
+// The edges of `n` triangles (3 corners each), grouped by their lower vertex and sorted by the upper one: the
+// copies of an edge are neighbours, in triangle order. `ref` is triangle * 3 + k for the edge from corner k to
+// corner k + 1.
+struct EdgeRef {
+	uint32_t upper, ref;
+};
+static bool group_edges(const uint32_t* tris, size_t n, size_t nv, Buf<uint32_t>& start, Buf<EdgeRef>& edges) {
+	return group_by_vertex(
+	    nv, 3 * n,
+	    [&](size_t i, EdgeRef& e) {
+		    uint32_t a = tris[i], b = tris[i % 3 == 2 ? i - 2 : i + 1];
+		    e = EdgeRef{std::max(a, b), uint32_t(i)};
+		    return std::min(a, b);
+	    },
+	    [](const EdgeRef& x, const EdgeRef& y) { return x.upper != y.upper ? x.upper < y.upper : x.ref < y.ref; },
+	    start, edges);
+}
+
+// A triangle's edge that no other triangle has, as that triangle's half-edge.
+struct OpenEdge {
+	uint32_t from, to, triangle;
+};
+
+// The open edges of triangles `tris` (each used by one triangle), in the order of their (lower, upper) corners,
+// from their grouped edges (group_edges).
+static bool open_edges_of(const uint32_t* tris, size_t nv, const Buf<uint32_t>& start, const Buf<EdgeRef>& edges,
+                          Buf<OpenEdge>& open) {
+	open.clear();
+	for (size_t v = 0; v < nv; ++v)
+		for (uint32_t i = start[v]; i < start[v + 1];) {
+			uint32_t j = i + 1;
+			while (j < start[v + 1] && edges[j].upper == edges[i].upper) ++j;
+			if (j - i == 1) {
+				uint32_t r = edges[i].ref;
+				if (!open.push_back(OpenEdge{tris[r], tris[r % 3 == 2 ? r - 2 : r + 1], r / 3})) return false;
+			}
+			i = j;
+		}
+	return true;
+}
+
 // Welds equal positions, drops degenerate triangles, finds connected components and keeps the body parts.
 // Input: validated positions/indices. Output: `mesh` with the body triangles; stats for the report.
 // Body parts: every component with at least 2% of the total surface area (game characters come as several
@@ -983,58 +1121,32 @@ inline void sort3(uint32_t& a, uint32_t& b, uint32_t& c) {
 // open, none since. Eyes, mouth and larger openings stay open. No loop passes through a vertex with more than 8
 // open edges out (a junction of many parts, a fan of spikes: no scattered hole), which keeps the search's work
 // a constant per open edge.
-static bool fill_small_holes(Arena& arena, Mesh& mesh, double diag, PrepareStats& stats) {
+static bool fill_small_holes(Arena& arena, Mesh& mesh, const Buf<OpenEdge>& open, double diag, PrepareStats& stats) {
 	const size_t kMaxEdges = 16;
 	const uint32_t kMaxBranches = 8;
-	size_t nt = mesh.triangle_count(), nv = mesh.vertices.size();
-	struct HalfEdge {
-		uint64_t key; // undirected edge
-		uint32_t from, to;
+	size_t nv = mesh.vertices.size();
+	// The open half-edges as lists per start vertex, each in the order of the end vertices, with their triangles.
+	struct Out {
+		uint32_t to, triangle;
 	};
-	Buf<HalfEdge> he(arena);
-	if (!he.resize(nt * 3)) return false;
-	for (size_t t = 0; t < nt; ++t)
-		for (int k = 0; k < 3; ++k) {
-			uint32_t a = mesh.triangles[t * 3 + size_t(k)], b = mesh.triangles[t * 3 + size_t((k + 1) % 3)];
-			he[t * 3 + size_t(k)] = HalfEdge{(uint64_t(std::min(a, b)) << 32) | std::max(a, b), a, b};
-		}
-	std::sort(he.begin(), he.end(), [](const HalfEdge& x, const HalfEdge& y) { return x.key < y.key; });
-	// Boundary half-edges (a triangle's edge no other triangle shares), as lists per start vertex.
-	Buf<uint32_t> first(arena), to(arena);
+	Buf<Out> out(arena);
+	Buf<uint32_t> first(arena), to(arena), owner(arena);
 	Buf<uint8_t> used(arena);
-	if (!first.resize(nv + 1)) return false;
-	for (size_t v = 0; v <= nv; ++v) first[v] = 0;
-	for (int pass = 0; pass < 2; ++pass) {
-		for (size_t i = 0; i < he.size();) {
-			size_t j = i;
-			while (j < he.size() && he[j].key == he[i].key) ++j;
-			if (j - i == 1) {
-				if (pass == 0) ++first[he[i].from + 1];
-				else to[first[he[i].from]++] = he[i].to;
-			}
-			i = j;
-		}
-		if (pass == 0) {
-			for (size_t v = 0; v < nv; ++v) first[v + 1] += first[v];
-			if (!to.resize(first[nv]) || !used.resize(first[nv])) return false;
-			memset(used.data, 0, used.size());
-		} else {
-			for (size_t v = nv; v > 0; --v) first[v] = first[v - 1];
-			first[0] = 0;
-		}
+	if (!group_by_vertex(
+	        nv, open.size(),
+	        [&](size_t i, Out& o) {
+		        o = Out{open[i].to, open[i].triangle};
+		        return open[i].from;
+	        },
+	        [](const Out& x, const Out& y) { return x.to != y.to ? x.to < y.to : x.triangle < y.triangle; }, first,
+	        out) ||
+	    !to.grow(out.size()) || !owner.grow(out.size()) || !used.resize(out.size()))
+		return false;
+	for (size_t k = 0; k < out.size(); ++k) {
+		to[k] = out[k].to;
+		owner[k] = out[k].triangle;
 	}
-	// Sorted corner triples of the triangles: a three-edge "hole" whose corners already form a triangle is that
-	// triangle standing alone (a sliver left by decimation or clustering), not a missing one. (Hashed: a collision
-	// only leaves a hole open.)
-	Buf<uint64_t> tri_keys(arena);
-	if (!tri_keys.resize(nt)) return false;
-	auto triple = [](uint32_t a, uint32_t b, uint32_t c) {
-		sort3(a, b, c);
-		return (uint64_t(a) * 0x9E3779B97F4A7C15ull) ^ (uint64_t(b) << 21) ^ uint64_t(c) ^ (uint64_t(c) << 42);
-	};
-	for (size_t t = 0; t < nt; ++t)
-		tri_keys[t] = triple(mesh.triangles[t * 3], mesh.triangles[t * 3 + 1], mesh.triangles[t * 3 + 2]);
-	std::sort(tri_keys.begin(), tri_keys.end());
+	memset(used.data, 0, used.size());
 	// Each unused boundary half-edge starts a search for the shortest closed loop of unused ones back to its
 	// start, at most 16 edges, visiting no vertex twice: where holes touch at a vertex (two or more outgoing
 	// boundary edges there), each hole is still found as its own simple loop. Depth-first with a cap on the
@@ -1100,9 +1212,9 @@ static bool fill_small_holes(Arena& arena, Mesh& mesh, double diag, PrepareStats
 				continue;
 			}
 			for (size_t d = 0; d < best.size(); ++d) used[best[d]] = 1;
-			if (loop.size() == 3 &&
-			    std::binary_search(tri_keys.begin(), tri_keys.end(), triple(loop[0], loop[1], loop[2])))
-				continue;
+			// A three-edge "hole" whose three edges are one triangle's is that triangle standing alone (a sliver left
+			// by decimation or clustering), not a missing one.
+			if (loop.size() == 3 && owner[best[0]] == owner[best[1]] && owner[best[1]] == owner[best[2]]) continue;
 			for (size_t i = 1; i + 1 < loop.size(); ++i) {
 				added.push_back(loop[0]);
 				added.push_back(loop[i + 1]);
@@ -1116,28 +1228,22 @@ static bool fill_small_holes(Arena& arena, Mesh& mesh, double diag, PrepareStats
 	return !arena.failed;
 }
 
-// Removes from `tris` (3 corners per triangle) the triangles none of whose edges another triangle shares
-// (sorted edge keys), counting them in stats.lone_triangles and degenerate_triangles. Order of the others kept.
-static bool drop_lone_triangles(Arena& arena, Buf<uint32_t>& tris, PrepareStats& stats) {
+// Removes from `tris` (3 corners per triangle, corners below nv) the triangles none of whose edges another triangle
+// shares, counting them in stats.lone_triangles and degenerate_triangles. Order of the others kept. `start` and
+// `edges` are the triangles' grouped edges (group_edges), left as they were.
+static bool drop_lone_triangles(Arena& arena, Buf<uint32_t>& tris, size_t nv, PrepareStats& stats,
+                                const Buf<uint32_t>& start, const Buf<EdgeRef>& edges) {
 	size_t n = tris.size() / 3;
-	Buf<uint64_t> keys(arena);
 	Buf<uint8_t> shared(arena);
-	if (!keys.resize(n * 3) || !shared.resize(n)) return false;
-	for (size_t t = 0; t < n; ++t)
-		for (size_t k = 0; k < 3; ++k) {
-			uint32_t a = tris[t * 3 + k], b = tris[t * 3 + (k + 1) % 3];
-			keys[t * 3 + k] = (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+	if (!shared.resize(n)) return false;
+	for (size_t v = 0; v < nv; ++v)
+		for (uint32_t i = start[v]; i < start[v + 1];) {
+			uint32_t j = i + 1;
+			while (j < start[v + 1] && edges[j].upper == edges[i].upper) ++j;
+			if (j - i > 1)
+				for (uint32_t k = i; k < j; ++k) shared[edges[k].ref / 3] = 1;
+			i = j;
 		}
-	std::sort(keys.begin(), keys.end());
-	for (size_t t = 0; t < n; ++t) {
-		shared[t] = 0;
-		for (size_t k = 0; k < 3 && !shared[t]; ++k) {
-			uint32_t a = tris[t * 3 + k], b = tris[t * 3 + (k + 1) % 3];
-			uint64_t key = (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
-			const uint64_t* hit = std::lower_bound(keys.begin(), keys.end(), key);
-			shared[t] = hit + 1 < keys.end() && hit[1] == key;
-		}
-	}
 	size_t w = 0;
 	for (size_t t = 0; t < n; ++t) {
 		if (!shared[t]) {
@@ -1154,22 +1260,43 @@ static bool drop_lone_triangles(Arena& arena, Buf<uint32_t>& tris, PrepareStats&
 
 static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_count, const float* positions,
                             size_t vertex_count, size_t stride, Mesh& mesh, PrepareStats& stats) {
-	// Weld: sort vertex ids by position (ties by id: deterministic), map each to its first equal.
-	Buf<uint32_t> order(arena), remap(arena);
-	if (!order.resize(vertex_count) || !remap.resize(vertex_count)) return SKELFIT_ERROR_OUT_OF_MEMORY;
-	for (size_t i = 0; i < vertex_count; ++i) order[i] = uint32_t(i);
-	std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
-		Vec3 pa = load_position(positions, stride, a), pb = load_position(positions, stride, b);
-		if (pa.x != pb.x) return pa.x < pb.x;
-		if (pa.y != pb.y) return pa.y < pb.y;
-		if (pa.z != pb.z) return pa.z < pb.z;
-		return a < b;
-	});
+	// Weld: sort vertex ids by position (ties by id: deterministic), map each to its first equal. Sorted as ids
+	// grouped by buckets of x (a bucket index that never decreases with x), then each bucket's few ids sorted.
+	Buf<uint32_t> order(arena), remap(arena), buckets(arena);
+	if (!remap.grow(vertex_count)) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	{
+		double x0 = DBL_MAX, x1 = -DBL_MAX;
+		for (size_t i = 0; i < vertex_count; ++i) {
+			double x = load_position(positions, stride, i).x;
+			x0 = std::min(x0, x);
+			x1 = std::max(x1, x);
+		}
+		const size_t nb = std::max<size_t>(1, vertex_count / 2);
+		double scale = x1 > x0 ? double(nb) / (x1 - x0) : 0;
+		if (!(scale < DBL_MAX)) scale = 0;
+		if (!group_by_vertex(
+		        nb, vertex_count,
+		        [&](size_t i, uint32_t& id) {
+			        id = uint32_t(i);
+			        double f = (load_position(positions, stride, i).x - x0) * scale;
+			        return uint32_t(f < double(nb - 1) ? size_t(f) : nb - 1);
+		        },
+		        [&](uint32_t a, uint32_t b) {
+			        Vec3 pa = load_position(positions, stride, a), pb = load_position(positions, stride, b);
+			        if (pa.x != pb.x) return pa.x < pb.x;
+			        if (pa.y != pb.y) return pa.y < pb.y;
+			        if (pa.z != pb.z) return pa.z < pb.z;
+			        return a < b;
+		        },
+		        buckets, order))
+			return SKELFIT_ERROR_OUT_OF_MEMORY;
+	}
 	// Only vertices that triangles use count (an OBJ may carry unused vertices far away).
 	Buf<uint8_t> used(arena);
 	if (!used.resize(vertex_count)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	for (size_t i = 0; i < index_count; ++i) used[indices[i]] = 1;
-	mesh.vertices = Buf<Vec3>(arena);
+	mesh.vertices = Positions(arena);
+	if (!mesh.vertices.xyz.reserve(3 * vertex_count)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	Vec3 prev;
 	bool have_prev = false;
 	for (size_t k = 0; k < vertex_count; ++k) {
@@ -1218,45 +1345,58 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 			++stats.degenerate_triangles;
 			continue;
 		}
-		tris.push_back(a);
-		tris.push_back(b);
-		tris.push_back(c);
+		uint32_t* out = tris.data + tris.count; // reserved above
+		out[0] = a, out[1] = b, out[2] = c;
+		tris.count += 3;
 	}
-	if (arena.failed) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	// Repeats: triangles with the same three corners as an earlier one, in either orientation. Where they pair
 	// up a large part of the mesh (a double-sided export, the whole mesh merged twice) every section through them
 	// doubles — a flipped copy cancels inside and outside — and the later copies are dropped. A few repeats are
 	// left alone: they are slivers of no thickness where decimation or vertex clustering collapsed a thin part,
 	// and the sections read them as closed curves as they are (dropping them moved the clustered corpus meshes'
 	// skull base by 17 mm).
+	// The edges are grouped once here for the repeats, the lone triangles and the open edges (again only where
+	// triangles were dropped in between).
+	const size_t nv = mesh.vertices.size();
+	Buf<uint32_t> edge_start(arena);
+	Buf<EdgeRef> edges(arena);
+	if (!group_edges(tris.data, tris.size() / 3, nv, edge_start, edges)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	{
 		size_t n = tris.size() / 3;
-		struct TriKey {
-			uint32_t k[3], t;
-		};
-		Buf<TriKey> ord(arena);
+		// Copies share the edge of their two lowest corners: in that edge's run, the triangles whose third corner
+		// lies above it, sorted by that corner (then by triangle): copies are neighbours, the first the earliest.
 		Buf<uint8_t> drop(arena);
-		if (!ord.resize(n) || !drop.resize(n)) return SKELFIT_ERROR_OUT_OF_MEMORY;
-		for (size_t t = 0; t < n; ++t) {
-			uint32_t k0 = tris[t * 3], k1 = tris[t * 3 + 1], k2 = tris[t * 3 + 2];
-			sort3(k0, k1, k2);
-			ord[t] = TriKey{{k0, k1, k2}, uint32_t(t)};
-			drop[t] = 0;
-		}
-		std::sort(ord.begin(), ord.end(), [](const TriKey& x, const TriKey& y) {
-			if (x.k[0] != y.k[0]) return x.k[0] < y.k[0];
-			if (x.k[1] != y.k[1]) return x.k[1] < y.k[1];
-			if (x.k[2] != y.k[2]) return x.k[2] < y.k[2];
-			return x.t < y.t;
-		});
+		Buf<uint64_t> run(arena); // third corner << 32 | triangle
+		if (!drop.resize(n)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 		size_t repeats = 0;
-		for (size_t i = 1; i < n; ++i) {
-			const TriKey &ka = ord[i - 1], &kb = ord[i];
-			if (ka.k[0] == kb.k[0] && ka.k[1] == kb.k[1] && ka.k[2] == kb.k[2]) {
-				drop[kb.t] = 1;
-				++repeats;
+		for (size_t v = 0; v < nv; ++v)
+			for (uint32_t i = edge_start[v]; i < edge_start[v + 1];) {
+				uint32_t j = i + 1;
+				while (j < edge_start[v + 1] && edges[j].upper == edges[i].upper) ++j;
+				if (j - i == 2) {
+					// A run of two (an edge of a closed surface): copies when both thirds lie above and are equal.
+					uint32_t r0 = edges[i].ref, r1 = edges[i + 1].ref;
+					uint32_t c0 = tris[r0 - r0 % 3 + (r0 % 3 + 2) % 3], c1 = tris[r1 - r1 % 3 + (r1 % 3 + 2) % 3];
+					if (c0 == c1 && c0 > edges[i].upper) {
+						drop[r1 / 3] = 1;
+						++repeats;
+					}
+				} else if (j - i > 2) {
+					run.clear();
+					for (uint32_t k = i; k < j; ++k) {
+						uint32_t r = edges[k].ref, t = r / 3, third = tris[3 * t + (r % 3 + 2) % 3];
+						if (third > edges[k].upper && !run.push_back(uint64_t(third) << 32 | t))
+							return SKELFIT_ERROR_OUT_OF_MEMORY;
+					}
+					if (run.size() > 2) std::sort(run.begin(), run.end());
+					for (size_t k = 1; k < run.size(); ++k)
+						if (run[k] >> 32 == run[k - 1] >> 32) {
+							drop[uint32_t(run[k])] = 1;
+							++repeats;
+						}
+				}
+				i = j;
 			}
-		}
 		bool doubled = 4 * repeats > n; // at least half the triangles are copies of the other half
 		size_t w = 0;
 		for (size_t t = 0; t < n; ++t) {
@@ -1268,11 +1408,13 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 			++w;
 		}
 		tris.resize(w * 3);
+		if (w < n && !group_edges(tris.data, w, nv, edge_start, edges)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	}
 	// Lone triangles: a triangle that shares no edge with another bounds no surface, and every plane through it
 	// adds an isolated segment to the section. Many long ones (a fan of spikes on a vertex) made each of the
 	// hundreds of sections cost a pass over them. Dropped.
-	if (!drop_lone_triangles(arena, tris, stats)) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	const size_t grouped = tris.size() / 3; // the triangles whose edges are grouped
+	if (!drop_lone_triangles(arena, tris, nv, stats, edge_start, edges)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	size_t tri_count = tris.size() / 3;
 	if (tri_count == 0) return SKELFIT_ERROR_EMPTY_MESH;
 
@@ -1285,7 +1427,7 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 	}
 	// Per component (keyed by root vertex): area, bbox, triangle list.
 	Buf<uint32_t> comp_of_root(arena);
-	if (!comp_of_root.resize(mesh.vertices.size())) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	if (!comp_of_root.grow(mesh.vertices.size())) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	for (size_t i = 0; i < comp_of_root.size(); ++i) comp_of_root[i] = UINT32_MAX;
 	struct Comp {
 		double area;
@@ -1299,8 +1441,12 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 	};
 	Buf<Comp> comps(arena);
 	Buf<uint32_t> tri_comp(arena);
-	if (!tri_comp.resize(tri_count)) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	if (!tri_comp.grow(tri_count)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	double total_area = 0;
+	// A component's sums build up in a copy while consecutive triangles stay in it (the same sums, in triangle
+	// order), written back where the component changes.
+	Comp acc;
+	uint32_t acc_id = UINT32_MAX;
 	for (size_t t = 0; t < tri_count; ++t) {
 		uint32_t root = uf.find(tris[t * 3]);
 		if (comp_of_root[root] == UINT32_MAX) {
@@ -1317,8 +1463,13 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 			comp_of_root[root] = uint32_t(comps.size());
 			if (!comps.push_back(c)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 		}
-		Comp& c = comps[comp_of_root[root]];
-		tri_comp[t] = comp_of_root[root];
+		if (comp_of_root[root] != acc_id) {
+			if (acc_id != UINT32_MAX) comps[acc_id] = acc;
+			acc_id = comp_of_root[root];
+			acc = comps[acc_id];
+		}
+		Comp& c = acc;
+		tri_comp[t] = acc_id;
 		Vec3 a = mesh.vertices[tris[t * 3]], b = mesh.vertices[tris[t * 3 + 1]], d = mesh.vertices[tris[t * 3 + 2]];
 		double area = 0.5 * length(cross(b - a, d - a));
 		c.area += area;
@@ -1338,6 +1489,7 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 			}
 		}
 	}
+	if (acc_id != UINT32_MAX) comps[acc_id] = acc;
 	stats.component_count = uint32_t(comps.size());
 
 	// Flat parts are no part of a body, however large: a ground plane under the feet (a scan's floor, 9 m^2 in
@@ -1471,6 +1623,7 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 	}
 	// Large parts' triangles, for the enclosure test of the small ones.
 	Buf<uint32_t> big_tris(arena);
+	if (!big_tris.reserve(tri_count)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	for (size_t t = 0; t < tri_count; ++t)
 		if (comps[tri_comp[t]].keep) big_tris.push_back(uint32_t(t));
 	// Temporarily expose all triangles through mesh for ray_inside.
@@ -1542,69 +1695,61 @@ static int32_t prepare_mesh(Arena& arena, const uint32_t* indices, size_t index_
 			stats.parts_dropped = true;
 		}
 	}
-	// Final triangle list: kept components only.
-	Buf<uint32_t> body(arena);
+	// Final triangle list: kept components only (in place, order kept).
+	size_t kept = 0;
 	for (size_t t = 0; t < tri_count; ++t) {
 		if (!comps[tri_comp[t]].keep) continue;
-		body.push_back(mesh.triangles[t * 3]);
-		body.push_back(mesh.triangles[t * 3 + 1]);
-		body.push_back(mesh.triangles[t * 3 + 2]);
+		for (size_t k = 0; k < 3; ++k) mesh.triangles[kept * 3 + k] = mesh.triangles[t * 3 + k];
+		++kept;
 	}
-	if (arena.failed) return SKELFIT_ERROR_OUT_OF_MEMORY;
-	mesh.triangles = static_cast<Buf<uint32_t>&&>(body);
+	mesh.triangles.resize(3 * kept);
 	for (size_t i = 0; i < comps.size(); ++i) stats.body_component_count += comps[i].keep;
 	stats.body_triangles = uint32_t(mesh.triangle_count());
 
-	// Bounding box of the body; open edges (used by one triangle) of the body.
+	// Bounding box of the body (over its vertices: the hole fills below add none); open edges (used by one triangle)
+	// of the body.
+	if (!list_used_vertices(mesh)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	mesh.bbox_min = Vec3(DBL_MAX, DBL_MAX, DBL_MAX);
 	mesh.bbox_max = -mesh.bbox_min;
-	Buf<uint64_t> edges(arena);
-	if (!edges.reserve(mesh.triangles.size())) return SKELFIT_ERROR_OUT_OF_MEMORY;
-	for (size_t t = 0; t < mesh.triangle_count(); ++t)
-		for (int k = 0; k < 3; ++k) {
-			uint32_t a = mesh.triangles[t * 3 + size_t(k)], b = mesh.triangles[t * 3 + size_t((k + 1) % 3)];
-			edges.push_back((uint64_t(std::min(a, b)) << 32) | std::max(a, b));
-			Vec3 p = mesh.vertices[a];
-			for (int ax = 0; ax < 3; ++ax) {
-				mesh.bbox_min[ax] = std::min(mesh.bbox_min[ax], p[ax]);
-				mesh.bbox_max[ax] = std::max(mesh.bbox_max[ax], p[ax]);
-			}
+	for (uint32_t v : mesh.used) {
+		Vec3 p = mesh.vertices[v];
+		for (int ax = 0; ax < 3; ++ax) {
+			mesh.bbox_min[ax] = std::min(mesh.bbox_min[ax], p[ax]);
+			mesh.bbox_max[ax] = std::max(mesh.bbox_max[ax], p[ax]);
 		}
+	}
+	Buf<OpenEdge> open(arena);
+	// The edges grouped before serve while the body has all those triangles (in the same order): nothing dropped.
+	bool regroup = mesh.triangle_count() != grouped;
 	auto count_open = [&]() {
-		std::sort(edges.begin(), edges.end());
-		stats.open_edges = 0;
+		const uint32_t* t = mesh.triangles.data;
+		if ((regroup && !group_edges(t, mesh.triangle_count(), mesh.vertices.size(), edge_start, edges)) ||
+		    !open_edges_of(t, mesh.vertices.size(), edge_start, edges, open))
+			return false;
+		regroup = true;
+		stats.open_edges = uint32_t(open.size());
 		mesh.on_rim = Buf<uint8_t>(arena);
-		for (size_t i = 0; i < edges.size();) {
-			size_t j = i;
-			while (j < edges.size() && edges[j] == edges[i]) ++j;
-			if (j - i == 1) {
-				++stats.open_edges;
-				if (mesh.on_rim.empty()) {
-					if (!mesh.on_rim.resize(mesh.vertices.size())) return;
-					for (size_t v = 0; v < mesh.on_rim.size(); ++v) mesh.on_rim[v] = 0;
-				}
-				mesh.on_rim[size_t(edges[i] >> 32)] = mesh.on_rim[size_t(edges[i] & 0xffffffffu)] = 1;
-			}
-			i = j;
-		}
+		if (open.empty()) return true;
+		if (!mesh.on_rim.resize(mesh.vertices.size())) return false;
+		memset(mesh.on_rim.data, 0, mesh.on_rim.size());
+		for (const OpenEdge& e : open) mesh.on_rim[e.from] = mesh.on_rim[e.to] = 1;
+		return true;
 	};
-	count_open();
-	if (arena.failed) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	if (!count_open()) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	// Holes: the small ones are closed (closed meshes skip this), then the open edges counted again.
 	if (stats.open_edges > 0) {
 		size_t before = mesh.triangle_count();
-		if (!fill_small_holes(arena, mesh, diag, stats)) return SKELFIT_ERROR_OUT_OF_MEMORY;
-		for (size_t t = before; t < mesh.triangle_count(); ++t)
-			for (int k = 0; k < 3; ++k) {
-				uint32_t a = mesh.triangles[t * 3 + size_t(k)], b = mesh.triangles[t * 3 + size_t((k + 1) % 3)];
-				edges.push_back((uint64_t(std::min(a, b)) << 32) | std::max(a, b));
-			}
-		if (arena.failed) return SKELFIT_ERROR_OUT_OF_MEMORY;
-		if (mesh.triangle_count() > before) count_open();
-		if (arena.failed) return SKELFIT_ERROR_OUT_OF_MEMORY;
+		if (!fill_small_holes(arena, mesh, open, diag, stats)) return SKELFIT_ERROR_OUT_OF_MEMORY;
+		if (mesh.triangle_count() > before && !count_open()) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	}
 	mesh.diagonal = length(mesh.bbox_max - mesh.bbox_min);
 	if (!(mesh.diagonal > 0)) return SKELFIT_ERROR_EMPTY_MESH;
+	// The body's parts are whole components (the hole fills close loops within one): their roots, the least vertex of
+	// each as unite makes it, are those of the components.
+	mesh.part_root = Buf<uint32_t>(arena);
+	if (!mesh.part_root.grow(mesh.vertices.size())) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	for (size_t v = 0; v < mesh.vertices.size(); ++v) mesh.part_root[v] = uint32_t(v);
+	for (uint32_t v : mesh.used) mesh.part_root[v] = uf.find(v);
 	return SKELFIT_OK;
 }
 
@@ -1633,6 +1778,7 @@ struct Section {
 	Buf<Loop> loops;
 	uint32_t blob_count = 0;
 	size_t cluster_work = 0; // candidates, loop edges and edge pairs cluster_loops looked at (its cost)
+	bool shapes = true;      // false: the loops' axes, diameters and areas are not measured (a stage that reads none)
 	explicit Section(Arena& a) : points(a), loops(a) {}
 	void clear() {
 		points.clear();
@@ -1681,16 +1827,11 @@ struct SphereCut {
 struct CutSegment {
 	uint64_t key[2];
 	Vec3 p[2];
-};
-struct KeyRef {
-	uint64_t key;
-	uint32_t ref; // segment * 2 + end
-	bool operator<(const KeyRef& o) const {
-		return key != o.key ? key < o.key : ref < o.ref;
-	}
+	uint32_t t; // the triangle it crosses
 };
 
-static void measure_loop(const Vec3* q, Loop& loop) {
+// Measures a loop: box, perimeter and centroid; with `shape`, also its principal axes, diameters and area.
+static void measure_loop(const Vec3* q, Loop& loop, bool shape = true) {
 	size_t m = loop.count;
 	size_t segs = loop.closed ? m : (m > 0 ? m - 1 : 0);
 	double total = 0;
@@ -1720,15 +1861,19 @@ static void measure_loop(const Vec3* q, Loop& loop) {
 	}
 	c = c * (1 / total);
 	loop.centroid = c;
+	if (!shape) return;
 	// Second moment of the wire: for a segment a->b, integral of p p^T = L ((aa' + bb') / 3 + (ab' + ba') / 6).
 	Mat3 cov;
 	for (size_t i = 0; i < segs; ++i) {
 		Vec3 a = q[i] - c, b = q[(i + 1) % m] - c;
 		double l = distance(a, b) / total;
 		for (int u = 0; u < 3; ++u)
-			for (int v = 0; v < 3; ++v)
+			for (int v = u; v < 3; ++v)
 				cov.m[u][v] += l * ((a[u] * a[v] + b[u] * b[v]) / 3 + (a[u] * b[v] + b[u] * a[v]) / 6);
 	}
+	// The lower half equals the upper bit for bit (the same products and sums, commuted).
+	for (int u = 1; u < 3; ++u)
+		for (int v = 0; v < u; ++v) cov.m[u][v] = cov.m[v][u];
 	Eigen3 e = eigen_symmetric3(cov);
 	for (int k = 0; k < 3; ++k) loop.axis[k] = e.vectors[k];
 	for (int k = 0; k < 2; ++k) {
@@ -1746,55 +1891,77 @@ static void measure_loop(const Vec3* q, Loop& loop) {
 	loop.area = 0.5 * fabs(area);
 }
 
-// Cuts the triangles `tris` (all triangles when tris == nullptr) of `mesh` with the surface `cut` and links the
-// crossing segments by their shared mesh edges into loops (closed) or chains (open, at mesh holes).
-// Non-manifold edges (more than two triangles) pair up in a fixed order. Appends to `out`.
+// The segment where `cut` crosses triangle t of `mesh`, from its values f at the corners id; false where it does not.
 template <typename Cut>
-static bool section_mesh(Arena& arena, const Mesh& mesh, const uint32_t* tris, size_t tri_count, const Cut& cut,
-                         Section& out) {
-	Buf<CutSegment> segs(arena);
-	size_t n = tris ? tri_count : mesh.triangle_count();
-	for (size_t k = 0; k < n; ++k) {
-		size_t t = tris ? tris[k] : k;
-		uint32_t id[3] = {mesh.triangles[t * 3], mesh.triangles[t * 3 + 1], mesh.triangles[t * 3 + 2]};
-		Vec3 p[3] = {mesh.vertices[id[0]], mesh.vertices[id[1]], mesh.vertices[id[2]]};
-		double f[3] = {cut.value(p[0]), cut.value(p[1]), cut.value(p[2])};
-		bool pos[3] = {f[0] >= 0, f[1] >= 0, f[2] >= 0};
-		if (pos[0] == pos[1] && pos[1] == pos[2]) continue;
-		CutSegment s;
-		int e = 0;
-		for (int j = 0; j < 3 && e < 2; ++j) {
-			int a = j, b = (j + 1) % 3;
-			if (pos[a] == pos[b]) continue;
-			// Canonical edge direction (smaller vertex id first) so both triangles compute the same bits.
-			if (id[a] > id[b]) std::swap(a, b);
-			s.key[e] = (uint64_t(id[a]) << 32) | id[b];
-			s.p[e] = cut.crossing(p[a], f[a], p[b], f[b]);
-			++e;
-		}
-		if (!segs.push_back(s)) return false;
+inline bool segment_of(const Mesh& mesh, size_t t, const uint32_t* id, const double* f, const Cut& cut, CutSegment& s) {
+	bool pos[3] = {f[0] >= 0, f[1] >= 0, f[2] >= 0};
+	if (pos[0] == pos[1] && pos[1] == pos[2]) return false;
+	int e = 0;
+	for (int j = 0; j < 3 && e < 2; ++j) {
+		int a = j, b = (j + 1) % 3;
+		if (pos[a] == pos[b]) continue;
+		// Canonical edge direction (smaller vertex id first) so both triangles compute the same bits.
+		if (id[a] > id[b]) std::swap(a, b);
+		s.key[e] = (uint64_t(id[a]) << 32) | id[b];
+		s.p[e] = cut.crossing(mesh.vertices[id[a]], f[a], mesh.vertices[id[b]], f[b]);
+		++e;
 	}
+	s.t = uint32_t(t);
+	return true;
+}
+
+// The segment where `cut` crosses triangle t of `mesh`; false where it does not.
+template <typename Cut>
+inline bool cut_triangle(const Mesh& mesh, size_t t, const Cut& cut, CutSegment& s) {
+	uint32_t id[3] = {mesh.triangles[t * 3], mesh.triangles[t * 3 + 1], mesh.triangles[t * 3 + 2]};
+	double f[3] = {cut.value(mesh.vertices[id[0]]), cut.value(mesh.vertices[id[1]]), cut.value(mesh.vertices[id[2]])};
+	return segment_of(mesh, t, id, f, cut, s);
+}
+
+// The crossings of a plane with the triangles `keep` accepts, in triangle order, through mesh.cut_index (below).
+template <typename Keep>
+static bool indexed_crossings(const Mesh& mesh, const PlaneCut& cut, Keep keep, Buf<CutSegment>& segs);
+// Other surfaces have no index: every triangle is visited.
+template <typename Cut, typename Keep>
+static bool indexed_crossings(const Mesh&, const Cut&, Keep, Buf<CutSegment>&) {
+	return false;
+}
+
+// Links crossing segments, in triangle order, by their shared mesh edges into loops (closed) or chains (open, at
+// mesh holes). Non-manifold edges (more than two triangles) pair up in a fixed order. Appends to `out`.
+static bool link_segments(Arena& arena, const Buf<CutSegment>& segs, Section& out) {
 	size_t ns = segs.size();
 	if (ns == 0) return true;
-	Buf<KeyRef> refs(arena);
+	// The segments' ends (ref = segment * 2 + end) pair up by mesh edge in ref order: an edge's first end with its
+	// second, its third with its fourth (a non-manifold edge). A table of the edge keys + 1 (open addressing, at least
+	// twice as many slots as ends, 0 an empty slot) holds each edge's end still unpaired.
+	struct Slot {
+		uint64_t key;
+		uint32_t open;
+	};
+	size_t bits = 4;
+	while ((size_t(1) << bits) < 4 * ns) ++bits;
+	const size_t mask = (size_t(1) << bits) - 1;
+	Buf<Slot> table(arena);
 	Buf<uint32_t> partner(arena);
 	Buf<uint8_t> visited(arena);
-	if (!refs.resize(ns * 2) || !partner.resize(ns * 2) || !visited.resize(ns)) return false;
-	for (size_t i = 0; i < ns; ++i)
-		for (int e = 0; e < 2; ++e) {
-			refs[i * 2 + size_t(e)].key = segs[i].key[e];
-			refs[i * 2 + size_t(e)].ref = uint32_t(i * 2 + size_t(e));
+	if (!table.resize(mask + 1) || !partner.grow(ns * 2) || !visited.resize(ns)) return false;
+	for (size_t r = 0; r < ns * 2; ++r) {
+		partner[r] = UINT32_MAX;
+		uint64_t key = segs[r / 2].key[r % 2] + 1; // below 2^64 - 1: the lower vertex is less than the upper
+		size_t h = size_t((key * 0x9E3779B97F4A7C15ull) >> (64 - bits));
+		while (table[h].key != 0 && table[h].key != key) h = (h + 1) & mask;
+		Slot& slot = table[h];
+		if (slot.key == 0) {
+			slot.key = key;
+			slot.open = uint32_t(r);
+		} else if (slot.open == UINT32_MAX) {
+			slot.open = uint32_t(r);
+		} else {
+			partner[r] = slot.open;
+			partner[slot.open] = uint32_t(r);
+			slot.open = UINT32_MAX;
 		}
-	std::sort(refs.begin(), refs.end());
-	for (size_t i = 0; i < ns * 2; ++i) partner[i] = UINT32_MAX;
-	for (size_t i = 0; i < refs.size();) {
-		size_t j = i;
-		while (j < refs.size() && refs[j].key == refs[i].key) ++j;
-		for (size_t k = i; k + 1 < j; k += 2) {
-			partner[refs[k].ref] = refs[k + 1].ref;
-			partner[refs[k + 1].ref] = refs[k].ref;
-		}
-		i = j;
 	}
 	// Walk open chains first (they start at an unpaired end), then the closed loops.
 	for (int pass = 0; pass < 2; ++pass) {
@@ -1833,18 +2000,51 @@ static bool section_mesh(Arena& arena, const Mesh& mesh, const uint32_t* tris, s
 			if (arena.failed) return false;
 			loop.count = uint32_t(out.points.size() - loop.first);
 			loop.closed = closed;
-			measure_loop(out.points.data + loop.first, loop);
+			measure_loop(out.points.data + loop.first, loop, out.shapes);
 			if (!out.loops.push_back(loop)) return false;
 		}
 	}
 	return !arena.failed;
 }
 
+// Cuts the triangles `tris` (all triangles when tris == nullptr) of `mesh` with the surface `cut` and links the
+// crossing segments into loops and chains (link_segments). A plane cut of all triangles visits only the cells of
+// mesh.cut_index it crosses, when there is one; the section is the same.
+template <typename Cut>
+static bool section_mesh(Arena& arena, const Mesh& mesh, const uint32_t* tris, size_t tri_count, const Cut& cut,
+                         Section& out) {
+	Buf<CutSegment> segs(arena);
+	auto all = [](size_t) { return true; };
+	if (tris || !mesh.cut_index || !indexed_crossings(mesh, cut, all, segs)) {
+		if (arena.failed) return false;
+		segs.clear();
+		size_t n = tris ? tri_count : mesh.triangle_count();
+		CutSegment s;
+		for (size_t k = 0; k < n; ++k)
+			if (cut_triangle(mesh, tris ? tris[k] : k, cut, s) && !segs.push_back(s)) return false;
+	}
+	return link_segments(arena, segs, out);
+}
+
+// A plane cut of the triangles `keep` accepts (keep(t) for triangle t), as section_mesh of their list would give.
+template <typename Keep>
+static bool section_mesh_where(Arena& arena, const Mesh& mesh, const PlaneCut& cut, Keep keep, Section& out) {
+	Buf<CutSegment> segs(arena);
+	if (!mesh.cut_index || !indexed_crossings(mesh, cut, keep, segs)) {
+		if (arena.failed) return false;
+		segs.clear();
+		CutSegment s;
+		for (size_t t = 0; t < mesh.triangle_count(); ++t)
+			if (keep(t) && cut_triangle(mesh, t, cut, s) && !segs.push_back(s)) return false;
+	}
+	return link_segments(arena, segs, out);
+}
+
 // Compressed bucket lists (CSR), shared by the slicing indices and cluster_loops: visit(t, emit) calls emit(b) for
 // every bucket b that item t belongs to; afterwards the items of bucket b are items[start[b] .. start[b + 1]).
 template <typename Visit>
 static bool build_buckets(size_t buckets, size_t item_count, Visit visit, Buf<uint32_t>& start, Buf<uint32_t>& items) {
-	if (!start.resize(buckets + 1)) return false;
+	if (!start.grow(buckets + 1)) return false;
 	memset(start.data, 0, start.size() * sizeof(uint32_t));
 	for (size_t t = 0; t < item_count; ++t) visit(t, [&](size_t b) { start[b]++; });
 	uint32_t sum = 0;
@@ -1853,7 +2053,7 @@ static bool build_buckets(size_t buckets, size_t item_count, Visit visit, Buf<ui
 		start[b] = sum;
 		sum += c;
 	}
-	if (!items.resize(sum)) return false;
+	if (!items.grow(sum)) return false;
 	for (size_t t = 0; t < item_count; ++t) visit(t, [&](size_t b) { items[start[b]++] = uint32_t(t); });
 	for (size_t b = buckets; b > 0; --b) start[b] = start[b - 1];
 	start[0] = 0;
@@ -2105,51 +2305,300 @@ static void blobs_of(const Section& s, Blob* out, uint32_t capacity) {
 
 // Slicing index for many parallel planes along one axis: triangles bucketed by their extent along the axis,
 // so that a plane at height h only visits the triangles of h's bucket (each triangle is in every bucket its
-// extent touches). Build O(n), query O(bucket).
+// extent touches; one across more than kMaxBuckets is in `large`, which every plane visits). Build O(n), query
+// O(bucket).
 struct AxisIndex {
 	Vec3 axis;
 	double lo = 0, hi = 0, bucket_size = 1;
 	uint32_t buckets = 0;
 	Buf<uint32_t> start; // CSR: triangles of bucket b are items[start[b] .. start[b + 1])
 	Buf<uint32_t> items;
-	explicit AxisIndex(Arena& a) : start(a), items(a) {}
+	Buf<uint32_t> large; // triangles across more than kMaxBuckets buckets (spikes), visited by every plane
+	Buf<double> height;  // per vertex, dot(vertex, axis): a plane's values at the corners without their positions
+	static const uint32_t kMaxBuckets = 64;
+	explicit AxisIndex(Arena& a) : start(a), items(a), large(a), height(a) {}
 
 	bool build(const Mesh& m, Vec3 axis_) {
 		axis = axis_;
-		size_t n = m.triangle_count();
+		const size_t n = m.triangle_count();
+		Arena& arena = *start.arena;
+		Buf<uint64_t> range(arena); // per triangle: its first and last bucket
+		if (!height.grow(m.vertices.size()) || !range.grow(n)) return false;
+		for (size_t v = 0; v < m.vertices.size(); ++v) height[v] = dot(m.vertices[v], axis);
 		lo = DBL_MAX;
 		hi = -DBL_MAX;
 		// The range of the body's triangles (not of unused vertices or dropped parts).
-		for (size_t i = 0; i < m.triangles.size(); ++i) {
-			double h = dot(m.vertices[m.triangles[i]], axis);
-			lo = std::min(lo, h);
-			hi = std::max(hi, h);
+		for (uint32_t v : m.used) {
+			lo = std::min(lo, height[v]);
+			hi = std::max(hi, height[v]);
 		}
-		buckets = uint32_t(std::min<size_t>(4096, std::max<size_t>(16, n / 8)));
-		bucket_size = std::max((hi - lo) / buckets, 1e-300);
-		return build_buckets(
-		    buckets, n,
-		    [&](size_t t, auto emit) {
-			    double a = dot(m.corner(t, 0), axis), b = dot(m.corner(t, 1), axis), c = dot(m.corner(t, 2), axis);
-			    uint32_t b0 = bucket_of(std::min(a, std::min(b, c))), b1 = bucket_of(std::max(a, std::max(b, c)));
-			    for (uint32_t k = b0; k <= b1; ++k) emit(k);
-		    },
-		    start, items);
+		// Buckets half the triangles' mean extent along the axis (from up to 4096 spread over the list): a triangle
+		// lies in about three, and a plane visits about twice the triangles it cuts.
+		auto extent = [&](size_t t, double& a, double& b) {
+			double h0 = height[m.triangles[3 * t]], h1 = height[m.triangles[3 * t + 1]],
+			       h2 = height[m.triangles[3 * t + 2]];
+			a = std::min(h0, std::min(h1, h2));
+			b = std::max(h0, std::max(h1, h2));
+		};
+		double mean = 0, a, b;
+		size_t samples = std::min<size_t>(n, 4096);
+		for (size_t i = 0; i < samples; ++i) {
+			extent(i * n / samples, a, b);
+			mean += (b - a) / double(samples);
+		}
+		double span = n ? hi - lo : 0;
+		double size = std::max(0.5 * mean, span / 65536);
+		buckets = size > 0 ? uint32_t(std::min(65536.0, std::max(1.0, ceil(span / size)))) : 1;
+		bucket_size = std::max(span / buckets, 1e-300);
+		if (!start.grow(size_t(buckets) + 1)) return false;
+		memset(start.data, 0, start.size() * sizeof(uint32_t));
+		large.clear();
+		uint64_t sum = 0;
+		for (size_t t = 0; t < n; ++t) {
+			extent(t, a, b);
+			uint32_t b0 = bucket_of(a), b1 = bucket_of(b);
+			range[t] = uint64_t(b0) | uint64_t(b1) << 32;
+			if (b1 - b0 >= kMaxBuckets || sum + (b1 - b0 + 1) > UINT32_MAX) {
+				if (!large.push_back(uint32_t(t))) return false;
+				range[t] = 1; // first > last: in no bucket
+				continue;
+			}
+			sum += b1 - b0 + 1;
+			for (uint32_t k = b0; k <= b1; ++k) ++start[k];
+		}
+		sum = 0;
+		for (size_t k = 0; k <= buckets; ++k) {
+			uint32_t c = start[k];
+			start[k] = uint32_t(sum);
+			sum += c;
+		}
+		if (!items.grow(size_t(sum))) return false;
+		for (size_t t = 0; t < n; ++t)
+			for (uint32_t k = uint32_t(range[t]); k <= uint32_t(range[t] >> 32); ++k) items[start[k]++] = uint32_t(t);
+		for (size_t k = buckets; k > 0; --k) start[k] = start[k - 1];
+		start[0] = 0;
+		return true;
 	}
 	uint32_t bucket_of(double h) const {
 		double f = (h - lo) / bucket_size;
 		if (!(f > 0)) return 0;
 		return uint32_t(std::min<double>(f, buckets - 1));
 	}
-	// Plane section perpendicular to the axis at height h.
+	// Plane section perpendicular to the axis at height h: the triangles of h's bucket and the large ones, merged in
+	// triangle order.
 	bool section(Arena& arena, const Mesh& m, double h, Section& out) const {
 		uint32_t b = bucket_of(h);
 		PlaneCut cut{axis, h};
-		if (!section_mesh(arena, m, items.data + start[b], start[b + 1] - start[b], cut, out)) return false;
+		Buf<CutSegment> segs(arena);
+		CutSegment s;
+		const uint32_t *p = items.data + start[b], *p_end = items.data + start[b + 1];
+		const uint32_t *q = large.begin(), *q_end = large.end();
+		while (p != p_end || q != q_end) {
+			uint32_t t = q == q_end || (p != p_end && *p < *q) ? *p++ : *q++;
+			// The plane's values dot(axis, p) - h, as cut.value gives them.
+			const uint32_t* id = m.triangles.data + 3 * size_t(t);
+			double f[3] = {height[id[0]] - h, height[id[1]] - h, height[id[2]] - h};
+			if (segment_of(m, t, id, f, cut, s) && !segs.push_back(s)) return false;
+		}
+		if (!link_segments(arena, segs, out)) return false;
 		cluster_loops(arena, out, axis);
 		return !arena.failed;
 	}
 };
+
+// Whether the ray o + s d (s > 0) meets triangle t of `m` (Moller-Trumbore).
+inline bool ray_meets(const Mesh& m, size_t t, Vec3 o, Vec3 d) {
+	Vec3 a = m.corner(t, 0), e1 = m.corner(t, 1) - a, e2 = m.corner(t, 2) - a, q = cross(d, e2);
+	double det = dot(e1, q);
+	if (fabs(det) < 1e-300) return false;
+	Vec3 sa = o - a, r = cross(sa, e1);
+	double u = dot(sa, q) / det, v = dot(d, r) / det;
+	return u >= 0 && v >= 0 && u + v <= 1 && dot(e2, r) / det > 0;
+}
+
+// Uniform grid of the triangles for plane sections in any direction: a plane visits the triangles of the cells it
+// crosses. Cells are four times the triangles' mean extent (a plane's cells hold a few times the triangles it
+// cuts), or larger where there would be more cells than triangles. A triangle is listed in every cell its bounding
+// box overlaps; one that would be listed in more than kMaxCells (a spike, a long sliver) is in `large`, which every
+// plane visits. Build O(n), a plane O(cells it crosses + their triangles).
+struct CutIndex {
+	static const int kMaxCells = 64;
+	Vec3 lo;
+	double cell = 1;
+	int n[3] = {1, 1, 1};
+	Buf<uint32_t> start, items, large; // CSR: triangles of cell c are items[start[c] .. start[c + 1])
+	mutable size_t visited = 0;        // the triangles the last plane visited (its cost)
+	explicit CutIndex(Arena& a) : start(a), items(a), large(a) {}
+
+	double inv_cell = 1;
+	int index(double v, int k) const {
+		double f = floor((v - lo[k]) * inv_cell);
+		return f < 0 ? 0 : f > n[k] - 1 ? n[k] - 1 : int(f);
+	}
+	size_t id(int x, int y, int z) const {
+		return (size_t(z) * size_t(n[1]) + size_t(y)) * size_t(n[0]) + size_t(x);
+	}
+	bool build(Arena& arena, const Mesh& m) {
+		const size_t nt = m.triangle_count();
+		lo = m.bbox_min;
+		Vec3 ext = m.bbox_max - m.bbox_min;
+		// The mean extent from up to 4096 triangles spread over the list (the cell size steers only the speed).
+		double mean = 0;
+		size_t samples = std::min<size_t>(nt, 4096);
+		for (size_t i = 0; i < samples; ++i) {
+			size_t t = i * nt / samples;
+			Vec3 a = m.corner(t, 0), b = m.corner(t, 1), c = m.corner(t, 2);
+			double e = 0;
+			for (int k = 0; k < 3; ++k)
+				e = std::max(e, std::max(a[k], std::max(b[k], c[k])) - std::min(a[k], std::min(b[k], c[k])));
+			mean += e;
+		}
+		mean = samples ? mean / double(samples) : 0;
+		double volume = std::max(ext.x, 1e-9 * m.diagonal) * std::max(ext.y, 1e-9 * m.diagonal) *
+		                std::max(ext.z, 1e-9 * m.diagonal);
+		cell = std::max({4 * mean, cbrt(volume / double(std::max<size_t>(nt, 1))), 1e-300});
+		// A flat, wide body could need more than 1024 cells along an axis: then the cells grow.
+		for (int k = 0; k < 3; ++k) cell = std::max(cell, ext[k] / 1023.5);
+		inv_cell = 1 / cell;
+		for (int k = 0; k < 3; ++k) n[k] = std::min(1024, int(floor(ext[k] * inv_cell)) + 1);
+		// Each vertex's cell, 10 bits per axis (index never decreases, so a triangle's cells run from the least to the
+		// greatest of its corners' cells along each axis); each triangle's range, 10 bits per bound; the cells' counts.
+		const size_t cells = size_t(n[0]) * size_t(n[1]) * size_t(n[2]);
+		Buf<uint32_t> at(arena);
+		Buf<uint64_t> range(arena);
+		large.clear();
+		if (!at.grow(m.vertices.size()) || !range.grow(nt) || !start.grow(cells + 1)) return false;
+		for (size_t v = 0; v < m.vertices.size(); ++v) {
+			Vec3 p = m.vertices[v];
+			at[v] = uint32_t(index(p.x, 0)) | uint32_t(index(p.y, 1)) << 10 | uint32_t(index(p.z, 2)) << 20;
+		}
+		memset(start.data, 0, start.size() * sizeof(uint32_t));
+		uint64_t listed = 0;
+		for (size_t t = 0; t < nt; ++t) {
+			uint32_t a = at[m.triangles[3 * t]], b = at[m.triangles[3 * t + 1]], c = at[m.triangles[3 * t + 2]];
+			int i0[3], i1[3];
+			size_t covered = 1;
+			uint64_t r = 0;
+			for (int k = 0; k < 3; ++k) {
+				int ia = int(a >> (10 * k) & 1023), ib = int(b >> (10 * k) & 1023), ic = int(c >> (10 * k) & 1023);
+				i0[k] = std::min(ia, std::min(ib, ic));
+				i1[k] = std::max(ia, std::max(ib, ic));
+				covered *= size_t(i1[k] - i0[k] + 1);
+				r |= (uint64_t(i0[k]) | uint64_t(i1[k]) << 10) << (20 * k);
+			}
+			if (covered > size_t(kMaxCells) || listed + covered > UINT32_MAX) {
+				if (!large.push_back(uint32_t(t))) return false;
+				r = UINT64_MAX;
+			} else {
+				listed += covered;
+				for (int z = i0[2]; z <= i1[2]; ++z)
+					for (int y = i0[1]; y <= i1[1]; ++y)
+						for (int x = i0[0]; x <= i1[0]; ++x) ++start[id(x, y, z)];
+			}
+			range[t] = r;
+		}
+		uint32_t sum = 0;
+		for (size_t c = 0; c <= cells; ++c) {
+			uint32_t k = start[c];
+			start[c] = sum;
+			sum += k;
+		}
+		if (!items.grow(sum)) return false;
+		for (size_t t = 0; t < nt; ++t) {
+			uint64_t r = range[t];
+			if (r == UINT64_MAX) continue;
+			int x0 = int(r & 1023), x1 = int(r >> 10 & 1023), y0 = int(r >> 20 & 1023), y1 = int(r >> 30 & 1023),
+			    z0 = int(r >> 40 & 1023), z1 = int(r >> 50 & 1023);
+			for (int z = z0; z <= z1; ++z)
+				for (int y = y0; y <= y1; ++y)
+					for (int x = x0; x <= x1; ++x) items[start[id(x, y, z)]++] = uint32_t(t);
+		}
+		for (size_t c = cells; c > 0; --c) start[c] = start[c - 1];
+		start[0] = 0;
+		return true;
+	}
+
+	// Whether the ray o + s d (s > 0) meets a triangle: the large ones, then the cells along the ray (3D DDA) until a
+	// hit or the ray leaves the grid. `o` must lie in the mesh's box. A triangle the ray meets is listed in the
+	// cell where it does, so the answer is that of a test of every triangle.
+	bool ray_hits(const Mesh& m, Vec3 o, Vec3 d) const {
+		for (uint32_t t : large)
+			if (ray_meets(m, t, o, d)) return true;
+		int c[3], step[3];
+		double next[3], delta[3];
+		for (int k = 0; k < 3; ++k) {
+			c[k] = index(o[k], k);
+			step[k] = d[k] > 0 ? 1 : -1;
+			double edge = lo[k] + cell * (c[k] + (d[k] > 0 ? 1 : 0));
+			next[k] = d[k] != 0 ? (edge - o[k]) / d[k] : DBL_MAX;
+			delta[k] = d[k] != 0 ? cell / fabs(d[k]) : DBL_MAX;
+		}
+		for (;;) {
+			size_t cid = id(c[0], c[1], c[2]);
+			for (uint32_t k = start[cid]; k < start[cid + 1]; ++k)
+				if (ray_meets(m, items[k], o, d)) return true;
+			int k = next[0] < next[1] ? (next[0] < next[2] ? 0 : 2) : (next[1] < next[2] ? 1 : 2);
+			c[k] += step[k];
+			if (c[k] < 0 || c[k] >= n[k]) return false;
+			next[k] += delta[k];
+		}
+	}
+
+	// The crossings of the plane with the triangles keep(t) accepts, in triangle order. A crossing triangle has a
+	// point within rounding of the plane inside its box, so in one of its cells; the cells within a margin of the
+	// plane (far above the rounding of the plane's values) are visited.
+	template <typename Keep>
+	bool crossings(const Mesh& m, const PlaneCut& cut, Keep keep, Buf<CutSegment>& out) const {
+		out.clear();
+		visited = 0;
+		const Vec3 nrm = cut.normal;
+		// The columns run along the axis nearest the normal (c); a, b span the grid across it.
+		int c = 0;
+		for (int k = 1; k < 3; ++k)
+			if (fabs(nrm[k]) > fabs(nrm[c])) c = k;
+		const int a = (c + 1) % 3, b = (c + 2) % 3;
+		if (!(fabs(nrm[c]) > 0)) return false;
+		double scale = fabs(cut.offset);
+		for (int k = 0; k < 3; ++k) scale += fabs(nrm[k]) * (fabs(lo[k]) + cell * n[k]);
+		const double margin = 1e-9 * scale + 1e-6 * cell;
+		const double half = 0.5 * cell * (fabs(nrm[a]) + fabs(nrm[b])) + margin;
+		CutSegment s;
+		int at[3];
+		for (at[b] = 0; at[b] < n[b]; ++at[b])
+			for (at[a] = 0; at[a] < n[a]; ++at[a]) {
+				// Along c, the plane over this column's cross-section lies within [v0, v1].
+				double r =
+				    cut.offset - nrm[a] * (lo[a] + (at[a] + 0.5) * cell) - nrm[b] * (lo[b] + (at[b] + 0.5) * cell);
+				double v0 = (r - half) / nrm[c], v1 = (r + half) / nrm[c];
+				if (v0 > v1) std::swap(v0, v1);
+				double f0 = floor((v0 - lo[c]) * inv_cell), f1 = floor((v1 - lo[c]) * inv_cell);
+				if (f1 < 0 || f0 > n[c] - 1) continue;
+				int k0 = f0 < 0 ? 0 : int(f0), k1 = f1 > n[c] - 1 ? n[c] - 1 : int(f1);
+				for (at[c] = k0; at[c] <= k1; ++at[c]) {
+					size_t cid = id(at[0], at[1], at[2]);
+					visited += start[cid + 1] - start[cid];
+					for (uint32_t k = start[cid]; k < start[cid + 1]; ++k)
+						if (cut_triangle(m, items[k], cut, s) && keep(size_t(items[k])) && !out.push_back(s))
+							return false;
+				}
+			}
+		visited += large.size();
+		for (uint32_t t : large)
+			if (cut_triangle(m, t, cut, s) && keep(size_t(t)) && !out.push_back(s)) return false;
+		// Triangle order, each once (a triangle in several of the cells came once from each).
+		std::sort(out.begin(), out.end(), [](const CutSegment& x, const CutSegment& y) { return x.t < y.t; });
+		size_t w = 0;
+		for (size_t i = 0; i < out.size(); ++i)
+			if (w == 0 || out[i].t != out[w - 1].t) out[w++] = out[i];
+		out.count = w;
+		return true;
+	}
+};
+
+template <typename Keep>
+static bool indexed_crossings(const Mesh& mesh, const PlaneCut& cut, Keep keep, Buf<CutSegment>& segs) {
+	return mesh.cut_index->crossings(mesh, cut, keep, segs);
+}
 
 } // namespace skelfit
 
@@ -2184,24 +2633,20 @@ struct Skeleton {
 };
 
 // Area-weighted PCA of the surface (triangle centroids weighted by area): tessellation independent.
-static Pca3 surface_pca(Arena& arena, const Mesh& m) {
-	Buf<Vec3> c(arena);
-	Buf<double> w(arena);
-	size_t n = m.triangle_count();
-	if (!c.resize(n) || !w.resize(n)) return Pca3();
-	for (size_t t = 0; t < n; ++t) {
+static Pca3 surface_pca(Arena&, const Mesh& m) {
+	return pca3_of(m.triangle_count(), [&](size_t t, Vec3& c, double& w) {
 		Vec3 a = m.corner(t, 0), b = m.corner(t, 1), d = m.corner(t, 2);
-		c[t] = (a + b + d) * (1.0 / 3);
-		w[t] = 0.5 * length(cross(b - a, d - a));
-	}
-	return pca3(c.data, w.data, n);
+		c = (a + b + d) * (1.0 / 3);
+		w = 0.5 * length(cross(b - a, d - a));
+	});
 }
 
+// The range of dot(p, axis) over the vertices of the triangles.
 static void extent_along(const Mesh& m, Vec3 axis, double& lo, double& hi) {
 	lo = DBL_MAX;
 	hi = -DBL_MAX;
-	for (size_t t = 0; t < m.triangles.size(); ++t) {
-		double h = dot(m.vertices[m.triangles[t]], axis);
+	for (uint32_t v : m.used) {
+		double h = dot(m.vertices[v], axis);
 		lo = std::min(lo, h);
 		hi = std::max(hi, h);
 	}
@@ -2210,6 +2655,7 @@ static void extent_along(const Mesh& m, Vec3 axis, double& lo, double& hi) {
 // Number of blobs of a full-pass plane section, and the perimeters of the two largest.
 static uint32_t count_blobs(Arena& arena, const Mesh& m, Vec3 axis, double h, double* p0, double* p1) {
 	Section s(arena);
+	s.shapes = false; // blobs and perimeters only
 	PlaneCut cut{axis, h};
 	if (!section_mesh(arena, m, nullptr, 0, cut, s)) return 0;
 	cluster_loops(arena, s, axis);
@@ -2344,14 +2790,9 @@ static bool resting_plane_up_once(Arena& arena, const Mesh& m, Vec3 com, Vec3& u
 	if (!(H > 0)) return false;
 	Vec3 e1 = normalize(any_orthogonal(up)), e2 = cross(up, e1);
 	Buf<Vec3> q(arena); // (x, y, h) of the low points, each vertex once
-	Buf<uint8_t> seen(arena);
-	if (!seen.resize(m.vertices.size())) return false; // zeroed
 	// The low region: the vertices within 5% of H of the lowest (feet and ankles); its horizontal span bounds
 	// the distance between two points of the resting face.
-	for (size_t i = 0; i < m.triangles.size(); ++i) {
-		uint32_t k = m.triangles[i];
-		if (seen[k]) continue;
-		seen[k] = 1;
+	for (uint32_t k : m.used) {
 		Vec3 v = m.vertices[k];
 		double h = dot(v, up);
 		if (h < lo + 0.05 * H && !q.push_back(Vec3(dot(v - com, e1), dot(v - com, e2), h))) return false;
@@ -2367,6 +2808,47 @@ static bool resting_plane_up_once(Arena& arena, const Mesh& m, Vec3 com, Vec3& u
 	for (size_t i = 0; i < q.size(); ++i)
 		if (q[i].z < lo + band) q[kept++] = q[i];
 	if (kept < 3 || !q.resize(kept)) return false;
+	// The searches below take f at tilts |a|, |b| <= 1.2 tan(3 degrees) only. There, a point i lies higher than a
+	// point j at every tilt when z_i - z_j > reach (|x_i - x_j| + |y_i - y_j|) (reach a little more than that bound,
+	// plus a margin far above rounding): i is never the lowest, and is left out; f stays the same. Each point is
+	// compared with the lowest points of its and the eight neighbouring cells of a grid over (x, y).
+	{
+		const double reach = 1.25 * tan(3 * kPi / 180), s = 0.005 * H;
+		double scale = 0;
+		for (size_t i = 0; i < q.size(); ++i)
+			scale = std::max(scale, fabs(q[i].z) + reach * (fabs(q[i].x) + fabs(q[i].y)));
+		const double margin = 1e-9 * scale;
+		const int gx = std::max(1, std::min(1024, int((x1 - x0) / s) + 1)),
+		          gy = std::max(1, std::min(1024, int((y1 - y0) / s) + 1));
+		const double sx = (x1 - x0) / gx, sy = (y1 - y0) / gy;
+		auto cell_of = [&](const Vec3& p, int& cx, int& cy) {
+			cx = sx > 0 ? std::min(gx - 1, std::max(0, int((p.x - x0) / sx))) : 0;
+			cy = sy > 0 ? std::min(gy - 1, std::max(0, int((p.y - y0) / sy))) : 0;
+		};
+		Buf<uint32_t> lowest(arena); // per cell: its lowest point + 1, 0 for none
+		if (!lowest.resize(size_t(gx) * size_t(gy))) return false;
+		for (size_t i = 0; i < q.size(); ++i) {
+			int cx, cy;
+			cell_of(q[i], cx, cy);
+			uint32_t& l = lowest[size_t(cy) * size_t(gx) + size_t(cx)];
+			if (l == 0 || q[i].z < q[l - 1].z) l = uint32_t(i + 1);
+		}
+		size_t w = 0;
+		for (size_t i = 0; i < q.size(); ++i) {
+			int cx, cy;
+			cell_of(q[i], cx, cy);
+			bool below = false;
+			for (int y = std::max(0, cy - 1); y <= std::min(gy - 1, cy + 1) && !below; ++y)
+				for (int x = std::max(0, cx - 1); x <= std::min(gx - 1, cx + 1) && !below; ++x) {
+					uint32_t l = lowest[size_t(y) * size_t(gx) + size_t(x)];
+					if (l == 0 || l - 1 == i) continue;
+					const Vec3& j = q[l - 1];
+					below = q[i].z - j.z > reach * (fabs(q[i].x - j.x) + fabs(q[i].y - j.y)) + margin;
+				}
+			if (!below) q[w++] = q[i];
+		}
+		q.resize(w);
+	}
 	auto f = [&](double a, double b) {
 		double r = DBL_MAX;
 		for (size_t i = 0; i < q.size(); ++i) r = std::min(r, q[i].z - a * q[i].x - b * q[i].y);
@@ -2425,6 +2907,7 @@ struct Sweep {
 static bool run_sweep(Arena& arena, const Mesh& m, const AxisIndex& index, const Frame& f, Sweep& sweep) {
 	if (!sweep.levels.resize(kSweepLevels)) return false;
 	Section s(arena);
+	s.shapes = false; // the levels keep the blobs' centroids and perimeters only
 	ArenaBox<Blob> box(arena, 64);
 	if (!box.ok) return false;
 	Blob* tmp = box.get();
@@ -2550,13 +3033,11 @@ struct ArmTrace {
 static bool trace_arm(Arena& arena, const Mesh& m, const Frame& f, Vec3 tip, Vec3 toward, ArmTrace& out) {
 	const double H = f.height, step = kTraceStep * H;
 	// Triangles near the arm only: within 0.75 H of the tip.
-	Buf<uint32_t> tris(arena);
-	for (size_t t = 0; t < m.triangle_count(); ++t)
-		if (distance(m.corner(t, 0), tip) < 0.75 * H) tris.push_back(uint32_t(t));
-	if (arena.failed) return false;
+	auto near_arm = [&](size_t t) { return distance(m.corner(t, 0), tip) < 0.75 * H; };
 	Vec3 dir = normalize(toward - tip);
 	Vec3 pred = tip + dir * (1.2 * step);
 	Section s(arena);
+	s.shapes = false; // closed loops, perimeters and centroids only
 	out.count = 0;
 	double travelled = 0;
 	int gaps = 0;
@@ -2565,7 +3046,7 @@ static bool trace_arm(Arena& arena, const Mesh& m, const Frame& f, Vec3 tip, Vec
 	auto cut_at = [&](Vec3 p, Vec3 d, Vec3& c, double& per, double& largest) {
 		s.clear();
 		PlaneCut cut{d, dot(d, p)};
-		if (!section_mesh(arena, m, tris.data, tris.size(), cut, s)) return false;
+		if (!section_mesh_where(arena, m, cut, near_arm, s)) return false;
 		double radius = 0.06 * H;
 		Vec3 u = any_orthogonal(d), w = cross(d, u);
 		Vec2 pp = plane_coords(p, u, w);
@@ -2796,9 +3277,9 @@ struct Prealign {
 // Rough skeleton from the mesh alone (used when the caller gives none). Reads the transverse sweep from the
 // feet up: two legs -> crotch -> pelvis -> torso -> head, traces both arms from their tips, and places the
 // joints the later stages refine. Needs the up axis (hint or detected) and a front (hint or the feet).
-// Input contract: a prepared mesh. Output: frame (up/front/left, extent along up) and seeds.
-static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const Vec3* front_hint, Prealign& out,
-                        char* message, size_t message_size) {
+// Input contract: a prepared mesh. Output: frame (up/front/left, extent along up) and seeds; `index` built along up.
+static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const Vec3* front_hint, AxisIndex& index,
+                        Prealign& out, char* message, size_t message_size) {
 	Frame& f = out.frame;
 	if (up_hint) {
 		f.up = *up_hint;
@@ -2816,7 +3297,6 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 	extent_along(m, f.up, f.h_min, f.h_max);
 	f.height = f.h_max - f.h_min;
 	const double H = f.height;
-	AxisIndex index(arena);
 	if (!index.build(m, f.up)) return SKELFIT_ERROR_OUT_OF_MEMORY;
 	Sweep sw(arena);
 	if (!run_sweep(arena, m, index, f, sw)) return SKELFIT_ERROR_OUT_OF_MEMORY;
@@ -2873,8 +3353,8 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 		double fmin = DBL_MAX, fmax = -DBL_MAX;
 		double f_centre = dot(fb.centroid, f.front), l_centre = dot(fb.centroid, f.left);
 		Buf<Vec2> low(arena); // (front, left) of the corners below 3% of H around this foot, for both passes
-		for (size_t q = 0; q < m.triangles.size(); ++q) {
-			Vec3 p = m.vertices[m.triangles[q]];
+		for (uint32_t v : m.used) {
+			Vec3 p = m.vertices[v];
 			if (dot(p, f.up) - f.h_min > 0.03 * H || fabs(dot(p, f.left) - l_centre) > 0.06 * H) continue;
 			double e = dot(p, f.front);
 			if (!low.push_back(Vec2(e, dot(p, f.left)))) return SKELFIT_ERROR_OUT_OF_MEMORY;
@@ -2936,14 +3416,23 @@ static int32_t prealign(Arena& arena, const Mesh& m, const Vec3* up_hint, const 
 		double sgn = k == 0 ? 1.0 : -1.0;
 		Vec3 tip;
 		double best = -DBL_MAX;
-		for (size_t t = 0; t < m.triangles.size(); ++t) {
-			Vec3 v = m.vertices[m.triangles[t]];
-			double h = dot(v, f.up) - f.h_min;
-			if (h < h_crotch) continue; // hands hang above the crotch from A- to T-pose
-			double lat = sgn * dot(v - pc, f.left);
-			if (lat > best) {
-				best = lat;
-				tip = v;
+		// The most lateral vertex above the crotch; of several as lateral, the first corner in triangle order.
+		int tied = 0;
+		for (int pass = 0; pass < 2 && tied != 1; ++pass) {
+			const size_t n = pass == 0 ? m.used.size() : m.triangles.size();
+			best = -DBL_MAX;
+			for (size_t i = 0; i < n; ++i) {
+				Vec3 v = m.vertices[pass == 0 ? m.used[i] : m.triangles[i]];
+				double h = dot(v, f.up) - f.h_min;
+				if (h < h_crotch) continue; // hands hang above the crotch from A- to T-pose
+				double lat = sgn * dot(v - pc, f.left);
+				if (lat > best) {
+					best = lat;
+					tip = v;
+					tied = 1;
+				} else if (lat == best) {
+					++tied;
+				}
 			}
 		}
 		ArmTrace& tr = traces[0];
@@ -3093,36 +3582,33 @@ static bool head_covers(Arena& arena, const Mesh& m, const Frame& f, Vec3 neck, 
 		covering[v] = crossed[v] = 0;
 		lowest[v] = DBL_MAX;
 	}
-	for (size_t t = 0; t < n; ++t) {
-		uint32_t r = uf.find(m.triangles[3 * t]);
-		for (int k = 0; k < 3; ++k) lowest[r] = std::min(lowest[r], dot(m.corner(t, k), f.up));
+	// Each part's lowest point, over its vertices (a triangle's corners are in its part).
+	for (uint32_t v : m.used) {
+		uint32_t r = uf.find(v);
+		lowest[r] = std::min(lowest[r], dot(m.vertices[v], f.up));
 	}
 	const double reach = 0.02 * f.height, nu = dot(neck, f.left), nw = dot(neck, f.front);
-	// The triangles above the shoulders near the bundle.
-	Buf<uint32_t> near(arena);
+	// The triangles above the shoulders near the bundle (`near`), and those within 0.15 H of the neck's axis
+	// (`around`, the head's surroundings, not the arms): how far from the axis a part reaches at height h comes
+	// from its triangles there that cross that height.
+	Buf<uint32_t> near(arena), around(arena);
 	for (size_t t = 0; t < n; ++t) {
-		double ulo = DBL_MAX, uhi = -DBL_MAX, wlo = DBL_MAX, whi = -DBL_MAX, hhi = -DBL_MAX;
+		double ulo = DBL_MAX, uhi = -DBL_MAX, wlo = DBL_MAX, whi = -DBL_MAX, hhi = -DBL_MAX, r = DBL_MAX;
+		for (int k = 0; k < 3; ++k) {
+			Vec3 c = m.corner(t, k);
+			hhi = std::max(hhi, dot(c, f.up));
+		}
+		if (!(hhi > h_shoulders)) continue;
 		for (int k = 0; k < 3; ++k) {
 			Vec3 c = m.corner(t, k);
 			double u = dot(c, f.left) - nu, w = dot(c, f.front) - nw;
 			ulo = std::min(ulo, u), uhi = std::max(uhi, u), wlo = std::min(wlo, w), whi = std::max(whi, w);
-			hhi = std::max(hhi, dot(c, f.up));
-		}
-		if (hhi > h_shoulders && uhi >= -1.01 * reach && ulo <= 1.01 * reach && whi >= -1.01 * reach &&
-		    wlo <= 1.01 * reach && !near.push_back(uint32_t(t)))
-			return false;
-	}
-	// How far from the neck's axis a part reaches at height h (within 0.15 H of the axis: the head's
-	// surroundings, not the arms), from the part's triangles that cross that height.
-	Buf<uint32_t> around(arena);
-	for (size_t t = 0; t < n; ++t) {
-		double hhi = -DBL_MAX, r = DBL_MAX;
-		for (int k = 0; k < 3; ++k) {
-			Vec3 c = m.corner(t, k);
-			hhi = std::max(hhi, dot(c, f.up));
 			r = std::min(r, length(reject(c - neck, f.up)));
 		}
-		if (hhi > h_shoulders && r < 0.15 * f.height && !around.push_back(uint32_t(t))) return false;
+		if (uhi >= -1.01 * reach && ulo <= 1.01 * reach && whi >= -1.01 * reach && wlo <= 1.01 * reach &&
+		    !near.push_back(uint32_t(t)))
+			return false;
+		if (r < 0.15 * f.height && !around.push_back(uint32_t(t))) return false;
 	}
 	auto reach_of = [&](uint32_t part, double h) {
 		double reach_max = 0;
@@ -3200,8 +3686,9 @@ static bool head_covers(Arena& arena, const Mesh& m, const Frame& f, Vec3 neck, 
 	return !arena.failed;
 }
 
-// Removes the triangles marked in `drop` from the mesh (order kept) and updates its bounding box.
-static void drop_triangles(Mesh& m, const Buf<uint8_t>& drop) {
+// Removes the triangles marked in `drop` from the mesh (order kept) and updates its bounding box and used vertices;
+// false when out of memory.
+static bool drop_triangles(Mesh& m, const Buf<uint8_t>& drop) {
 	size_t kept = 0, fill = m.first_fill;
 	m.bbox_min = Vec3(DBL_MAX, DBL_MAX, DBL_MAX);
 	m.bbox_max = -m.bbox_min;
@@ -3221,6 +3708,8 @@ static void drop_triangles(Mesh& m, const Buf<uint8_t>& drop) {
 	if (m.first_fill != SIZE_MAX) m.first_fill = fill;
 	m.triangles.count = 3 * kept;
 	m.diagonal = length(m.bbox_max - m.bbox_min);
+	m.part_root.clear(); // found again by label_parts
+	return list_used_vertices(m);
 }
 } // namespace skelfit
 
@@ -4205,14 +4694,23 @@ struct GridIndex {
 			n[k] = std::min(256, std::max(1, int(ceil((m.bbox_max[k] - m.bbox_min[k]) / cell)) + 1));
 		size_t cells = size_t(n[0]) * size_t(n[1]) * size_t(n[2]);
 		if (!stamp.resize(m.triangle_count())) return false;
+		// Each vertex's cell, 8 bits per axis: clampi never decreases, so a triangle's cells run from the least to
+		// the greatest of its corners' cells along each axis.
+		Buf<uint32_t> at(*start.arena);
+		if (!at.grow(m.vertices.size())) return false;
+		for (size_t v = 0; v < m.vertices.size(); ++v) {
+			Vec3 p = m.vertices[v];
+			at[v] = uint32_t(clampi(p.x, 0)) | uint32_t(clampi(p.y, 1)) << 8 | uint32_t(clampi(p.z, 2)) << 16;
+		}
 		return build_buckets(
 		    cells, m.triangle_count(),
 		    [&](size_t t, auto emit) {
-			    Vec3 a = m.corner(t, 0), b = m.corner(t, 1), c = m.corner(t, 2);
+			    uint32_t a = at[m.triangles[3 * t]], b = at[m.triangles[3 * t + 1]], c = at[m.triangles[3 * t + 2]];
 			    int i0[3], i1[3];
 			    for (int k = 0; k < 3; ++k) {
-				    i0[k] = clampi(std::min(a[k], std::min(b[k], c[k])), k);
-				    i1[k] = clampi(std::max(a[k], std::max(b[k], c[k])), k);
+				    int ia = int(a >> (8 * k) & 255), ib = int(b >> (8 * k) & 255), ic = int(c >> (8 * k) & 255);
+				    i0[k] = std::min(ia, std::min(ib, ic));
+				    i1[k] = std::max(ia, std::max(ib, ic));
 			    }
 			    for (int z = i0[2]; z <= i1[2]; ++z)
 				    for (int y = i0[1]; y <= i1[1]; ++y)
@@ -4249,7 +4747,8 @@ struct GridIndex {
 };
 
 // Whether the ray o + s d (s > 0) meets a triangle of `m` listed in `g`: the cells along the ray (3D DDA),
-// nearest first, until a hit or the ray leaves the grid. `o` must lie in the grid's box.
+// nearest first, until a hit or the ray leaves the grid. `o` must lie in the grid's box. (outside_joint walks the
+// cells of mesh.cut_index where they are finer: CutIndex::ray_hits.)
 static bool ray_hits(const Mesh& m, GridIndex& g, Vec3 o, Vec3 d) {
 	if (++g.epoch == 0) {
 		memset(g.stamp.data, 0, g.stamp.size() * sizeof(uint32_t));
@@ -4270,12 +4769,7 @@ static bool ray_hits(const Mesh& m, GridIndex& g, Vec3 o, Vec3 d) {
 			uint32_t t = g.items[k];
 			if (g.stamp[t] == g.epoch) continue;
 			g.stamp[t] = g.epoch;
-			Vec3 a = m.corner(t, 0), e1 = m.corner(t, 1) - a, e2 = m.corner(t, 2) - a, q = cross(d, e2);
-			double det = dot(e1, q);
-			if (fabs(det) < 1e-300) continue;
-			Vec3 sa = o - a, r = cross(sa, e1);
-			double u = dot(sa, q) / det, v = dot(d, r) / det;
-			if (u >= 0 && v >= 0 && u + v <= 1 && dot(e2, r) / det > 0) return true;
+			if (ray_meets(m, t, o, d)) return true;
 		}
 		int k = next[0] < next[1] ? (next[0] < next[2] ? 0 : 2) : (next[1] < next[2] ? 1 : 2);
 		c[k] += step[k];
@@ -5933,8 +6427,12 @@ static bool outside_joint(Arena& arena, const Mesh& mesh, GridIndex& grid, const
 		hits = 0;
 		for (int d = 0; d < 27 && in_box; ++d) {
 			int dx = d % 3 - 1, dy = d / 3 % 3 - 1, dz = d / 9 - 1;
-			if (dx || dy || dz)
-				hits += ray_hits(mesh, grid, p, normalize(frame.left * dx + frame.up * dy + frame.front * dz)) ? 1 : 0;
+			if (dx || dy || dz) {
+				Vec3 dir = normalize(frame.left * dx + frame.up * dy + frame.front * dz);
+				// Either grid gives the same answer: the one of smaller cells.
+				bool fine = mesh.cut_index && mesh.cut_index->cell < grid.cell;
+				hits += (fine ? mesh.cut_index->ray_hits(mesh, p, dir) : ray_hits(mesh, grid, p, dir)) ? 1 : 0;
+			}
 		}
 		if (hits >= 13) continue;
 		double tol = 0.1 * frame.height, nearest = DBL_MAX;
@@ -5969,6 +6467,9 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 		return fail(st, SKELFIT_STAGE_PREPARE, report,
 		            "no two triangles share an edge (a triangle soup: weld the vertices, or export with shared ones)");
 	if (st != SKELFIT_OK) return fail(st, SKELFIT_STAGE_PREPARE, report, nullptr);
+	CutIndex cuts(arena);
+	if (!cuts.build(arena, mesh)) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_PREPARE, report, nullptr);
+	mesh.cut_index = &cuts;
 	uint32_t warnings = 0;
 	if (ps.parts_dropped) warnings |= SKELFIT_WARNING_PARTS_DROPPED;
 	if (ps.open_edges) warnings |= SKELFIT_WARNING_OPEN_SECTIONS;
@@ -6016,7 +6517,8 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 		return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_PREALIGN, report, nullptr);
 	Prealign& pa = *pa_box;
 	char message[124] = {0};
-	st = prealign(arena, mesh, has_up ? &up_hint : nullptr, has_front ? &front_hint : nullptr, pa, message,
+	AxisIndex index(arena); // along the prealign's up, which the later stages keep
+	st = prealign(arena, mesh, has_up ? &up_hint : nullptr, has_front ? &front_hint : nullptr, index, pa, message,
 	              sizeof(message));
 	if (st != SKELFIT_OK) return fail(st, SKELFIT_STAGE_PREALIGN, report, message);
 	// Parts covering the skull (hats, helmets, hoods) are dropped and the pre-alignment run again without them:
@@ -6032,13 +6534,14 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 		if (!head_covers(arena, mesh, pa.frame, s0.p[SKELFIT_JOINT_VC7], h_sh, drop, dropped))
 			return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_PREALIGN, report, nullptr);
 		if (dropped && dropped < mesh.triangle_count()) {
-			drop_triangles(mesh, drop);
+			if (!drop_triangles(mesh, drop) || !cuts.build(arena, mesh))
+				return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_PREALIGN, report, nullptr);
 			ps.body_triangles = uint32_t(mesh.triangle_count());
 			warnings |= SKELFIT_WARNING_PARTS_DROPPED;
 			if (report) report->body_triangles = ps.body_triangles;
 			Prealign again;
 			Vec3 up = pa.frame.up;
-			st = prealign(arena, mesh, &up, has_front ? &front_hint : nullptr, again, message, sizeof(message));
+			st = prealign(arena, mesh, &up, has_front ? &front_hint : nullptr, index, again, message, sizeof(message));
 			if (st != SKELFIT_OK) return fail(st, SKELFIT_STAGE_PREALIGN, report, message);
 			again.frame.up_cue = pa.frame.up_cue;
 			again.warnings |= pa.warnings;
@@ -6074,8 +6577,6 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 	}
 
 	// Body frame and head (§3.1). Up stays the prealign's (hint, rough skeleton's legs, or the loop structure).
-	AxisIndex index(arena);
-	if (!index.build(mesh, pa.frame.up)) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_FRAME, report, nullptr);
 	HeadResult head(arena);
 	if (!extract_head(arena, mesh, index, pa.frame, head)) {
 		if (arena.failed) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_FRAME, report, nullptr);

@@ -480,9 +480,8 @@ TEST_CASE("sections: measure_loop of an exact square and of an open chain") {
 inline void check_index_matches(Arena& arena, const Mesh& m, Vec3 axis, const std::vector<double>& heights) {
 	AxisIndex index(arena);
 	REQUIRE(index.build(m, axis));
-	CHECK(index.buckets >= 16);
-	CHECK(index.buckets <= 4096);
-	CHECK(index.items.size() >= m.triangle_count());
+	CHECK(index.buckets >= 1);
+	CHECK(index.items.size() + index.large.size() >= m.triangle_count());
 	int mismatched = 0, loops = 0;
 	double worst = 0;
 	for (double h : heights) {
@@ -546,7 +545,9 @@ TEST_CASE("index: every triangle crossing a height is in that height's bucket") 
 	REQUIRE(p.status == SKELFIT_OK);
 	AxisIndex index(p.arena);
 	REQUIRE(index.build(p.mesh, Vec3(0, 0, 1)));
-	CHECK(index.buckets == uint32_t(std::max<size_t>(16, p.mesh.triangle_count() / 8)));
+	// Buckets matched to the triangles: each in at most a few (in 10 on average with n / 8 buckets).
+	CHECK(index.items.size() <= 4 * p.mesh.triangle_count());
+	CHECK(index.large.size() == 0);
 	CHECK(index.lo == doctest::Approx(1).epsilon(1e-7));
 	CHECK(index.hi == doctest::Approx(3).epsilon(1e-7));
 	CHECK(index.start[0] == 0);
@@ -569,6 +570,220 @@ TEST_CASE("index: every triangle crossing a height is in that height's bucket") 
 		}
 	}
 	CHECK(missing == 0);
+}
+
+// Bit-identical sections: same loops, same points in the same order.
+inline bool same_section(const Section& a, const Section& b) {
+	if (a.loops.size() != b.loops.size() || a.points.size() != b.points.size()) return false;
+	for (size_t k = 0; k < a.loops.size(); ++k)
+		if (a.loops[k].closed != b.loops[k].closed || a.loops[k].count != b.loops[k].count ||
+		    a.loops[k].first != b.loops[k].first || a.loops[k].perimeter != b.loops[k].perimeter)
+			return false;
+	for (size_t i = 0; i < a.points.size(); ++i)
+		if (a.points[i].x != b.points[i].x || a.points[i].y != b.points[i].y || a.points[i].z != b.points[i].z)
+			return false;
+	return true;
+}
+
+// A crossing segment between two mesh edges (keys) at two points, as a cut gives it.
+inline CutSegment segment(uint64_t key0, Vec3 p0, uint64_t key1, Vec3 p1) {
+	CutSegment s;
+	s.key[0] = key0;
+	s.key[1] = key1;
+	s.p[0] = p0;
+	s.p[1] = p1;
+	s.t = 0;
+	return s;
+}
+
+TEST_CASE("sections: segment ends pair up by mesh edge in segment order, also where more than two share an edge") {
+	Arena arena(nullptr);
+	// Two squares touching at one crossing X (an edge of four triangles): A's segments, then B's. The ends at X
+	// pair as the segments come, A's two with each other and B's two: two closed loops, not one figure eight.
+	const uint64_t X = 7;
+	Buf<CutSegment> segs(arena);
+	segs.push_back(segment(1, Vec3(0, 0, 0), 2, Vec3(1, 0, 0)));
+	segs.push_back(segment(2, Vec3(1, 0, 0), 3, Vec3(1, 1, 0)));
+	segs.push_back(segment(3, Vec3(1, 1, 0), X, Vec3(2, 2, 0)));
+	segs.push_back(segment(X, Vec3(2, 2, 0), 1, Vec3(0, 0, 0)));
+	segs.push_back(segment(4, Vec3(3, 3, 0), 5, Vec3(4, 3, 0)));
+	segs.push_back(segment(5, Vec3(4, 3, 0), X, Vec3(2, 2, 0)));
+	segs.push_back(segment(X, Vec3(2, 2, 0), 6, Vec3(3, 4, 0)));
+	segs.push_back(segment(6, Vec3(3, 4, 0), 4, Vec3(3, 3, 0)));
+	Section out(arena);
+	REQUIRE(link_segments(arena, segs, out));
+	REQUIRE(out.loops.size() == 2);
+	for (const Loop& l : out.loops) {
+		CHECK(l.closed);
+		CHECK(l.count == 4);
+	}
+	CHECK(out.points[0].x == 0); // the first loop starts at the first segment's first end
+	CHECK(out.points[4].x == 3);
+	// A third segment end at X (an odd edge) stays unpaired: the last square is an open chain from it.
+	Buf<CutSegment> odd(arena);
+	for (size_t i = 0; i < 4; ++i) odd.push_back(segs[i]);
+	odd.push_back(segment(X, Vec3(2, 2, 0), 9, Vec3(2, 3, 0)));
+	odd.push_back(segment(9, Vec3(2, 3, 0), 10, Vec3(1, 3, 0)));
+	Section chain(arena);
+	REQUIRE(link_segments(arena, odd, chain));
+	REQUIRE(chain.loops.size() == 2);
+	CHECK_FALSE(chain.loops[0].closed); // open chains are walked first
+	CHECK(chain.loops[0].count == 3);
+	CHECK(chain.loops[1].closed);
+	CHECK(chain.loops[1].count == 4);
+}
+
+TEST_CASE("sections: a loop measured without its shape has the same box, perimeter and centroid") {
+	Soup sph = uv_sphere(1, 48, 24);
+	Prepared p(sph);
+	REQUIRE(p.status == SKELFIT_OK);
+	Section full(p.arena), cheap(p.arena);
+	cheap.shapes = false;
+	Vec3 n = normalize(Vec3(0.2, 0.3, 1));
+	REQUIRE(section_mesh(p.arena, p.mesh, nullptr, 0, PlaneCut{n, 0.3}, full));
+	REQUIRE(section_mesh(p.arena, p.mesh, nullptr, 0, PlaneCut{n, 0.3}, cheap));
+	REQUIRE(full.loops.size() == 1);
+	REQUIRE(cheap.loops.size() == 1);
+	const Loop &a = full.loops[0], &b = cheap.loops[0];
+	CHECK(a.perimeter == b.perimeter);
+	CHECK(distance(a.centroid, b.centroid) == 0);
+	CHECK(distance(a.lo, b.lo) == 0);
+	CHECK(distance(a.hi, b.hi) == 0);
+	CHECK(a.area > 0);
+	CHECK(b.area == 0); // not measured
+}
+
+TEST_CASE("kit: the surface PCA from a function of the triangles equals pca3 over their arrays, bit for bit") {
+	Prepared p(cylinder(0.3, -1, 2, 20, 9));
+	REQUIRE(p.status == SKELFIT_OK);
+	const size_t n = p.mesh.triangle_count();
+	std::vector<Vec3> c(n);
+	std::vector<double> w(n);
+	for (size_t t = 0; t < n; ++t) {
+		Vec3 a = p.mesh.corner(t, 0), b = p.mesh.corner(t, 1), d = p.mesh.corner(t, 2);
+		c[t] = (a + b + d) * (1.0 / 3);
+		w[t] = 0.5 * length(cross(b - a, d - a));
+	}
+	Pca3 x = pca3(c.data(), w.data(), n), y = surface_pca(p.arena, p.mesh);
+	CHECK(x.weight == y.weight);
+	CHECK(distance(x.mean, y.mean) == 0);
+	for (int k = 0; k < 3; ++k) {
+		CHECK(x.eigen.values[k] == y.eigen.values[k]);
+		CHECK(distance(x.eigen.vectors[k], y.eigen.vectors[k]) == 0);
+	}
+	// The extent along an axis over the used vertices is that over the triangles' corners.
+	Vec3 axis = normalize(Vec3(0.3, 1, -0.2));
+	double lo, hi, clo = DBL_MAX, chi = -DBL_MAX;
+	extent_along(p.mesh, axis, lo, hi);
+	for (size_t i = 0; i < p.mesh.triangles.size(); ++i) {
+		clo = std::min(clo, dot(p.mesh.vertices[p.mesh.triangles[i]], axis));
+		chi = std::max(chi, dot(p.mesh.vertices[p.mesh.triangles[i]], axis));
+	}
+	CHECK(lo == clo);
+	CHECK(hi == chi);
+}
+
+TEST_CASE("index: rays through the cut index's cells meet the triangles the coarse grid's rays meet") {
+	Soup s = uv_sphere(1, 64, 32);
+	s.append(cylinder(0.2, -2.5, -0.8, 32, 20));
+	Prepared p(s);
+	REQUIRE(p.status == SKELFIT_OK);
+	CutIndex fine(p.arena);
+	GridIndex coarse(p.arena);
+	REQUIRE(fine.build(p.arena, p.mesh));
+	REQUIRE(coarse.build(p.mesh));
+	Rng rng(11);
+	int hits = 0, misses = 0, differ = 0;
+	for (int k = 0; k < 2000; ++k) {
+		// Origins anywhere in the mesh's box (inside the bodies and between them), directions all round.
+		Vec3 o;
+		for (int a = 0; a < 3; ++a) o[a] = rng.uniform(p.mesh.bbox_min[a], p.mesh.bbox_max[a]);
+		Vec3 d = normalize(Vec3(rng.normal(), rng.normal(), rng.normal()));
+		bool a = fine.ray_hits(p.mesh, o, d), b = ray_hits(p.mesh, coarse, o, d);
+		differ += a != b;
+		hits += a;
+		misses += !a;
+	}
+	CHECK(differ == 0);
+	CHECK(hits > 500);
+	CHECK(misses > 200);
+}
+
+TEST_CASE("index: a spike across the height range is in the large list, and the sections still cut it") {
+	Soup s = uv_sphere(1, 40, 20);
+	// Two long triangles from the north pole (vertex 0) and its ring's first vertex up to z = 6, sharing an edge.
+	uint32_t c = s.add_vertex(0.05, 0, 6), d = s.add_vertex(-0.05, 0, 6);
+	s.add_triangle(0, 1, c);
+	s.add_triangle(1, 0, d);
+	Prepared p(s);
+	REQUIRE(p.status == SKELFIT_OK);
+	AxisIndex index(p.arena);
+	REQUIRE(index.build(p.mesh, Vec3(0, 0, 1)));
+	CHECK(index.large.size() == 2);
+	for (double h : {-0.5, 0.0, 0.7, 2.0, 5.0}) {
+		Section x(p.arena), y(p.arena);
+		REQUIRE(index.section(p.arena, p.mesh, h, x));
+		REQUIRE(plane_section(p.arena, p.mesh, Vec3(0, 0, 1), h, y));
+		CHECK(same_section(x, y));
+		CHECK(x.loops.size() == (h < 1 ? 1u : 2u)); // the sphere's ring, or the spike's two open chains
+	}
+}
+
+TEST_CASE("index: plane sections through the grid index equal full-pass sections and visit a few of the triangles") {
+	Soup s = uv_sphere(1, 128, 64);
+	s.append(uv_sphere(0.5, 64, 32, Vec3(0.3, 0.2, 1.6)));
+	// A spike from the north pole (vertex 0) and its ring's first vertex, two long triangles that go into the large
+	// list.
+	uint32_t c = s.add_vertex(1.5, 1.2, 3.5), d = s.add_vertex(1.52, 1.2, 3.5);
+	s.add_triangle(0, 1, c);
+	s.add_triangle(1, 0, d);
+	Prepared p(s);
+	REQUIRE(p.status == SKELFIT_OK);
+	CutIndex grid(p.arena);
+	REQUIRE(grid.build(p.arena, p.mesh));
+	CHECK(grid.large.size() == 2);
+	Rng rng(77);
+	size_t worst_visited = 0;
+	int compared = 0;
+	for (int k = 0; k < 60; ++k) {
+		Vec3 n = k < 3 ? Vec3(k == 0, k == 1, k == 2) : normalize(Vec3(rng.normal(), rng.normal(), rng.normal()));
+		// Planes through vertices (a ring of the sphere, its pole) and at random offsets.
+		double offset = k % 4 == 0 ? dot(n, p.mesh.vertices[size_t(rng.integer(0, int(p.mesh.vertices.size()) - 1))])
+		                           : rng.uniform(-1.2, 1.2);
+		Section full(p.arena), fast(p.arena);
+		p.mesh.cut_index = nullptr;
+		REQUIRE(section_mesh(p.arena, p.mesh, nullptr, 0, PlaneCut{n, offset}, full));
+		p.mesh.cut_index = &grid;
+		REQUIRE(section_mesh(p.arena, p.mesh, nullptr, 0, PlaneCut{n, offset}, fast));
+		CHECK(same_section(full, fast));
+		compared += full.loops.size() > 0;
+		worst_visited = std::max(worst_visited, grid.visited);
+		// A filter applies to the crossing triangles as to a list of the accepted ones.
+		auto upper = [&](size_t t) { return p.mesh.corner(t, 0).z > 0.2; };
+		Section kept_full(p.arena), kept_fast(p.arena);
+		p.mesh.cut_index = nullptr;
+		REQUIRE(section_mesh_where(p.arena, p.mesh, PlaneCut{n, offset}, upper, kept_full));
+		p.mesh.cut_index = &grid;
+		REQUIRE(section_mesh_where(p.arena, p.mesh, PlaneCut{n, offset}, upper, kept_fast));
+		CHECK(same_section(kept_full, kept_fast));
+	}
+	CHECK(compared > 40);
+	// A plane visits the cells it crosses: under 40% of the 20k triangles of these round bodies (a plane through
+	// the centre of a sphere crosses the most cells), not all of them.
+	CHECK(worst_visited < 2 * p.mesh.triangle_count() / 5);
+	// Along a limb-like cylinder of 25.6k triangles, a plane across it visits under 5% of them.
+	Prepared q(cylinder(0.1, -2, 2, 64, 200));
+	REQUIRE(q.status == SKELFIT_OK);
+	CutIndex tube(q.arena);
+	REQUIRE(tube.build(q.arena, q.mesh));
+	q.mesh.cut_index = &tube;
+	for (int k = 0; k < 20; ++k) {
+		Vec3 n = normalize(Vec3(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), 1));
+		Section x(q.arena);
+		REQUIRE(section_mesh(q.arena, q.mesh, nullptr, 0, PlaneCut{n, rng.uniform(-1.5, 1.5)}, x));
+		CHECK(x.loops.size() == 1);
+		CHECK(tube.visited < q.mesh.triangle_count() / 20);
+	}
 }
 
 TEST_CASE("sections: section_mesh and cluster_loops fail cleanly when the allocator runs out") {
