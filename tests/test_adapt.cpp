@@ -472,6 +472,20 @@ std::vector<skelfit_user_joint> named_rig(const Convention& c, const std::vector
 	return s;
 }
 
+// A .joints file's joints as a skeleton without parents (the data's files have none), roles from the names.
+std::vector<skelfit_user_joint> without_parents(const std::vector<skelfit_io::NamedJoint>& joints) {
+	std::vector<skelfit_user_joint> s;
+	for (const auto& j : joints) {
+		skelfit_user_joint u = {};
+		u.name = j.name.c_str();
+		u.role = SKELFIT_ROLE_FROM_NAME;
+		u.parent = -1;
+		for (int c = 0; c < 3; ++c) u.position[c] = float(j.position[c]);
+		s.push_back(u);
+	}
+	return s;
+}
+
 bool is_makehuman(const Convention& c) {
 	return c.expected == SKELFIT_CONVENTION_MAKEHUMAN;
 }
@@ -871,15 +885,7 @@ TEST_CASE("adapt data: MakeHuman's skeleton of another body (female_average, 163
 	REQUIRE_MESSAGE(skelfit_io::read_joints_file((dir + "male_average.joints").c_str(), truth, error), error);
 	std::map<std::string, const skelfit_io::NamedJoint*> truth_of;
 	for (const auto& j : truth) truth_of[j.name] = &j;
-	std::vector<skelfit_user_joint> s;
-	for (const auto& j : source) {
-		skelfit_user_joint u = {};
-		u.name = j.name.c_str();
-		u.role = SKELFIT_ROLE_FROM_NAME;
-		u.parent = -1;
-		for (int c = 0; c < 3; ++c) u.position[c] = float(j.position[c]);
-		s.push_back(u);
-	}
+	std::vector<skelfit_user_joint> s = without_parents(source);
 	std::vector<skelfit_adapted_joint> out(s.size());
 	skelfit_joint fitted[SKELFIT_JOINT_COUNT];
 	skelfit_adapt_report ar;
@@ -926,15 +932,7 @@ TEST_CASE("adapt data: the artists' rigs of the characters get the roles their .
 			MESSAGE("skipped: ", error);
 			continue;
 		}
-		std::vector<skelfit_user_joint> s;
-		for (const auto& j : rig) {
-			skelfit_user_joint u = {};
-			u.name = j.name.c_str();
-			u.role = SKELFIT_ROLE_FROM_NAME;
-			u.parent = -1;
-			for (int c = 0; c < 3; ++c) u.position[c] = float(j.position[c]);
-			s.push_back(u);
-		}
+		std::vector<skelfit_user_joint> s = without_parents(rig);
 		Adapted a = adapt(s);
 		REQUIRE(a.status == SKELFIT_OK);
 		++rigs;
@@ -973,15 +971,7 @@ TEST_CASE(
 	std::string error;
 	REQUIRE_MESSAGE(skelfit_io::read_obj_file((dir + "lhp_male_basemesh.obj").c_str(), mesh, error), error);
 	REQUIRE_MESSAGE(skelfit_io::read_joints_file((dir + "lhp_male_basemesh.joints").c_str(), rig, error), error);
-	std::vector<skelfit_user_joint> s;
-	for (const auto& j : rig) {
-		skelfit_user_joint u = {};
-		u.name = j.name.c_str();
-		u.role = SKELFIT_ROLE_FROM_NAME;
-		u.parent = -1;
-		for (int c = 0; c < 3; ++c) u.position[c] = float(j.position[c]);
-		s.push_back(u);
-	}
+	std::vector<skelfit_user_joint> s = without_parents(rig);
 	std::vector<skelfit_adapted_joint> out(s.size());
 	skelfit_joint fitted[SKELFIT_JOINT_COUNT];
 	skelfit_report fr;
