@@ -9,10 +9,10 @@ else
 BUILD := build/$(config)
 endif
 ifeq ($(config),debug)
-OPT := -O0 -g
+OPT := -O0 -g -DSKELFIT_CHECKS
 endif
 ifeq ($(config),sanitize)
-OPT := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
+OPT := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all -DSKELFIT_CHECKS
 LDSAN := -fsanitize=address,undefined
 endif
 ifndef OPT

@@ -43,6 +43,18 @@
 // [SECTION] config
 namespace skelfit {
 
+// Internal invariants: what a stage relies on that an earlier one guarantees. Checked where SKELFIT_CHECKS is
+// defined (make config=debug and config=sanitize: every test runs with them), compiled out otherwise.
+#ifdef SKELFIT_CHECKS
+[[noreturn]] static void assert_failed(const char* condition, int line) {
+	fprintf(stderr, "skelfit_impl.cpp:%d: internal invariant failed: %s\n", line, condition);
+	abort();
+}
+#define SKELFIT_ASSERT(condition) ((condition) ? (void)0 : skelfit::assert_failed(#condition, __LINE__))
+#else
+#define SKELFIT_ASSERT(condition) ((void)0)
+#endif
+
 static const double kPi = 3.14159265358979323846;
 
 // Transverse sweep of the pre-alignment: number of levels over the body height.
@@ -6550,6 +6562,11 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 	}
 	if (up_from_skeleton) pa.frame.up_cue = SKELFIT_CUE_ROUGH_SKELETON;
 	warnings |= pa.warnings;
+	// The pre-alignment's frame is orthonormal and spans the body; every seed is finite.
+	SKELFIT_ASSERT(fabs(length(pa.frame.up) - 1) < 1e-9 && fabs(length(pa.frame.front) - 1) < 1e-9);
+	SKELFIT_ASSERT(fabs(dot(pa.frame.up, pa.frame.front)) < 1e-9 && pa.frame.height > 0);
+	for (int j = 0; j < SKELFIT_JOINT_COUNT; ++j)
+		SKELFIT_ASSERT(!pa.seeds.valid(j) || std::isfinite(pa.seeds.p[j].x + pa.seeds.p[j].y + pa.seeds.p[j].z));
 	Skeleton& sk = *sk_box;
 	sk = pa.seeds;
 	// Joints with a role in the rough skeleton replace the pre-aligned seeds.
@@ -6620,6 +6637,9 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 		fr.frame.front_cue = SKELFIT_CUE_ROUGH_SKELETON;
 	}
 	const Frame& frame = fr.frame;
+	// The body frame: left = up x front, all unit; the head stage keeps the pre-alignment's up.
+	SKELFIT_ASSERT(length(frame.left - cross(frame.up, frame.front)) < 1e-9);
+	SKELFIT_ASSERT(fabs(length(frame.front) - 1) < 1e-9 && fabs(dot(frame.up, pa.frame.up) - 1) < 1e-9);
 	// The head (or the rough skeleton) may overrule the feet on the front's sign: then the pre-aligned left and right
 	// swap; the rough skeleton's own joints stay where it put them.
 	if (dot(frame.front, pa.frame.front) < 0) {
@@ -6709,6 +6729,8 @@ static int32_t fit_mesh(Arena& arena, const uint32_t* indices, size_t index_coun
 	GridIndex grid(arena);
 	if (!grid.build(mesh)) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_LIMBS, report, nullptr);
 	const char* refusal = nullptr;
+	// The limbs start from a seed for every limb joint (pre-aligned, from the rough skeleton or fitted).
+	for (int j = SKELFIT_JOINT_L_HIP; j <= SKELFIT_JOINT_R_RADIOCARPAL; ++j) SKELFIT_ASSERT(sk.valid(j));
 	fit_limbs(arena, mesh, index, grid, frame, lateral, spine, pa.crotch, sk, report, warnings, refusal);
 	if (arena.failed) return fail(SKELFIT_ERROR_OUT_OF_MEMORY, SKELFIT_STAGE_LIMBS, report, nullptr);
 	if (refusal) return fail(SKELFIT_ERROR_NOT_HUMAN, SKELFIT_STAGE_HIPS, report, refusal);
@@ -8090,6 +8112,8 @@ static int32_t adapt(skelfit_adapted_joint* out, const skelfit_user_joint* in, s
 		++counts[(js[i].flags & SKELFIT_ADAPT_FLAG_GLOBAL) ? 3 : 2];
 	}
 	for (size_t i = 0; i < count; ++i) {
+		// Every joint was placed, by role, on the column or with its anchor, at a finite position.
+		SKELFIT_ASSERT(js[i].placed && std::isfinite(js[i].out.x + js[i].out.y + js[i].out.z));
 		skelfit_adapted_joint& o = out[i];
 		o.position[0] = float(js[i].out.x);
 		o.position[1] = float(js[i].out.y);
