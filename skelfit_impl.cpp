@@ -7538,9 +7538,8 @@ static Vec3 snapped_up(Vec3 up) {
 // mesh, the fit's up (the gravity the resting plane gave), else the fitted joints'.
 static bool skeleton_similarity(const Vec3* src, const bool* src_has, const Vec3* dst, const Vec3* src_up,
                                 const Vec3* dst_up, Similarity& out) {
-	bool all[SKELFIT_JOINT_COUNT];
-	for (int i = 0; i < SKELFIT_JOINT_COUNT; ++i) all[i] = src_has[i];
-	BodyFrame a = skeleton_frame(src, src_has), b = skeleton_frame(dst, all);
+	// Both frames from the roles the source has, so that the two stand for the same landmarks.
+	BodyFrame a = skeleton_frame(src, src_has), b = skeleton_frame(dst, src_has);
 	if (!a.ok || !b.ok) return false;
 	set_up(a, src_up ? *src_up : snapped_up(a.up));
 	if (dst_up) set_up(b, *dst_up);
@@ -7556,12 +7555,9 @@ static bool skeleton_similarity(const Vec3* src, const bool* src_has, const Vec3
 			double s = limb_length(src, src_has, firsts[k][0], firsts[k][1]);
 			if (s <= 0) continue;
 			ls += s;
-			ld += limb_length(dst, all, firsts[k][0], firsts[k][1]);
+			ld += limb_length(dst, src_has, firsts[k][0], firsts[k][1]);
 		}
-	if (!(ls > 0)) {
-		ls = length(a.centre - src[0]) > 0 ? 0 : 0;
-		// The spans of the two frames' landmark sets, as used by skeleton_frame.
-		ls = 0;
+	if (!(ls > 0)) { // no whole limb: the spans of the two landmark sets about their frames' centres
 		ld = 0;
 		for (int i = 0; i < SKELFIT_JOINT_COUNT; ++i)
 			if (src_has[i]) ls += distance(src[i], a.centre), ld += distance(dst[i], b.centre);
@@ -8002,6 +7998,26 @@ static int32_t resolve_roles(Arena& arena, AdaptJoint* js, const skelfit_user_jo
 	return SKELFIT_OK;
 }
 
+// The caller's joints as the adaption sees them, with their roles (names, table, hierarchy). On failure the status
+// and `message`.
+static int32_t skeleton_roles(Arena& arena, const skelfit_user_joint* in, size_t count,
+                              const skelfit_adapt_options& opt, Buf<AdaptJoint>& buf, bool& hierarchy,
+                              size_t& from_names, char* message, size_t message_size) {
+	if (!buf.resize(count)) return SKELFIT_ERROR_OUT_OF_MEMORY;
+	AdaptJoint* js = buf.data;
+	for (size_t i = 0; i < count; ++i) {
+		js[i].p = Vec3(in[i].position[0], in[i].position[1], in[i].position[2]);
+		js[i].parent = in[i].parent;
+		js[i].anchor = -1;
+		js[i].role = SKELFIT_ROLE_NONE;
+	}
+	if (!hierarchy_depths(js, count, hierarchy)) {
+		snprintf(message, message_size, "a parent index is out of range or the parents form a cycle");
+		return SKELFIT_ERROR_INVALID_SKELETON;
+	}
+	return resolve_roles(arena, js, in, count, opt, hierarchy, from_names, message, message_size);
+}
+
 // An optional up vector of the options: zero = absent.
 static bool read_up(const float* v, Vec3& out) {
 	Vec3 u(v[0], v[1], v[2]);
@@ -8041,24 +8057,12 @@ static int32_t adapt(skelfit_adapted_joint* out, const skelfit_user_joint* in, s
 	}
 	Arena arena(&opt.allocator);
 	Buf<AdaptJoint> buf(arena);
-	if (!buf.resize(count)) return adapt_fail(report, SKELFIT_ERROR_OUT_OF_MEMORY, nullptr);
-	AdaptJoint* js = buf.data;
-	for (size_t i = 0; i < count; ++i) {
-		js[i].p = Vec3(in[i].position[0], in[i].position[1], in[i].position[2]);
-		js[i].parent = in[i].parent;
-		js[i].anchor = -1;
-		js[i].role = SKELFIT_ROLE_NONE;
-	}
 	bool hierarchy = false;
-	if (!hierarchy_depths(js, count, hierarchy))
-		return adapt_fail(report, SKELFIT_ERROR_INVALID_SKELETON,
-		                  "a parent index is out of range or the parents form a cycle");
 	char message[124] = "";
 	size_t from_names = 0;
-	st = resolve_roles(arena, js, in, count, opt, hierarchy, from_names, message, sizeof(message));
+	st = skeleton_roles(arena, in, count, opt, buf, hierarchy, from_names, message, sizeof(message));
 	if (st != SKELFIT_OK) return adapt_fail(report, st, message[0] ? message : nullptr);
-	// Without hierarchy, spine order is height; the frame is needed for it, so the spine chain uses the
-	// height-fraction rule (place_spine_joint) in that case.
+	AdaptJoint* js = buf.data;
 	Vec3 src_role[SKELFIT_JOINT_COUNT], dst_role[SKELFIT_JOINT_COUNT];
 	bool src_has[SKELFIT_JOINT_COUNT] = {};
 	int32_t role_index[SKELFIT_JOINT_COUNT];
@@ -8170,18 +8174,10 @@ static int32_t fit_adapt(skelfit_adapted_joint* out, const skelfit_user_joint* i
 	if (opt.flags & SKELFIT_ADAPT_SEED_FIT) {
 		Arena arena(&opt.allocator);
 		Buf<AdaptJoint> buf(arena);
-		if (!buf.resize(count)) return adapt_fail(adapt_report, SKELFIT_ERROR_OUT_OF_MEMORY, nullptr);
 		bool hierarchy = false;
-		for (size_t i = 0; i < count; ++i) {
-			buf[i].parent = in[i].parent;
-			buf[i].p = Vec3(in[i].position[0], in[i].position[1], in[i].position[2]);
-		}
-		if (!hierarchy_depths(buf.data, count, hierarchy))
-			return adapt_fail(adapt_report, SKELFIT_ERROR_INVALID_SKELETON,
-			                  "a parent index is out of range or the parents form a cycle");
 		char message[124] = "";
 		size_t from_names = 0;
-		st = resolve_roles(arena, buf.data, in, count, opt, hierarchy, from_names, message, sizeof(message));
+		st = skeleton_roles(arena, in, count, opt, buf, hierarchy, from_names, message, sizeof(message));
 		if (st != SKELFIT_OK) return adapt_fail(adapt_report, st, message[0] ? message : nullptr);
 		for (size_t i = 0; i < count && seed_count < SKELFIT_JOINT_COUNT; ++i) {
 			int32_t r = buf[i].role;

@@ -39,6 +39,7 @@
 #include <vector>
 
 #include "examples/obj_io.hpp"
+#include "skelfit.hpp"
 
 namespace skelfit_bvh {
 
@@ -1423,6 +1424,38 @@ inline bool direction_errors(const Bvh& src, const Bvh& out, const double rotati
 		error = "out of memory measuring the direction errors";
 		return false;
 	}
+}
+
+// [SECTION] Onto a skeleton adapted by skelfit
+
+// A motion carried over to its skeleton as skelfit_fit_adapt placed it in a mesh: `joints` (one per BVH joint,
+// End Sites included) are the new rest pose, the adaption's rotation is G and its scale the root's; the root's path
+// starts over the adapted root with the motion's floor (motion_reference) on the mesh's lowest point along the
+// fit's up (frame.origin). False with a message when the motion or the sizes do not fit.
+inline bool retarget_adapted(const Bvh& motion, const std::vector<skelfit_adapted_joint>& joints,
+                             const skelfit_adapt_report& adaption, const skelfit_frame& frame, Bvh& out,
+                             std::string& error) {
+	Retarget r;
+	for (int i = 0; i < 3; i++)
+		for (int k = 0; k < 3; k++) r.rotation[i][k] = double(adaption.rotation[i][k]);
+	r.root_scale = double(adaption.scale);
+	double up[3] = {double(frame.up[0]), double(frame.up[1]), double(frame.up[2])};
+	double up_source[3];
+	for (int i = 0; i < 3; i++) // G^T up: the mesh's up in the motion's frame
+		up_source[i] = r.rotation[0][i] * up[0] + r.rotation[1][i] * up[1] + r.rotation[2][i] * up[2];
+	if (!motion_reference(motion, up_source, r.src_ref, error)) return false;
+	std::vector<Vec3> rest(joints.size());
+	for (size_t i = 0; i < joints.size(); i++)
+		for (size_t k = 0; k < 3; k++) rest[i][k] = double(joints[i].position[k]);
+	if (rest.empty()) {
+		error = "no joints";
+		return false;
+	}
+	// dst_ref: the root's rest position, lowered along up onto the mesh's lowest point.
+	double height = 0;
+	for (size_t k = 0; k < 3; k++) height += (rest[0][k] - double(frame.origin[k])) * up[k];
+	for (size_t k = 0; k < 3; k++) r.dst_ref[k] = rest[0][k] - height * up[k];
+	return retarget(motion, rest, r, out, error);
 }
 
 } // namespace skelfit_bvh

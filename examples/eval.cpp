@@ -1218,25 +1218,17 @@ size_t evaluate_adaption(const std::string& data, bool quiet) {
 			continue;
 		}
 		// The motion retargeted as the CLI does it, then its rest pose read off the written file.
-		skelfit_bvh::Retarget rt;
-		for (int i = 0; i < 3; i++)
-			for (int k = 0; k < 3; k++) rt.rotation[i][k] = double(a.report.rotation[i][k]);
-		rt.root_scale = double(a.report.scale);
-		double up[3] = {double(a.fit.frame.up[0]), double(a.fit.frame.up[1]), double(a.fit.frame.up[2])}, up_src[3];
-		for (int i = 0; i < 3; i++)
-			up_src[i] = rt.rotation[0][i] * up[0] + rt.rotation[1][i] * up[1] + rt.rotation[2][i] * up[2];
-		skelfit_bvh::motion_reference(motion, up_src, rt.src_ref, error);
-		std::vector<skelfit_bvh::Vec3> new_rest(a.out.size());
-		for (size_t i = 0; i < a.out.size(); i++)
-			for (int k = 0; k < 3; k++) new_rest[i][size_t(k)] = double(a.out[i].position[k]);
-		for (int k = 0; k < 3; k++) rt.dst_ref[k] = new_rest[0][size_t(k)];
 		skelfit_bvh::Bvh out, back;
-		if (!skelfit_bvh::retarget(motion, new_rest, rt, out, error) ||
-		    !skelfit_bvh::parse_bvh(skelfit_bvh::format_bvh(out).c_str(), skelfit_bvh::format_bvh(out).size(),
-		                            f.c_str(), back, error)) {
+		std::string text;
+		if (skelfit_bvh::retarget_adapted(motion, a.out, a.report, a.fit.frame, out, error))
+			text = skelfit_bvh::format_bvh(out);
+		if (text.empty() || !skelfit_bvh::parse_bvh(text.c_str(), text.size(), f.c_str(), back, error)) {
 			printf("%-18s retargeting failed: %s\n", f.c_str(), error.c_str());
 			continue;
 		}
+		double rotation[3][3];
+		for (int r = 0; r < 3; r++)
+			for (int k = 0; k < 3; k++) rotation[r][k] = double(a.report.rotation[r][k]);
 		std::vector<skelfit_bvh::Vec3> written;
 		skelfit_bvh::rest_positions(back, written);
 		// Root placed: the written rest pose moved so that its root is the truth's humanoid_root.
@@ -1259,7 +1251,7 @@ size_t evaluate_adaption(const std::string& data, bool quiet) {
 					sum_written += std::sqrt(w) * 1000;
 				}
 		skelfit_bvh::DirectionErrors de;
-		if (!skelfit_bvh::direction_errors(motion, back, rt.rotation, de, error)) de.max_bone = -1;
+		if (!skelfit_bvh::direction_errors(motion, back, rotation, de, error)) de.max_bone = -1;
 		printf("%-18s %-14s %6zu %5u %5u %5u | %6.1f %6.1f %7.1f | %8.3f %8.3f %8.3f | %zu\n", f.c_str(),
 		       skelfit_convention_name(a.report.convention), user.size(), a.report.role_count, a.report.spine_count,
 		       a.report.rigid_count + a.report.global_count, n ? sum / n : -1.0, worst, n ? sum_written / n : -1.0,
@@ -1302,18 +1294,24 @@ size_t evaluate_adaption(const std::string& data, bool quiet) {
 		       bodies, sums[0] / counts[0], counts[0], worst_role, sums[1] / counts[1], counts[1], sums[2] / counts[2],
 		       counts[2]);
 	// The characters' rigs: the role each mapped bone gets.
+	skelfit_joint anatomy[SKELFIT_JOINT_COUNT];
+	uint32_t anatomy_count = 0;
+	skelfit_report anatomy_report;
+	bool fitted = skelfit_fit(anatomy, SKELFIT_JOINT_COUNT, &anatomy_count, mesh.indices.data(), mesh.indices.size(),
+	                          mesh.positions.data(), mesh.positions.size() / 3, 12, nullptr, 0, nullptr,
+	                          &anatomy_report) == SKELFIT_OK;
 	int rigs = 0, agree = 0, total = 0;
 	std::string dir = data + "/characters/";
 	for (const std::string& name : characters_in(data + "/characters")) {
 		std::vector<skelfit_io::NamedJoint> rig;
-		if (!skelfit_io::read_joints_file((dir + name + ".joints").c_str(), rig, error)) continue;
+		if (!fitted || !skelfit_io::read_joints_file((dir + name + ".joints").c_str(), rig, error)) continue;
 		std::vector<skelfit_user_joint> user = user_joints_of(rig);
+		// Onto male_average's fitted anatomy (any would do: the roles do not depend on it).
 		std::vector<skelfit_adapted_joint> out(user.size());
 		skelfit_adapt_report ar;
-		AdaptRun fit_once = adapt_to(mesh, user); // any fitted anatomy: roles do not depend on it
-		if (fit_once.status != SKELFIT_OK) continue;
-		out = fit_once.out;
-		ar = fit_once.report;
+		if (skelfit_adapt(out.data(), user.data(), user.size(), anatomy, SKELFIT_JOINT_COUNT, nullptr, &ar) !=
+		    SKELFIT_OK)
+			continue;
 		++rigs;
 		FILE* f = fopen((dir + name + ".map").c_str(), "rb");
 		if (!f) continue;

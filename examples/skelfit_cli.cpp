@@ -826,33 +826,6 @@ std::string format_adapted_json(const std::string& mesh, const char* version, co
 	return j + "  ]\n}\n";
 }
 
-// The motion carried over to the adapted skeleton: the adapted rest pose as OFFSETs, every bone keeping its
-// world direction (turned into the mesh's frame), the root's path scaled by the ratio of the leg lengths and
-// placed so that it starts over the fitted root with the motion's floor on the mesh's.
-bool retarget_motion(const skelfit_bvh::Bvh& motion, const Adapted& a, const skelfit_report& fit, std::string& text,
-                     std::string& error) {
-	skelfit_bvh::Retarget r;
-	for (int i = 0; i < 3; i++)
-		for (int k = 0; k < 3; k++) r.rotation[i][k] = double(a.report.rotation[i][k]);
-	r.root_scale = double(a.report.scale);
-	double up[3] = {double(fit.frame.up[0]), double(fit.frame.up[1]), double(fit.frame.up[2])};
-	double up_source[3];
-	for (int i = 0; i < 3; i++) // G^T up: the mesh's up in the motion's frame
-		up_source[i] = r.rotation[0][i] * up[0] + r.rotation[1][i] * up[1] + r.rotation[2][i] * up[2];
-	if (!skelfit_bvh::motion_reference(motion, up_source, r.src_ref, error)) return false;
-	std::vector<skelfit_bvh::Vec3> rest(a.joints.size());
-	for (size_t i = 0; i < a.joints.size(); i++)
-		for (int k = 0; k < 3; k++) rest[i][size_t(k)] = double(a.joints[i].position[k]);
-	// dst_ref: the root's rest position, lowered along up onto the mesh's lowest point.
-	double height = 0;
-	for (int k = 0; k < 3; k++) height += (rest[0][size_t(k)] - double(fit.frame.origin[k])) * up[k];
-	for (int k = 0; k < 3; k++) r.dst_ref[k] = rest[0][size_t(k)] - height * up[k];
-	skelfit_bvh::Bvh out;
-	if (!skelfit_bvh::retarget(motion, rest, r, out, error)) return false;
-	text = skelfit_bvh::format_bvh(out);
-	return true;
-}
-
 // The second heading line of the --svg picture: mesh size and how the body frame was found.
 std::string svg_subtitle(const skelfit_report& r) {
 	char text[320];
@@ -1158,8 +1131,12 @@ int run_one(const Arguments& args, Output outputs[2]) {
 		std::string detail(adapted.report.message, strnlen(adapted.report.message, sizeof(adapted.report.message)));
 		return fail(exit_io, args.rough + ": cannot adapt this skeleton: " + detail);
 	}
-	if (bvh_in && ends_with(args.output, ".bvh") && !retarget_motion(motion, adapted, report, adapted.bvh_text, error))
-		return fail(exit_io, args.rough + ": cannot carry the motion over: " + error);
+	if (bvh_in && ends_with(args.output, ".bvh")) {
+		skelfit_bvh::Bvh retargeted;
+		if (!skelfit_bvh::retarget_adapted(motion, adapted.joints, adapted.report, report.frame, retargeted, error))
+			return fail(exit_io, args.rough + ": cannot carry the motion over: " + error);
+		adapted.bvh_text = skelfit_bvh::format_bvh(retargeted);
+	}
 
 	// Output, written only now that everything has succeeded.
 	if (!write_outputs(outputs, args, mesh, report, joints.data(), joint_count, json, false, error,

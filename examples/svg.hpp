@@ -453,14 +453,15 @@ inline void overlay(std::string& s, const Input& in, const View& view, bool labe
 		s += point_names[p];
 		s += "</title></path>\n";
 		if (!label_points) continue;
-		// A label that would overlap an earlier one on the same side moves down a line (both armpits).
+		// A label that would overlap an earlier one on the same side moves down a line (both armpits). It only
+		// ever moves down: a label already a rounded line below one (9 - 1e-14 px) stays (it looped forever).
 		bool behind = behind_spine(r.points[p].position);
 		double label_x = behind ? x - 6 : x + 6, label_y = y + 3;
 		for (bool moved = true; moved;) {
 			moved = false;
 			for (const std::array<double, 3>& placed : labels)
 				if (placed[2] == double(behind) && std::fabs(placed[0] - label_x) < 50 &&
-				    std::fabs(placed[1] - label_y) < 9) {
+				    std::fabs(placed[1] - label_y) < 9 && placed[1] + 9 > label_y) {
 					label_y = placed[1] + 9;
 					moved = true;
 				}

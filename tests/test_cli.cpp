@@ -1271,3 +1271,19 @@ TEST_CASE("cli: batch mode (-j N, several meshes, -o FOLDER) writes the same byt
 	check_failure(run(dir, "-j 0" + all + " -o '" + dir.file("one") + "'"), 2);
 	check_failure(run(dir, "-j 2" + all + " -o '" + dir.file("one") + "' --format obj"), 2);
 }
+
+TEST_CASE("cli data: --svg of every character ends (a label a rounded line below another moved forever)") {
+	std::string data = skelfit_test::data_dir();
+	if (data.empty()) {
+		MESSAGE("skipped: ../shared/data is absent (characters)");
+		return;
+	}
+	TempDir dir;
+	REQUIRE(!dir.path.empty());
+	// umm_adventurer without hints: its occipital label landed 8.99999999999998 px below another, and the label
+	// placement set it to that same height again and again.
+	std::string mesh = data + "/characters/umm_adventurer.obj", svg = dir.file("a.svg");
+	Result r = run(dir, "'" + mesh + "' --svg '" + svg + "' -o /dev/null", "timeout 30");
+	CHECK(r.status == 0);
+	CHECK(read_text(svg).find("</svg>") != std::string::npos);
+}
